@@ -1,0 +1,75 @@
+"""Shared plumbing of the CLI: strict JSON output, floater arguments, error exits."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from typing import Any
+
+import numpy as np
+
+from tether_env.config.floater import FloaterConfig, load_floater
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Recursively convert numpy scalars/arrays to Python; NaN and infinities become None."""
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        value = float(obj)
+        return value if math.isfinite(value) else None
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (np.bool_,)):
+        return bool(obj)
+    return obj
+
+
+def emit(args, payload: dict, human: str) -> None:
+    """Print `payload` as one strict JSON object if --json was given, else `human`."""
+    if getattr(args, "json", False):
+        sys.stdout.write(json.dumps(to_jsonable(payload), allow_nan=False) + "\n")
+    else:
+        sys.stdout.write(human.rstrip("\n") + "\n")
+
+
+def add_json_flag(parser) -> None:
+    parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+
+
+def add_floater_args(parser) -> None:
+    """FLOATER positional and --pretension."""
+    parser.add_argument("floater", metavar="FLOATER",
+                        help="built-in floater name (spm, tlspar) or path to a floater YAML")
+    parser.add_argument("--pretension", type=float, default=None, metavar="N",
+                        help="install with another pretension (N): tether length and draft "
+                             "change consistently; the nominal-draft BEM database is kept")
+
+
+def floater_from_args(args) -> FloaterConfig:
+    """Load the floater named on the command line, with --pretension applied."""
+    cfg = load_floater(args.floater)
+    if args.pretension is not None:
+        cfg = cfg.with_pretension(args.pretension)
+    return cfg
+
+
+def positive(name: str):
+    """argparse type: a positive float, with a message naming the option."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not (math.isfinite(value) and value > 0):
+            raise argparse.ArgumentTypeError(f"{name} must be positive, got {text}")
+        return value
+
+    return parse

@@ -1,0 +1,241 @@
+"""Floater configuration: frozen dataclasses with units, YAML loading and physical validation."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+from tether_env.config import geometry
+from tether_env.config.geometry import Section
+from tether_env.config.schema import build
+from tether_env.constants import GRAVITY, RHO_WATER
+from tether_env.errors import ConfigError
+
+BUILTIN_DIR = Path(__file__).resolve().parent.parent / "configs" / "floaters"
+
+
+@dataclass(frozen=True)
+class TetherConfig:
+    """The single tether from the anchor pin to the keel pin."""
+
+    length: float  # m, L1, anchor pin to keel pin at rest
+    pretension: float  # N, static tension T0 (must equal buoyancy minus weight)
+    axial_stiffness: float  # N, EA of the line
+    axial_damping_ratio: float = 0.05  # fraction of critical of the floater bouncing on the line
+    diameter: float = 0.001  # m, for Morison drag and buoyancy of the lumped line
+    mass_per_length: float = 0.005  # kg/m, in air
+    drag_coefficient: float = 1.2  # normal drag coefficient of the line
+    segments: int = 10  # number of segments of the lumped-mass line
+
+
+@dataclass(frozen=True)
+class DampingConfig:
+    """Linear damping targets (paper's choice) and Morison drag (the physical alternative)."""
+
+    model: str = "linear"  # "linear": fitted to the decay ratios; "morison": hull drag strips
+    pitch_ratio: float = 0.035  # fraction of critical, pitch-dominant mode (decay tests)
+    surge_ratio: float = 0.05  # fraction of critical, surge-dominant mode (our choice)
+    heave_ratio: float = 0.02  # fraction of critical, heave on hydrostatics alone (our choice)
+    hull_drag_coefficient: float = 1.0  # C_D of the hull strips for the Morison option
+    hull_strips: int = 20  # number of strips along the wetted hull
+
+
+@dataclass(frozen=True)
+class ActuatorConfig:
+    """Sizing of the two actuators the environments command."""
+
+    tensioner_stroke: float = 0.005  # m, +- change of tether length by the anchor ram
+    tensioner_rate: float = 0.05  # m/s, ram speed limit
+    tensioner_time_constant: float = 0.05  # s, lag of the ram's position loop
+    damper_max: float = 0.01  # N m s/rad, keel-hinge rotary damper coefficient limit
+    damper_time_constant: float = 0.02  # s, lag of the damper's valve
+
+
+@dataclass(frozen=True)
+class BemConfig:
+    """Panel-method settings used by `tether-env hydro build`."""
+
+    omega_min: float  # rad/s
+    omega_max: float  # rad/s
+    n_omega: int
+    panel_size: float  # m, target panel edge length along the profile
+    n_theta: int = 40  # panels around the axis
+    database: str = ""  # file name under tether_env/data/hydro, or a path
+
+
+@dataclass(frozen=True)
+class FloaterConfig:
+    """A tethered floater at model scale. Lengths m, masses kg, forces N, angles rad."""
+
+    name: str
+    sections: tuple[Section, ...]  # from the keel up
+    draft: float  # m, keel to still-water level at rest
+    mass: float  # kg, including everything carried
+    pitch_inertia: float  # kg m^2, dry pitch inertia about the CoG
+    cog_height: float  # m, L2, CoG above the keel
+    water_depth: float  # m, seabed (anchor pin) to still-water level
+    tether: TetherConfig
+    bem: BemConfig
+    description: str = ""
+    damping: DampingConfig = field(default_factory=DampingConfig)
+    actuators: ActuatorConfig = field(default_factory=ActuatorConfig)
+    rho: float = RHO_WATER  # kg/m^3
+    g: float = GRAVITY  # m/s^2
+    source: str = field(default="<memory>", compare=False)
+
+    # --- derived static properties -------------------------------------------------------
+    @property
+    def displacement(self) -> float:
+        """Displaced volume at rest, m^3."""
+        return float(geometry.submerged_volume(self.sections, self.draft))
+
+    @property
+    def buoyancy(self) -> float:
+        """Static buoyancy rho g V0, N."""
+        return self.rho * self.g * self.displacement
+
+    @property
+    def weight(self) -> float:
+        """m g, N."""
+        return self.mass * self.g
+
+    @property
+    def gm0(self) -> float:
+        """Static metacentric height above the CoG, m."""
+        return float(geometry.metacentric_height(self.sections, self.draft, self.cog_height))
+
+    @property
+    def waterplane_area(self) -> float:
+        """m^2."""
+        return float(geometry.waterplane_area(self.sections, self.draft))
+
+    @property
+    def height(self) -> float:
+        """Hull height keel to top, m."""
+        return geometry.total_height(self.sections)
+
+    def with_pretension(self, pretension: float) -> FloaterConfig:
+        """The same floater installed with another tether length so that T0 = `pretension` (N).
+
+        The draft changes by (T - T0)/(rho g A_w), the tether length by the opposite amount;
+        the water depth stays. Raises ConfigError if the new draft leaves the hull.
+        """
+        if not pretension > 0:
+            raise ConfigError(f"--pretension must be positive, got {pretension!r} N")
+        delta = (pretension - self.tether.pretension) / (self.rho * self.g * self.waterplane_area)
+        draft = self.draft + delta
+        if not 0 < draft < self.height:
+            raise ConfigError(
+                f"--pretension {pretension} N needs a draft of {draft:.4f} m, outside the hull"
+            )
+        tether = dataclasses.replace(self.tether, length=self.tether.length - delta,
+                                     pretension=pretension)
+        cfg = dataclasses.replace(self, draft=draft, tether=tether)
+        validate(cfg)
+        return cfg
+
+
+_POSITIVE = {
+    "draft", "mass", "pitch_inertia", "cog_height", "water_depth", "rho", "g",
+    "tether.length", "tether.pretension", "tether.axial_stiffness", "tether.diameter",
+    "tether.mass_per_length", "tether.segments", "bem.omega_min", "bem.omega_max",
+    "bem.n_omega", "bem.panel_size", "bem.n_theta", "actuators.tensioner_stroke",
+    "actuators.tensioner_rate", "actuators.tensioner_time_constant", "actuators.damper_max",
+    "actuators.damper_time_constant", "damping.hull_strips",
+}
+_NON_NEGATIVE = {
+    "tether.axial_damping_ratio", "tether.drag_coefficient", "damping.pitch_ratio",
+    "damping.surge_ratio", "damping.heave_ratio", "damping.hull_drag_coefficient",
+}
+
+
+def _get(cfg, path: str):
+    obj = cfg
+    for part in path.split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
+def validate(cfg: FloaterConfig) -> None:
+    """Raise ConfigError naming the field and file if `cfg` is not a physical floater."""
+    src = cfg.source
+    for path in sorted(_POSITIVE):
+        if not _get(cfg, path) > 0:
+            raise ConfigError(f"{src}: '{path}' must be positive, got {_get(cfg, path)!r}")
+    for path in sorted(_NON_NEGATIVE):
+        if _get(cfg, path) < 0:
+            raise ConfigError(f"{src}: '{path}' must not be negative, got {_get(cfg, path)!r}")
+    if not cfg.sections:
+        raise ConfigError(f"{src}: 'sections' must list at least one cylinder section")
+    for i, s in enumerate(cfg.sections):
+        for name in ("diameter", "height"):
+            if not getattr(s, name) > 0:
+                raise ConfigError(f"{src}: 'sections[{i}].{name}' must be positive, "
+                                  f"got {getattr(s, name)!r}")
+    if cfg.damping.model not in ("linear", "morison"):
+        raise ConfigError(f"{src}: 'damping.model' must be 'linear' or 'morison', "
+                          f"got {cfg.damping.model!r}")
+    if cfg.draft >= cfg.height:
+        raise ConfigError(f"{src}: 'draft' {cfg.draft} m must be below the hull height "
+                          f"{cfg.height} m (the floater would be submerged)")
+    if cfg.cog_height >= cfg.height:
+        raise ConfigError(f"{src}: 'cog_height' {cfg.cog_height} m lies above the hull")
+    if cfg.bem.omega_max <= cfg.bem.omega_min:
+        raise ConfigError(f"{src}: 'bem.omega_max' must exceed 'bem.omega_min'")
+    surplus = cfg.buoyancy - cfg.weight
+    if surplus <= 0:
+        raise ConfigError(f"{src}: buoyancy {cfg.buoyancy:.4g} N cannot carry the weight "
+                          f"{cfg.weight:.4g} N ('mass', 'draft', 'sections')")
+    t0 = cfg.tether.pretension
+    if abs(surplus - t0) > 0.02 * t0:
+        raise ConfigError(
+            f"{src}: 'tether.pretension' {t0:.4g} N disagrees with buoyancy minus weight "
+            f"{surplus:.4g} N by {abs(surplus - t0) / t0:.1%} (more than 2 %)")
+    bound = -t0 * cfg.cog_height / cfg.buoyancy
+    if not cfg.gm0 > bound:
+        raise ConfigError(f"{src}: GM0 = {cfg.gm0:.4g} m is below the stability bound "
+                          f"-T0 L2 / F_B0 = {bound:.4g} m ('cog_height', 'sections')")
+    depth = cfg.tether.length + cfg.draft
+    if abs(depth - cfg.water_depth) > 1e-3 + 1e-3 * cfg.water_depth:
+        raise ConfigError(
+            f"{src}: 'water_depth' {cfg.water_depth} m differs from 'tether.length' + 'draft' "
+            f"= {depth:.4f} m (the tether is vertical at rest)")
+
+
+def builtin_names() -> list[str]:
+    """Names of the shipped floaters."""
+    return sorted(p.stem for p in BUILTIN_DIR.glob("*.yaml"))
+
+
+def resolve_path(name_or_path: str) -> Path:
+    """Map a built-in name or a YAML path to a file, or raise ConfigError."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml") or p.exists():
+        if not p.is_file():
+            raise ConfigError(f"floater file not found: {name_or_path}")
+        return p
+    builtin = BUILTIN_DIR / f"{name_or_path}.yaml"
+    if builtin.is_file():
+        return builtin
+    raise ConfigError(f"unknown floater '{name_or_path}': not a built-in "
+                      f"({', '.join(builtin_names())}) nor a YAML file")
+
+
+def load_floater(name_or_path: str | Path) -> FloaterConfig:
+    """Load and validate a floater from a built-in name (`spm`, `tlspar`) or a YAML path."""
+    path = resolve_path(str(name_or_path))
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: the file must hold a mapping of floater fields")
+    data = dict(data)
+    data.pop("source", None)
+    cfg = build(FloaterConfig, data, "", str(path))
+    cfg = dataclasses.replace(cfg, source=str(path))
+    validate(cfg)
+    return cfg

@@ -1,0 +1,84 @@
+"""Turning a YAML mapping into a frozen dataclass, with errors that name the field and the file.
+
+Every dataclass built here has fields of type float, int, str, bool, a nested dataclass or a
+tuple of a nested dataclass. Unknown keys, missing required keys and wrong types are rejected.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import typing
+from typing import Any
+
+from tether_env.errors import ConfigError
+
+
+def _type_name(tp: Any) -> str:
+    return getattr(tp, "__name__", str(tp))
+
+
+def build(cls: type, data: Any, where: str, source: str) -> Any:
+    """Build dataclass `cls` from mapping `data`; `where` is the dotted field path for messages."""
+    if not isinstance(data, dict):
+        raise ConfigError(f"{source}: '{where or cls.__name__}' must be a mapping, got {_kind(data)}")
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        allowed = ", ".join(sorted(fields))
+        raise ConfigError(
+            f"{source}: unknown key '{_join(where, unknown[0])}' (allowed here: {allowed})"
+        )
+    kwargs = {}
+    for name, field in fields.items():
+        path = _join(where, name)
+        if name not in data:
+            if field.default is dataclasses.MISSING and field.default_factory is dataclasses.MISSING:
+                raise ConfigError(f"{source}: missing required key '{path}'")
+            continue
+        kwargs[name] = _convert(hints[name], data[name], path, source)
+    return cls(**kwargs)
+
+
+def _join(where: str, name: str) -> str:
+    return f"{where}.{name}" if where else name
+
+
+def _kind(value: Any) -> str:
+    return type(value).__name__
+
+
+def _convert(tp: Any, value: Any, path: str, source: str) -> Any:
+    origin = typing.get_origin(tp)
+    if origin is tuple:
+        (item_tp, _ellipsis) = typing.get_args(tp)
+        if not isinstance(value, list):
+            raise ConfigError(f"{source}: '{path}' must be a list, got {_kind(value)}")
+        return tuple(_convert(item_tp, v, f"{path}[{i}]", source) for i, v in enumerate(value))
+    if origin is typing.Union:
+        args = [a for a in typing.get_args(tp) if a is not type(None)]
+        if value is None:
+            return None
+        return _convert(args[0], value, path, source)
+    if dataclasses.is_dataclass(tp):
+        return build(tp, value, path, source)
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{source}: '{path}' must be a number, got {_kind(value)} {value!r}")
+        if not math.isfinite(value):
+            raise ConfigError(f"{source}: '{path}' must be finite, got {value!r}")
+        return float(value)
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{source}: '{path}' must be an integer, got {_kind(value)} {value!r}")
+        return value
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{source}: '{path}' must be true or false, got {value!r}")
+        return value
+    if tp is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{source}: '{path}' must be a string, got {_kind(value)} {value!r}")
+        return value
+    raise TypeError(f"unsupported config field type {_type_name(tp)} at {path}")  # a bug, not input
