@@ -40,6 +40,6 @@ bem:
   omega_min: 0.2
   omega_max: 30.0
   n_omega: 120
-  panel_size: 0.01
+  panel_size: 0.02
   n_theta: 40
   database: tlspar.nc

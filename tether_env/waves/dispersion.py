@@ -1,0 +1,122 @@
+"""Linear (Airy) wave theory in finite depth: dispersion, particle kinematics, breaking limit.
+
+Conventions: z is up with z = 0 at the still-water level and z = -h at the seabed; waves
+travel along +x; a component is eta = a cos(w t - k x + phi), so at x = 0 it is
+a cos(w t + phi). `depth=None` (or inf) means deep water.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from tether_env.constants import GRAVITY
+from tether_env.errors import WaveError
+
+MICHE_COEFFICIENT = 0.142  # H/L limit of deep-water waves (Miche 1944)
+DESIGN_WAVE_FACTOR = 1.86  # H_max / Hs: most probable largest of ~1000 Rayleigh waves
+
+
+def is_deep(depth: float | None) -> bool:
+    """True for deep water (`depth` None or +inf); a non-positive depth is a WaveError."""
+    if depth is None or depth == math.inf:
+        return True
+    if not (math.isfinite(depth) and depth > 0):
+        raise WaveError(f"water depth must be positive (m), got {depth}")
+    return False
+
+
+def wavenumber(omega, depth: float | None = None, g: float = GRAVITY) -> np.ndarray:
+    """Wavenumber k (rad/m) solving w^2 = g k tanh(k h) for circular frequencies `omega` (rad/s).
+
+    Vectorised. Starts from Guo's (2002) explicit approximation (error < 1 %) and refines
+    with Newton on x tanh x = w^2 h / g (x = k h) to machine precision. k = 0 at w = 0.
+    """
+    w = np.asarray(omega, dtype=float)
+    if np.any(w < 0) or not np.all(np.isfinite(w)):
+        raise WaveError("wave frequencies must be finite and non-negative (rad/s)")
+    if is_deep(depth):
+        return w**2 / g
+    y = w**2 * depth / g
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = np.where(y > 0, y / (1.0 - np.exp(-(y**1.25))) ** 0.4, 0.0)
+    for _ in range(50):
+        t = np.tanh(x)
+        step = (x * t - y) / (t + x * (1.0 - t * t) + (x == 0))
+        x = x - step
+        if np.all(np.abs(step) <= 1e-15 * np.maximum(x, 1.0)):
+            break
+    return x / depth
+
+
+def wavelength(omega, depth: float | None = None, g: float = GRAVITY) -> np.ndarray:
+    """Wavelength L = 2 pi / k (m)."""
+    return 2.0 * np.pi / wavenumber(omega, depth, g)
+
+
+def depth_factors(k, z, depth: float | None):
+    """Vertical decay of the orbital motion: cosh(k(z+h))/sinh(kh) and sinh(k(z+h))/sinh(kh).
+
+    Broadcasts `k` (rad/m) against `z` (m). Written with decaying exponentials so it neither
+    overflows for large k h nor differs from the deep-water e^{kz} beyond round-off. z is
+    clipped to [-h, 0]: linear theory says nothing above the still-water level.
+    """
+    k = np.asarray(k, dtype=float)
+    if is_deep(depth):
+        e = np.exp(k * np.minimum(z, 0.0))
+        return e, e
+    z = np.clip(z, -depth, 0.0)
+    up = np.exp(k * z)
+    down = np.exp(-k * (z + 2.0 * depth))
+    denom = -np.expm1(-2.0 * k * depth)
+    return (up + down) / denom, (up - down) / denom
+
+
+def kinematics(omega, amplitude, phase, k, depth: float | None, z, t):
+    """Exact particle velocity and acceleration at x = 0 for a sum of components.
+
+    omega (rad/s), amplitude (m), phase (rad), k (rad/m): arrays (n,). z (m): array (nz,).
+    t (s): array (nt,). Returns (u, w, du/dt, dw/dt), each (nt, nz), in m/s and m/s^2:
+    u = sum a w C cos(th), w = -sum a w S sin(th), th = w t + phi, with C, S the
+    `depth_factors`.
+    """
+    c, s = depth_factors(np.asarray(k)[:, None], np.atleast_1d(z)[None, :], depth)  # (n, nz)
+    theta = np.multiply.outer(np.atleast_1d(t), omega) + phase  # (nt, n)
+    cos, sin = np.cos(theta), np.sin(theta)
+    aw, aw2 = amplitude * omega, amplitude * omega**2
+    return (cos @ (aw[:, None] * c), -sin @ (aw[:, None] * s),
+            -sin @ (aw2[:, None] * c), -cos @ (aw2[:, None] * s))
+
+
+def breaking_height(omega, depth: float | None = None, g: float = GRAVITY) -> np.ndarray:
+    """Largest non-breaking wave height (m), Miche: H_max = 0.142 L tanh(k h).
+
+    Deep water: H/L <= 0.142; shallow water: H <= 0.142 * 2 pi h = 0.89 h.
+    """
+    k = wavenumber(omega, depth, g)
+    t = 1.0 if is_deep(depth) else np.tanh(k * depth)
+    return MICHE_COEFFICIENT * 2.0 * np.pi / k * t
+
+
+def breaking_ratio(height: float, omega: float, depth: float | None = None,
+                   g: float = GRAVITY) -> float:
+    """Wave height over its Miche limit at `omega`; above 1 the wave breaks."""
+    return float(height / breaking_height(omega, depth, g))
+
+
+def sea_state_breaking_ratio(hs: float, tp: float, depth: float | None = None,
+                             g: float = GRAVITY) -> float:
+    """Breaking ratio of an irregular sea: the design wave 1.86 Hs at the peak period Tp (s).
+
+    1.86 Hs is the most probable largest of about 1000 waves of a Rayleigh sea; in deep water
+    the rule caps the significant steepness Hs/Lp at 0.076, near the observed 1/13-1/15.
+    """
+    return breaking_ratio(DESIGN_WAVE_FACTOR * hs, 2.0 * np.pi / tp, depth, g)
+
+
+def check_breaking(ratio: float, what: str) -> None:
+    """Raise WaveError if `ratio` (from the functions above) exceeds 1."""
+    if ratio > 1.0:
+        raise WaveError(f"{what} is beyond the breaking limit (Miche H/L <= 0.142 tanh kh): "
+                        f"height is {ratio:.2f} x the limit")
