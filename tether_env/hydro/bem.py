@@ -120,6 +120,11 @@ def build_database(cfg: FloaterConfig, omega=None, panel_size=None, n_theta=None
     rd = ds.radiation_damping.sel(radiating_dof=order, **sel).squeeze(drop=True).values
     fk = ds.Froude_Krylov_force.sel(**sel).squeeze(drop=True).values
     dif = ds.diffraction_force.sel(**sel).squeeze(drop=True).values
+    bad = ~np.isfinite(am).all(axis=(1, 2)) | ~np.isfinite(fk + dif).all(axis=1)
+    if bad.any():
+        raise TetherEnvError(
+            f"Capytaine returned non-finite coefficients at omega = {np.asarray(omega)[bad]} "
+            f"rad/s (its finite-depth Green function fails at small k h); raise bem.omega_min")
     khs = np.asarray(hydrostatics["hydrostatic_stiffness"].sel(
         influenced_dof=order, radiating_dof=order).values, float)
     return HydroDatabase(

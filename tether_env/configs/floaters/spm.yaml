@@ -36,7 +36,7 @@ actuators:
   damper_max: 0.01
   damper_time_constant: 0.02
 bem:
-  omega_min: 0.25         # rad/s
+  omega_min: 1.0          # rad/s; Capytaine 3.0 finite-depth Green function fails below kh ~ 0.15
   omega_max: 60.0         # rad/s
   n_omega: 120
   panel_size: 0.005       # m

@@ -37,7 +37,7 @@ actuators:
   damper_max: 1.0         # N m s/rad (critical pitch damping 2 J w1 is of order 10)
   damper_time_constant: 0.02
 bem:
-  omega_min: 0.2
+  omega_min: 0.4          # rad/s; Capytaine 3.0 finite depth fails below kh ~ 0.15
   omega_max: 30.0
   n_omega: 120
   panel_size: 0.02

@@ -1,0 +1,56 @@
+"""Index layout of the flat per-floater parameter and state vectors used by the numba kernel.
+
+Keeping the layout in one place lets the kernel (numba, no Python objects) and the Python
+model builder agree on what each slot means. Units are SI as in the config.
+"""
+
+from __future__ import annotations
+
+# --- per-floater parameter vector P ------------------------------------------------------
+P_MINV = 0  # 9 slots: inverse of (rigid-body mass + A_inf), 3x3 row major, (X, Z, theta)
+P_DAMP = 9  # 9 slots: linear damping matrix C, 3x3 row major, N s/m | N s | N m s/rad
+P_L1 = 18  # m, anchor pin to keel pin at rest (geometric length, equilibrium)
+P_L2 = 19  # m, keel to CoG
+P_L0 = 20  # m, unstretched length of the elastic/lumped line at zero stroke
+P_K = 21  # N/m, axial stiffness EA / L0 of the massless line
+P_CAX = 22  # N s/m, axial damping of the line
+P_TEQ = 23  # N, static tension at rest (buoyancy - weight)
+P_WEIGHT = 24  # N, m g
+P_DRAFT = 25  # m, draft at rest
+P_KG = 26  # m, CoG above keel (= L2; kept separate for clarity in hydrostatics)
+P_RHOG = 27  # N/m^3, rho g
+P_FB0 = 28  # N, still-water buoyancy
+P_GM0 = 29  # m, still-water metacentric height
+P_STROKE = 30  # m, tensioner stroke limit (+-)
+P_RATE = 31  # m/s, tensioner rate limit
+P_TAU_S = 32  # s, tensioner lag
+P_CMAX = 33  # N m s/rad, keel damper coefficient limit
+P_TAU_C = 34  # s, damper valve lag
+P_BAUM = 35  # 1/s, Baumgarte constant of the rigid constraint
+P_HEIGHT = 36  # m, hull height
+N_PARAM = 37
+
+# --- state vector y ------------------------------------------------------------------------
+Y_X, Y_Z, Y_TH = 0, 1, 2  # m, m, rad: CoG surge, heave (from rest), pitch
+Y_VX, Y_VZ, Y_VTH = 3, 4, 5  # m/s, m/s, rad/s
+Y_STROKE = 6  # m, tensioner stroke (positive pays out line: longer tether, lower tension)
+Y_DAMPER = 7  # N m s/rad, present keel-damper coefficient
+Y_RAD = 8  # first radiation-memory state; n_rad of them follow
+
+# --- model switches -----------------------------------------------------------------------
+TETHER_RIGID, TETHER_ELASTIC, TETHER_LUMPED = 0, 1, 2
+
+# --- recorded channels ----------------------------------------------------------------------
+CHANNELS = ("pitch", "surge", "heave", "tether_angle", "tension")
+C_PITCH, C_SURGE, C_HEAVE, C_ANGLE, C_TENSION = range(5)
+
+# --- per-floater event counters --------------------------------------------------------------
+E_TMIN = 0  # N, minimum tension seen
+E_TMAX = 1  # N, maximum tension seen
+E_SLACK_TIME = 2  # s, time spent slack (elastic/lumped) or with negative tension (rigid)
+E_SLACK_EVENTS = 3  # number of taut -> slack transitions
+E_NONFINITE = 4  # 1 if the state became non-finite or exploded (the floater is frozen)
+E_SNAP_MAX = 5  # N, largest tension peak within 1 s after a slack period ended
+E_SINCE_SLACK = 6  # s, time since the last slack period ended (internal)
+E_WAS_SLACK = 7  # 1 while slack (internal)
+N_EVENTS = 8
