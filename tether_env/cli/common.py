@@ -73,3 +73,31 @@ def positive(name: str):
         return value
 
     return parse
+
+
+def add_model_args(parser) -> None:
+    """--model (ablation), --tether, --radiation and --dt of the simulator."""
+    parser.add_argument("--model", choices=("full", "nc", "lm", "lmnc"), default="full",
+                        help="ablation of physics.md section 5 (default full)")
+    parser.add_argument("--tether", choices=("rigid", "elastic", "lumped"), default="elastic",
+                        help="tether model (default elastic)")
+    parser.add_argument("--radiation", choices=("memory", "constant"), default="memory",
+                        help="radiation: state-space memory (default) or constant A, B at the "
+                             "pitch natural frequency")
+    parser.add_argument("--dt", type=positive("--dt"), default=None,
+                        help="integration step (s); default from the tether stiffness")
+
+
+def model_from_args(cfg, args):
+    """The simulator model selected by add_model_args' options."""
+    from tether_env.dynamics.model import build_model
+
+    return build_model(cfg, tether=args.tether, ablation=args.model,
+                       radiation=args.radiation, dt=args.dt)
+
+
+def events_payload(events) -> dict:
+    """JSON form of dynamics.simulator.Events."""
+    return {"min_tension": events.min_tension, "max_tension": events.max_tension,
+            "slack_time": events.slack_time, "slack_events": events.slack_events,
+            "snap_load": events.snap_load, "diverged": events.diverged}

@@ -1,0 +1,77 @@
+"""`tether-env regular FLOATER --omega W --amplitude A`: one regular-wave run."""
+
+from __future__ import annotations
+
+from tether_env.cli.common import (
+    add_floater_args,
+    add_json_flag,
+    add_model_args,
+    emit,
+    events_payload,
+    floater_from_args,
+    model_from_args,
+    positive,
+)
+
+UNITS = {"pitch": "rad", "surge": "m", "heave": "m", "tether_angle": "rad", "tension": "N",
+         "window": "s", "omega": "rad/s", "amplitude": "m", "pretension": "N", "dt": "s"}
+
+
+def register(sub) -> None:
+    p = sub.add_parser("regular", help="one regular-wave run with harmonic analysis")
+    add_floater_args(p)
+    p.add_argument("--omega", type=positive("--omega"), required=True, help="rad/s")
+    p.add_argument("--amplitude", type=positive("--amplitude"), required=True,
+                   help="wave amplitude (m)")
+    p.add_argument("--duration", type=positive("--duration"), default=150.0, help="s")
+    p.add_argument("--ramp", type=float, default=10.0, help="wave ramp-in (s)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the initial perturbation")
+    add_model_args(p)
+    p.add_argument("--plot", metavar="FILE.png", default=None)
+    add_json_flag(p)
+    p.set_defaults(func=run)
+
+
+def result_payload(res, cfg, args=None) -> dict:
+    """JSON of one regular run (design.md keys plus verdict and events)."""
+    payload = {
+        "floater": cfg.name, "omega": res.case.omega, "amplitude": res.case.amplitude,
+        "pretension": cfg.tether.pretension if res.case.pretension is None
+        else res.case.pretension,
+        "channels": res.channels, "window": list(res.window),
+        "subharmonic_ratio": res.subharmonic_ratio, "subharmonic": res.subharmonic,
+        "events": events_payload(res.events),
+        "rigid_invalid": res.rigid_invalid,
+        "units": UNITS,
+    }
+    if res.case.name:
+        payload["case"] = res.case.name
+    if args is not None:
+        payload.update(model=args.model, tether=args.tether, radiation=args.radiation)
+    if res.rigid_invalid:
+        payload["warning"] = ("the rigid tether's constraint tension turned negative: a real "
+                              "tether would go slack, so this run is not valid")
+    return payload
+
+
+def run(args) -> None:
+    from tether_env.experiments.plots import plot_regular
+    from tether_env.experiments.regular import RegularCase, run_regular
+
+    cfg = floater_from_args(args)
+    model = model_from_args(cfg, args)
+    case = RegularCase(args.omega, args.amplitude)
+    (res,) = run_regular(cfg, [case], duration=args.duration, ramp=args.ramp,
+                         seed=args.seed, model=model)
+    if args.plot:
+        plot_regular(res, args.plot, cfg.name)
+    payload = result_payload(res, cfg, args)
+    payload["dt"] = model.dt
+    p = res.channels["pitch"]
+    human = (f"{cfg.name} at {args.omega:g} rad/s, a = {args.amplitude:g} m ({args.model}, "
+             f"{args.tether}): pitch harmonic {p['harmonic']:.4g} rad, sub-harmonic "
+             f"{p['subharmonic']:.4g} rad (ratio {res.subharmonic_ratio:.2f}); tension "
+             f"{res.events.min_tension:.3g}..{res.events.max_tension:.3g} N")
+    if res.rigid_invalid:
+        human += "\n  warning: " + payload["warning"]
+    emit(args, payload, human)

@@ -1,0 +1,63 @@
+"""Linear damping fitted to target modal damping ratios (the paper's choice, physics.md sec. 5).
+
+The pitch- and surge-dominant modes of the linearised (X, theta) model (full added-mass
+matrix at each mode's own frequency) get the configured fractions of critical damping, less
+what radiation damping already gives them; the two modes are left uncoupled by the
+damping. Heave gets its ratio on the hydrostatic heave stiffness rho g A_w.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tether_env.analysis.modes import _stiffness_matrix, coupled_modes, mass_matrix
+from tether_env.config.floater import FloaterConfig
+from tether_env.hydro.database import HydroDatabase
+
+
+@dataclass(frozen=True)
+class LinearDamping:
+    """Damping matrix in (X, Z, theta) and how it was obtained."""
+
+    matrix: np.ndarray  # (3, 3): N s/m, N s, N m s/rad
+    mode_frequencies: tuple[float, float]  # rad/s, (pitch-dominant, surge-dominant)
+    target_ratios: tuple[float, float]  # fractions of critical
+    radiation_ratios: tuple[float, float]  # fractions of critical already from B(omega_i)
+
+
+def _mode_shape(cfg, db, omega):
+    """Eigenvector (X, theta) of the mode nearest omega, with M at A(omega)."""
+    m = mass_matrix(cfg, db.interp_added_mass(omega))
+    w2, vecs = np.linalg.eig(np.linalg.solve(m, _stiffness_matrix(cfg)))
+    i = int(np.argmin(abs(np.sqrt(abs(w2.real)) - omega)))
+    return vecs[:, i].real, m
+
+
+def fit_linear_damping(cfg: FloaterConfig, db: HydroDatabase,
+                       include_radiation: bool = True) -> LinearDamping:
+    """Damping matrix giving the configured pitch/surge/heave ratios of critical damping."""
+    pitch, surge = coupled_modes(cfg, db)
+    omegas = (pitch.omega, surge.omega)
+    targets = (cfg.damping.pitch_ratio, cfg.damping.surge_ratio)
+    shapes, rad, rows, rhs = [], [], [], []
+    for w, zeta in zip(omegas, targets, strict=True):
+        phi, m = _mode_shape(cfg, db, w)
+        modal_mass = phi @ m @ phi
+        b = db.interp_damping(w)[np.ix_([0, 2], [0, 2])]
+        z_rad = float(phi @ b @ phi / (2 * w * modal_mass)) if include_radiation else 0.0
+        rad.append(z_rad)
+        shapes.append(phi)
+        # phi^T C phi = 2 zeta w (phi^T M phi) for C = [[c11, c15], [c15, c55]]
+        rows.append([phi[0] ** 2, 2 * phi[0] * phi[1], phi[1] ** 2])
+        rhs.append(2 * max(zeta - z_rad, 0.0) * w * modal_mass)
+    p1, p2 = shapes
+    rows.append([p1[0] * p2[0], p1[0] * p2[1] + p1[1] * p2[0], p1[1] * p2[1]])
+    rhs.append(0.0)
+    c11, c15, c55 = np.linalg.solve(np.array(rows), np.array(rhs))
+    a33 = db.interp_added_mass(pitch.omega)[1, 1]
+    c33 = 2 * cfg.damping.heave_ratio * np.sqrt(
+        cfg.rho * cfg.g * cfg.waterplane_area * (cfg.mass + a33))
+    matrix = np.array([[c11, 0.0, c15], [0.0, c33, 0.0], [c15, 0.0, c55]])
+    return LinearDamping(matrix, omegas, targets, tuple(rad))

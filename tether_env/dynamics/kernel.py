@@ -1,0 +1,336 @@
+"""The batched physics kernel: right-hand side and fixed-step RK4 of the floater-tether system.
+
+numba-compiled (`cache=True`), looping over floaters in parallel. Everything a floater needs
+is in its parameter row P (see `layout`), its state row Y and its excitation table; the
+hull sections and the radiation state space are shared by the batch. The tether and the
+floater are integrated together in one state vector (strong coupling): the rigid tether
+through a Lagrange multiplier solved at every stage, the elastic one as a force of the
+current state. Generalised coordinates are the CoG surge X, heave Z (from rest) and pitch
+theta; the anchor pin is the origin, the keel pin at rest is at height L1.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from tether_env.dynamics.layout import (
+    C_ANGLE,
+    C_HEAVE,
+    C_PITCH,
+    C_SURGE,
+    C_TENSION,
+    E_NONFINITE,
+    E_SINCE_SLACK,
+    E_SLACK_EVENTS,
+    E_SLACK_TIME,
+    E_SNAP_MAX,
+    E_TMAX,
+    E_TMIN,
+    E_WAS_SLACK,
+    P_BAUM,
+    P_CAX,
+    P_CMAX,
+    P_DAMP,
+    P_DRAFT,
+    P_FB0,
+    P_GM0,
+    P_HEIGHT,
+    P_K,
+    P_KG,
+    P_L0,
+    P_L1,
+    P_L2,
+    P_MINV,
+    P_RATE,
+    P_RHOG,
+    P_STROKE,
+    P_TAU_C,
+    P_TAU_S,
+    P_TEQ,
+    P_WEIGHT,
+    TETHER_RIGID,
+    Y_DAMPER,
+    Y_RAD,
+    Y_STROKE,
+)
+
+SNAP_WINDOW = 1.0  # s after a slack period in which a tension peak counts as a snap load
+MAX_PITCH = 1.2  # rad: beyond this the floater has capsized or the model has exploded
+
+
+@njit(cache=True)
+def excitation_at(table, dte, t, out):
+    """Catmull-Rom interpolation of the (n_t, 3) force table sampled every `dte` s at t (s)."""
+    n = table.shape[0]
+    u = t / dte
+    j = int(math.floor(u))
+    f = u - j
+    j0 = min(max(j - 1, 0), n - 1)
+    j1 = min(max(j, 0), n - 1)
+    j2 = min(max(j + 1, 0), n - 1)
+    j3 = min(max(j + 2, 0), n - 1)
+    f2 = f * f
+    f3 = f2 * f
+    w0 = -0.5 * f3 + f2 - 0.5 * f
+    w1 = 1.5 * f3 - 2.5 * f2 + 1.0
+    w2 = -1.5 * f3 + 2.0 * f2 + 0.5 * f
+    w3 = 0.5 * f3 - 0.5 * f2
+    for d in range(3):
+        out[d] = (w0 * table[j0, d] + w1 * table[j1, d] + w2 * table[j2, d]
+                  + w3 * table[j3, d])
+
+
+@njit(cache=True)
+def hydrostatics(z, th, p, zb, area, inertia, follow):
+    """Buoyancy (N, up) and its moment about the CoG (N m) of the heaved, pitched hull.
+
+    following: wall-sided at the waterline, V from the draft along the axis and
+    GZ = sin(th) (KB + BM (1 + tan^2(th)/2) - KG); frozen: F_B0 and -F_B0 GM0 sin(th).
+    """
+    if not follow:
+        return p[P_FB0], -p[P_FB0] * p[P_GM0] * math.sin(th)
+    c = math.cos(th)
+    keel = -p[P_DRAFT] + z + p[P_KG] * (1.0 - c)
+    d = min(max(-keel / c, 1e-9), p[P_HEIGHT])
+    vol = 0.0
+    mom = 0.0
+    iw = inertia[inertia.shape[0] - 1]
+    for i in range(area.shape[0]):
+        wet = min(max(d - zb[i], 0.0), zb[i + 1] - zb[i])
+        v = wet * area[i]
+        vol += v
+        mom += v * (zb[i] + 0.5 * wet)
+        if zb[i] <= d < zb[i + 1]:
+            iw = inertia[i]
+    tn = math.tan(th)
+    gz = math.sin(th) * (mom / vol + iw / vol * (1.0 + 0.5 * tn * tn) - p[P_KG])
+    fb = p[P_RHOG] * vol
+    return fb, -fb * gz
+
+
+@njit(cache=True)
+def _actuators(y, cmd_s, cmd_c, p, dy):
+    """Ram stroke (first-order lag, rate and stroke limited) and damper valve lag.
+
+    Returns (stroke rate m/s, stroke acceleration m/s^2) for the rigid constraint.
+    """
+    s = y[Y_STROKE]
+    target = min(max(cmd_s, -p[P_STROKE]), p[P_STROKE])
+    sd = (target - s) / p[P_TAU_S]
+    sdd = -sd / p[P_TAU_S]
+    if abs(sd) > p[P_RATE]:
+        sd = math.copysign(p[P_RATE], sd)
+        sdd = 0.0
+    dy[Y_STROKE] = sd
+    c_target = min(max(cmd_c, 0.0), p[P_CMAX])
+    dy[Y_DAMPER] = (c_target - y[Y_DAMPER]) / p[P_TAU_C]
+    return sd, sdd
+
+
+@njit(cache=True)
+def rhs(y, t, table, dte, cmd_s, cmd_c, p, zb, area, inertia, ar, br, cr,
+        tether, follow, linear_mooring, dy, aux):
+    """dy/dt of one floater; aux <- (tension at the anchor N, tether angle rad)."""
+    x, z, th = y[0], y[1], y[2]
+    vx, vz, vth = y[3], y[4], y[5]
+    dy[0], dy[1], dy[2] = vx, vz, vth
+    sd, sdd = _actuators(y, cmd_s, cmd_c, p, dy)
+    s = y[Y_STROKE]
+    c_d = max(y[Y_DAMPER], 0.0)
+
+    q = np.empty(3)
+    excitation_at(table, dte, t, q)
+    fb, mhs = hydrostatics(z, th, p, zb, area, inertia, follow)
+    q[1] += fb - p[P_WEIGHT]
+    q[2] += mhs
+    v = (vx, vz, vth)
+    for i in range(3):
+        for j in range(3):
+            q[i] -= p[P_DAMP + 3 * i + j] * v[j]
+    nr = ar.shape[0]
+    for i in range(nr):
+        acc = 0.0
+        for j in range(nr):
+            acc += ar[i, j] * y[Y_RAD + j]
+        dy[Y_RAD + i] = acc + br[i, 0] * vx + br[i, 1] * vz + br[i, 2] * vth
+        xi = y[Y_RAD + i]
+        q[0] -= cr[0, i] * xi
+        q[1] -= cr[1, i] * xi
+        q[2] -= cr[2, i] * xi
+
+    l1, l2 = p[P_L1], p[P_L2]
+    if linear_mooring:
+        # Section 3 linearisation: constant tension, small angles, heave on a linear spring.
+        th1 = (x - l2 * th) / l1
+        th1d = (vx - l2 * vth) / l1
+        t0 = p[P_TEQ]
+        tension = max(t0 + p[P_K] * (z - s) + p[P_CAX] * (vz - sd), 0.0)
+        q[0] -= t0 * th1
+        q[1] -= tension
+        q[2] += t0 * l2 * (th1 - th)
+        w_rel = vth - th1d
+        q[0] += c_d * w_rel / l1
+        q[2] -= c_d * w_rel * (1.0 + l2 / l1)
+        m = p[P_MINV:P_MINV + 9]
+        for i in range(3):
+            dy[3 + i] = m[3 * i] * q[0] + m[3 * i + 1] * q[1] + m[3 * i + 2] * q[2]
+        aux[0], aux[1] = tension, th1
+        return
+
+    sn, cs = math.sin(th), math.cos(th)
+    px = x - l2 * sn
+    pz = l1 + l2 + z - l2 * cs
+    vpx = vx - l2 * cs * vth
+    vpz = vz + l2 * sn * vth
+    r2 = px * px + pz * pz
+    r = math.sqrt(r2)
+    th1 = math.atan2(px, pz)
+    th1d = (vpx * pz - px * vpz) / r2
+    # keel-hinge rotary damper: moment on the floater, reaction through the massless tether
+    w_rel = vth - th1d
+    fdx = c_d * w_rel * pz / r2
+    fdz = -c_d * w_rel * px / r2
+    q[0] += fdx
+    q[1] += fdz
+    q[2] += -l2 * cs * fdx + l2 * sn * fdz - c_d * w_rel
+
+    m = p[P_MINV:P_MINV + 9]
+    if tether == TETHER_RIGID:
+        length = l1 + s
+        gx, gz_, gth = px, pz, -l2 * cs * px + l2 * sn * pz
+        g = 0.5 * (r2 - length * length)
+        gd = px * vpx + pz * vpz - length * sd
+        hx, hz = l2 * sn * vth * vth, l2 * cs * vth * vth
+        alpha = p[P_BAUM]
+        target = (-(vpx * vpx + vpz * vpz + px * hx + pz * hz - sd * sd - length * sdd)
+                  - 2.0 * alpha * gd - alpha * alpha * g)
+        a0 = np.empty(3)
+        mg = np.empty(3)
+        for i in range(3):
+            a0[i] = m[3 * i] * q[0] + m[3 * i + 1] * q[1] + m[3 * i + 2] * q[2]
+            mg[i] = m[3 * i] * gx + m[3 * i + 1] * gz_ + m[3 * i + 2] * gth
+        lam = (target - (gx * a0[0] + gz_ * a0[1] + gth * a0[2])) / (
+            gx * mg[0] + gz_ * mg[1] + gth * mg[2])
+        for i in range(3):
+            dy[3 + i] = a0[i] + lam * mg[i]
+        aux[0], aux[1] = -lam * r, th1
+        return
+
+    stretch = r - (p[P_L0] + s)
+    tension = 0.0
+    if stretch > 0.0:
+        rd = (px * vpx + pz * vpz) / r
+        tension = max(p[P_K] * stretch + p[P_CAX] * (rd - sd), 0.0)
+    fx = -tension * px / r
+    fz = -tension * pz / r
+    q[0] += fx
+    q[1] += fz
+    q[2] += -l2 * cs * fx + l2 * sn * fz
+    for i in range(3):
+        dy[3 + i] = m[3 * i] * q[0] + m[3 * i + 1] * q[1] + m[3 * i + 2] * q[2]
+    aux[0], aux[1] = tension, th1
+
+
+@njit(cache=True)
+def _update_events(ev, tension, dt, rigid):
+    """Slack periods, snap loads, tension extremes of one floater after one step."""
+    ev[E_TMIN] = min(ev[E_TMIN], tension)
+    ev[E_TMAX] = max(ev[E_TMAX], tension)
+    slack = tension < 0.0 if rigid else tension <= 0.0
+    if slack:
+        ev[E_SLACK_TIME] += dt
+        if ev[E_WAS_SLACK] == 0.0:
+            ev[E_SLACK_EVENTS] += 1.0
+        ev[E_WAS_SLACK] = 1.0
+        ev[E_SINCE_SLACK] = 0.0
+    else:
+        if ev[E_WAS_SLACK] > 0.0:
+            ev[E_WAS_SLACK] = 0.0
+        if ev[E_SLACK_EVENTS] > 0.0 and ev[E_SINCE_SLACK] < SNAP_WINDOW:
+            ev[E_SNAP_MAX] = max(ev[E_SNAP_MAX], tension)
+        ev[E_SINCE_SLACK] += dt
+
+
+@njit(cache=True, parallel=True)
+def advance(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, ar, br, cr,
+            tether, follow, linear_mooring, dt, n_steps, rec, rec_every, events):
+    """Advance every floater by `n_steps` RK4 steps of `dt` s, in place.
+
+    y_all (n, ny) states, t_all (n,) times s, p_all (n, N_PARAM), tables (n, n_t, 3) force
+    tables every `dte` s, cmd (n, 2) = (stroke command m, damper command N m s/rad).
+    rec (n, n_rec, 5) receives the channels every `rec_every` steps (n_rec may be 0).
+    A floater whose state turns non-finite or capsizes is flagged in events and frozen.
+    """
+    n, ny = y_all.shape
+    n_rec = rec.shape[1]
+    rigid = tether == TETHER_RIGID
+    for e in prange(n):
+        y = y_all[e]
+        p = p_all[e]
+        table = tables[e]
+        ev = events[e]
+        cs_, cc_ = cmd[e, 0], cmd[e, 1]
+        k1 = np.empty(ny)
+        k2 = np.empty(ny)
+        k3 = np.empty(ny)
+        k4 = np.empty(ny)
+        tmp = np.empty(ny)
+        aux = np.empty(2)
+        aux_dummy = np.empty(2)
+        t = t_all[e]
+        for k in range(n_steps):
+            if ev[E_NONFINITE] > 0.0:
+                break
+            rhs(y, t, table, dte, cs_, cc_, p, zb, area, inertia, ar, br, cr,
+                tether, follow, linear_mooring, k1, aux)
+            if rec_every > 0 and k % rec_every == 0:
+                slot = k // rec_every
+                if slot < n_rec:
+                    rec[e, slot, C_PITCH] = y[2]
+                    rec[e, slot, C_SURGE] = y[0]
+                    rec[e, slot, C_HEAVE] = y[1]
+                    rec[e, slot, C_ANGLE] = aux[1]
+                    rec[e, slot, C_TENSION] = aux[0]
+            _update_events(ev, aux[0], dt, rigid)
+            for i in range(ny):
+                tmp[i] = y[i] + 0.5 * dt * k1[i]
+            rhs(tmp, t + 0.5 * dt, table, dte, cs_, cc_, p, zb, area, inertia, ar, br, cr,
+                tether, follow, linear_mooring, k2, aux_dummy)
+            for i in range(ny):
+                tmp[i] = y[i] + 0.5 * dt * k2[i]
+            rhs(tmp, t + 0.5 * dt, table, dte, cs_, cc_, p, zb, area, inertia, ar, br, cr,
+                tether, follow, linear_mooring, k3, aux_dummy)
+            for i in range(ny):
+                tmp[i] = y[i] + dt * k3[i]
+            rhs(tmp, t + dt, table, dte, cs_, cc_, p, zb, area, inertia, ar, br, cr,
+                tether, follow, linear_mooring, k4, aux_dummy)
+            ok = True
+            for i in range(ny):
+                y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                if not math.isfinite(y[i]):
+                    ok = False
+            t += dt
+            if not ok or abs(y[2]) > MAX_PITCH:
+                ev[E_NONFINITE] = 1.0
+        t_all[e] = t
+
+
+@njit(cache=True)
+def observe(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, ar, br, cr,
+            tether, follow, linear_mooring, out):
+    """Channels (pitch, surge, heave, tether angle, tension) of every floater now -> out (n, 5)."""
+    n, ny = y_all.shape
+    dy = np.empty(ny)
+    aux = np.empty(2)
+    for e in range(n):
+        y = y_all[e]
+        rhs(y, t_all[e], tables[e], dte, cmd[e, 0], cmd[e, 1], p_all[e], zb, area, inertia,
+            ar, br, cr, tether, follow, linear_mooring, dy, aux)
+        out[e, C_PITCH] = y[2]
+        out[e, C_SURGE] = y[0]
+        out[e, C_HEAVE] = y[1]
+        out[e, C_ANGLE] = aux[1]
+        out[e, C_TENSION] = aux[0]

@@ -1,0 +1,177 @@
+"""Assemble the numeric model of one floater for the kernel: parameters, hull, radiation.
+
+`build_model` turns a validated FloaterConfig and its hydrodynamic database into the flat
+arrays the kernel reads, for a choice of tether model (rigid, elastic, lumped), of the
+paper's ablation (full, nc, lm, lmnc) and of radiation (state-space memory or constant
+coefficients at a reference frequency).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from tether_env.analysis.modes import coupled_modes
+from tether_env.config import geometry
+from tether_env.config.floater import FloaterConfig
+from tether_env.dynamics import layout as L
+from tether_env.dynamics.damping import LinearDamping, fit_linear_damping
+from tether_env.errors import ConfigError
+from tether_env.hydro import database
+
+ABLATIONS = {  # name -> (hydrostatics follow the floater, linear mooring)
+    "full": (True, False),
+    "nc": (False, False),
+    "lm": (True, True),
+    "lmnc": (False, True),
+}
+TETHERS = {"rigid": L.TETHER_RIGID, "elastic": L.TETHER_ELASTIC, "lumped": L.TETHER_LUMPED}
+RADIATION = ("memory", "constant")
+
+
+@dataclass(frozen=True)
+class FloaterModel:
+    """Everything the kernel needs for floaters of one design (arrays are read-only)."""
+
+    cfg: FloaterConfig
+    tether: str
+    ablation: str
+    radiation: str
+    dt: float  # s, integration step
+    params: np.ndarray  # (N_PARAM,) nominal parameter row
+    section_bounds: np.ndarray  # (n_sec + 1,) m above the keel
+    section_areas: np.ndarray  # (n_sec,) m^2
+    section_inertias: np.ndarray  # (n_sec,) m^4, waterplane second moments
+    rad_a: np.ndarray  # (n_r, n_r) 1/s
+    rad_b: np.ndarray  # (n_r, 3)
+    rad_c: np.ndarray  # (3, n_r)
+    mass_matrix: np.ndarray  # (3, 3) rigid body + A(inf) (or A(omega_ref))
+    damping: LinearDamping
+    pitch_frequency: float  # rad/s, coupled linear pitch mode
+    pitch_motion_ratio: float  # theta1/theta2 of that mode
+
+    @property
+    def follow(self) -> bool:
+        return ABLATIONS[self.ablation][0]
+
+    @property
+    def linear_mooring(self) -> bool:
+        return ABLATIONS[self.ablation][1]
+
+    @property
+    def tether_code(self) -> int:
+        return TETHERS[self.tether]
+
+    @property
+    def n_state(self) -> int:
+        return L.Y_RAD + self.rad_a.shape[0]
+
+    def rest_state(self) -> np.ndarray:
+        """State vector at static equilibrium (zero stroke, damper off)."""
+        return np.zeros(self.n_state)
+
+    def mode_state(self, pitch: float) -> np.ndarray:
+        """At rest in the pitch mode shape: theta2 = pitch, theta1 = lambda theta2 (exact
+        constraint geometry, so the tether keeps its static stretch)."""
+        y = self.rest_state()
+        th1 = self.pitch_motion_ratio * pitch
+        l1, l2 = self.cfg.tether.length, self.cfg.cog_height
+        y[L.Y_X] = l1 * np.sin(th1) + l2 * np.sin(pitch)
+        y[L.Y_Z] = l1 * (np.cos(th1) - 1) + l2 * (np.cos(pitch) - 1)
+        y[L.Y_TH] = pitch
+        return y
+
+    def params_for(self, cfg: FloaterConfig) -> np.ndarray:
+        """Parameter row for an installation variant of the same hull (e.g. another
+        pretension via FloaterConfig.with_pretension); mass and hydrodynamics are shared."""
+        return _param_row(cfg, self.mass_matrix, self.damping.matrix, self.dt)
+
+
+def _param_row(cfg: FloaterConfig, mass: np.ndarray, damp: np.ndarray, dt: float) -> np.ndarray:
+    p = np.zeros(L.N_PARAM)
+    p[L.P_MINV:L.P_MINV + 9] = np.linalg.inv(mass).ravel()
+    p[L.P_DAMP:L.P_DAMP + 9] = damp.ravel()
+    t_eq = cfg.buoyancy - cfg.weight  # exact equilibrium of this geometry
+    l1 = cfg.tether.length
+    k = cfg.tether.axial_stiffness / l1
+    p[L.P_L1] = l1
+    p[L.P_L2] = cfg.cog_height
+    p[L.P_L0] = l1 - t_eq / k
+    p[L.P_K] = k
+    p[L.P_CAX] = 2 * cfg.tether.axial_damping_ratio * np.sqrt(k * mass[1, 1])
+    p[L.P_TEQ] = t_eq
+    p[L.P_WEIGHT] = cfg.weight
+    p[L.P_DRAFT] = cfg.draft
+    p[L.P_KG] = cfg.cog_height
+    p[L.P_RHOG] = cfg.rho * cfg.g
+    p[L.P_FB0] = cfg.buoyancy
+    p[L.P_GM0] = cfg.gm0
+    a = cfg.actuators
+    p[L.P_STROKE] = a.tensioner_stroke
+    p[L.P_RATE] = a.tensioner_rate
+    p[L.P_TAU_S] = a.tensioner_time_constant
+    p[L.P_CMAX] = a.damper_max
+    p[L.P_TAU_C] = a.damper_time_constant
+    p[L.P_BAUM] = 0.1 / dt
+    p[L.P_HEIGHT] = cfg.height
+    return p
+
+
+def default_dt(cfg: FloaterConfig, mass: np.ndarray, fastest_pole: float = 0.0) -> float:
+    """Step (s) resolving the tether's axial mode (ω_ax dt <= 0.15), radiation poles and
+    the actuator lags, capped at 2 ms."""
+    k = cfg.tether.axial_stiffness / cfg.tether.length
+    w_axial = np.sqrt(k / mass[1, 1])
+    a = cfg.actuators
+    limits = [0.002, 0.15 / w_axial, 0.2 * a.tensioner_time_constant,
+              0.2 * a.damper_time_constant]
+    if fastest_pole > 0:
+        limits.append(1.0 / fastest_pole)
+    return float(min(limits))
+
+
+def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "full",
+                radiation: str = "memory", dt: float | None = None, db=None,
+                state_space=None) -> FloaterModel:
+    """Numeric model of `cfg`. `db` defaults to the floater's database; `state_space` to
+    the fitted radiation realisation (tether_env.hydro.radiation)."""
+    for value, allowed, what in ((tether, TETHERS, "tether"), (ablation, ABLATIONS, "model"),
+                                 (radiation, RADIATION, "radiation")):
+        if value not in allowed:
+            raise ConfigError(f"unknown {what} {value!r}: choose from {', '.join(allowed)}")
+    if tether == "lumped":
+        raise ConfigError("the lumped tether is not implemented yet; use rigid or elastic")
+    db = db if db is not None else database.load_for(cfg)
+    pitch, _ = coupled_modes(cfg, db)
+    rigid = np.diag([cfg.mass, cfg.mass, cfg.pitch_inertia])
+    if radiation == "memory":
+        if state_space is None:
+            from tether_env.hydro.radiation import fit_for_floater
+
+            state_space = fit_for_floater(cfg, db)
+        mass = rigid + state_space.a_inf
+        ra, rb, rc = state_space.a_r, state_space.b_r, state_space.c_r
+        damping = fit_linear_damping(cfg, db, include_radiation=True)
+        extra = np.zeros((3, 3))
+        fastest = float(np.max(np.abs(np.linalg.eigvals(ra)))) if ra.size else 0.0
+    else:
+        mass = rigid + db.interp_added_mass(pitch.omega)
+        ra, rb, rc = np.zeros((0, 0)), np.zeros((0, 3)), np.zeros((3, 0))
+        damping = fit_linear_damping(cfg, db, include_radiation=True)
+        extra = db.interp_damping(pitch.omega)
+        fastest = 0.0
+    damping = dataclasses.replace(damping, matrix=damping.matrix + extra)
+    dt = dt or default_dt(cfg, mass, fastest)
+    bounds = geometry.section_bounds(cfg.sections)
+    dia = np.array([s.diameter for s in cfg.sections])
+    return FloaterModel(
+        cfg=cfg, tether=tether, ablation=ablation, radiation=radiation, dt=dt,
+        params=_param_row(cfg, mass, damping.matrix, dt),
+        section_bounds=bounds, section_areas=np.pi * dia**2 / 4,
+        section_inertias=np.pi * dia**4 / 64,
+        rad_a=np.ascontiguousarray(ra, float), rad_b=np.ascontiguousarray(rb, float),
+        rad_c=np.ascontiguousarray(rc, float), mass_matrix=mass, damping=damping,
+        pitch_frequency=pitch.omega, pitch_motion_ratio=pitch.motion_ratio,
+    )

@@ -1,0 +1,110 @@
+"""A batch of floaters of one design, stepped together by the numba kernel.
+
+The scalar environment is a batch of one; the vector environment a batch of N. Each floater
+has its own state, time, parameter row (so installations may differ, e.g. in pretension),
+excitation table and actuator commands.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tether_env.dynamics import kernel
+from tether_env.dynamics import layout as L
+from tether_env.dynamics.model import FloaterModel
+
+
+@dataclass
+class Events:
+    """Safety events of one floater since its last reset (SI units)."""
+
+    min_tension: float  # N
+    max_tension: float  # N
+    slack_time: float  # s (rigid: time with negative constraint tension)
+    slack_events: int
+    snap_load: float  # N, largest tension within 1 s after a slack period (0 if none)
+    diverged: bool  # state non-finite or capsized; the floater was frozen
+
+
+class BatchSimulator:
+    """`n` floaters of `model`, each with an excitation table sampled every `table_dt` s."""
+
+    def __init__(self, model: FloaterModel, n: int, table_dt: float = 0.005):
+        self.model = model
+        self.n = n
+        self.table_dt = float(table_dt)
+        self.y = np.zeros((n, model.n_state))
+        self.t = np.zeros(n)
+        self.params = np.tile(model.params, (n, 1))
+        self.tables = np.zeros((n, 4, 3))
+        self.cmd = np.zeros((n, 2))
+        self.events = np.zeros((n, L.N_EVENTS))
+        self._no_rec = np.zeros((n, 0, len(L.CHANNELS)))
+        self.reset(np.arange(n))
+
+    # --- setting up ---------------------------------------------------------------------
+    def reset(self, idx, state=None, table=None, params=None) -> None:
+        """Put floaters `idx` back to t = 0 with `state` (default rest), force `table`
+        ((n_t, 3) or (len(idx), n_t, 3), default still water) and parameter rows."""
+        idx = np.atleast_1d(idx)
+        self.y[idx] = self.model.rest_state() if state is None else state
+        self.t[idx] = 0.0
+        self.cmd[idx] = 0.0
+        self.events[idx] = 0.0
+        self.events[idx, L.E_TMIN] = np.inf
+        self.events[idx, L.E_TMAX] = -np.inf
+        self.params[idx] = self.model.params if params is None else params
+        if table is not None:
+            table = np.asarray(table, float)
+            n_t = table.shape[-2]
+            if n_t != self.tables.shape[1]:
+                grown = np.zeros((self.n, n_t, 3))
+                keep = min(n_t, self.tables.shape[1])
+                grown[:, :keep] = self.tables[:, :keep]
+                self.tables = grown
+            self.tables[idx] = table
+        else:
+            self.tables[idx] = 0.0
+
+    def command(self, stroke=None, damper=None, idx=None) -> None:
+        """Actuator commands in physical units: ram stroke (m, + pays out line) and keel
+        damper coefficient (N m s/rad). The kernel clips them to the actuator limits."""
+        sel = slice(None) if idx is None else idx
+        if stroke is not None:
+            self.cmd[sel, 0] = stroke
+        if damper is not None:
+            self.cmd[sel, 1] = damper
+
+    # --- running ------------------------------------------------------------------------
+    def _args(self):
+        m = self.model
+        return (self.params, self.tables, self.table_dt, self.cmd, m.section_bounds,
+                m.section_areas, m.section_inertias, m.rad_a, m.rad_b, m.rad_c,
+                m.tether_code, m.follow, m.linear_mooring)
+
+    def advance(self, n_steps: int, record_every: int = 0) -> np.ndarray | None:
+        """Step every floater `n_steps` times; with record_every > 0 return the channels
+        (n, n_steps // record_every, 5) sampled at the start of every record_every-th step."""
+        rec = self._no_rec
+        if record_every > 0:
+            rec = np.full((self.n, n_steps // record_every, len(L.CHANNELS)), np.nan)
+        p, tables, dte, cmd, zb, area, inertia, ra, rb, rc, tether, follow, lm = self._args()
+        kernel.advance(self.y, self.t, p, tables, dte, cmd, zb, area, inertia, ra, rb, rc,
+                       tether, follow, lm, self.model.dt, int(n_steps), rec,
+                       int(record_every), self.events)
+        return rec if record_every > 0 else None
+
+    def observe(self) -> np.ndarray:
+        """Channels now, (n, 5): pitch rad, surge m, heave m, tether angle rad, tension N."""
+        out = np.empty((self.n, len(L.CHANNELS)))
+        kernel.observe(self.y, self.t, *self._args(), out)
+        return out
+
+    def events_of(self, i: int) -> Events:
+        ev = self.events[i]
+        return Events(min_tension=float(ev[L.E_TMIN]), max_tension=float(ev[L.E_TMAX]),
+                      slack_time=float(ev[L.E_SLACK_TIME]),
+                      slack_events=int(ev[L.E_SLACK_EVENTS]), snap_load=float(ev[L.E_SNAP_MAX]),
+                      diverged=bool(ev[L.E_NONFINITE] > 0))

@@ -1,0 +1,118 @@
+"""Regular-wave runs (one or a batch), analysed as physics.md section 8 prescribes.
+
+All runs of a batch share one floater design and tether model and are integrated together
+by the batched kernel; each may have its own wave frequency, amplitude and pretension.
+Defaults follow design.md: 150 s, a 10 s ramp of the wave, a small seeded pitch-mode
+perturbation at t = 0, the last half of the run (trimmed to whole sub-harmonic periods) as
+the analysis window.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from tether_env.analysis.harmonics import harmonics, steady_window
+from tether_env.config.floater import FloaterConfig
+from tether_env.dynamics import layout as L
+from tether_env.dynamics.model import FloaterModel, build_model
+from tether_env.dynamics.simulator import BatchSimulator, Events
+from tether_env.errors import SimulationError
+from tether_env.hydro import database
+from tether_env.waves import dispersion
+from tether_env.waves.synthesis import harmonic_sum, ramp_factor, regular_components
+
+PERTURBATION = 1e-3  # rad, standard deviation of the initial pitch-mode perturbation
+TABLE_DT = 0.005  # s, spacing of the precomputed excitation table
+RECORD_DT = 0.005  # s, target spacing of the recorded channels
+
+
+@dataclass(frozen=True)
+class RegularCase:
+    """One regular-wave condition."""
+
+    omega: float  # rad/s
+    amplitude: float  # m
+    pretension: float | None = None  # N, None = the config's
+    name: str = ""
+
+
+@dataclass
+class RegularResult:
+    """Harmonic analysis of one run plus its time series."""
+
+    case: RegularCase
+    channels: dict  # channel -> {mean, harmonic, subharmonic, second_harmonic, third_harmonic}
+    phases: dict  # channel -> {order: phase rad}
+    window: tuple[float, float]  # s
+    events: Events
+    time: np.ndarray = field(repr=False)
+    series: np.ndarray = field(repr=False)  # (n_t, 5) channels of layout.CHANNELS
+    rigid_invalid: bool = False  # rigid tether whose constraint tension turned negative
+
+    @property
+    def subharmonic_ratio(self) -> float:
+        """Sub-harmonic over harmonic pitch amplitude."""
+        p = self.channels["pitch"]
+        return p["subharmonic"] / p["harmonic"] if p["harmonic"] > 0 else float("inf")
+
+    @property
+    def subharmonic(self) -> bool:
+        """The run's verdict: sub-harmonic pitch exceeds the harmonic one."""
+        return self.subharmonic_ratio > 1.0
+
+
+def excitation_table(db, omega: float, amplitude: float, duration: float, ramp: float,
+                     dt: float = TABLE_DT) -> np.ndarray:
+    """(n_t, 3) wave force/moment on the floater, F = r(t) Re(a X e^{-i w t}), every dt s."""
+    comps = regular_components(amplitude, omega, db.water_depth, db.g)
+    t = np.arange(int(np.ceil(duration / dt)) + 4) * dt
+    coeffs = (comps.amplitude[:, None] * db.interp_excitation(comps.omega))
+    return harmonic_sum(comps.omega, comps.phase, coeffs, t) * ramp_factor(t, ramp)[:, None]
+
+
+def _checked(cfg: FloaterConfig, case: RegularCase) -> None:
+    ratio = dispersion.breaking_ratio(2 * case.amplitude, case.omega, cfg.water_depth, cfg.g)
+    dispersion.check_breaking(float(ratio), f"regular wave a = {case.amplitude} m at "
+                                            f"{case.omega} rad/s, depth {cfg.water_depth} m")
+
+
+def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float = 10.0,
+                tether: str = "elastic", ablation: str = "full", seed: int = 0,
+                model: FloaterModel | None = None, dt: float | None = None,
+                perturbation: float = PERTURBATION) -> list[RegularResult]:
+    """Run every case of `cases` (RegularCase list) together; return their analyses."""
+    cases = list(cases)
+    for case in cases:
+        _checked(cfg, case)
+    model = model or build_model(cfg, tether=tether, ablation=ablation, dt=dt)
+    db = database.load_for(cfg)
+    sim = BatchSimulator(model, len(cases), table_dt=TABLE_DT)
+    rng = np.random.default_rng(seed)
+    for i, case in enumerate(cases):
+        variant = cfg if case.pretension is None else cfg.with_pretension(case.pretension)
+        kick = perturbation * rng.standard_normal()
+        sim.reset([i], state=model.mode_state(kick), params=model.params_for(variant),
+                  table=excitation_table(db, case.omega, case.amplitude, duration, ramp))
+    every = max(1, int(round(RECORD_DT / model.dt)))
+    n_steps = int(round(duration / model.dt))
+    rec = sim.advance(n_steps, record_every=every)
+    t = np.arange(rec.shape[1]) * every * model.dt
+    return [_analyse(case, t, rec[i], sim.events_of(i), model) for i, case in enumerate(cases)]
+
+
+def _analyse(case, t, series, events, model) -> RegularResult:
+    if events.diverged:
+        raise SimulationError(
+            f"run at {case.omega} rad/s, a = {case.amplitude} m diverged (non-finite state or "
+            f"pitch beyond {np.degrees(1.2):.0f} deg); try a smaller step (--dt)")
+    i0, i1 = steady_window(t, case.omega)
+    channels, phases = {}, {}
+    for j, name in enumerate(L.CHANNELS):
+        h = harmonics(t[i0:i1], series[i0:i1, j], case.omega)
+        channels[name] = {"mean": h.mean, **h.amplitude}
+        phases[name] = h.phase
+    rigid_invalid = model.tether == "rigid" and events.min_tension < 0
+    return RegularResult(case, channels, phases, (float(t[i0]), float(t[i1 - 1])), events,
+                         t, series, rigid_invalid)
