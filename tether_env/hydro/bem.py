@@ -78,7 +78,10 @@ def make_body(cfg: FloaterConfig, panel_size: float | None = None, n_theta: int 
     profile = wetted_profile(cfg, size)
     mesh = _revolve(cpt, profile, nth)
     r_wl = profile[0, 0]
-    z_lid = -min(0.02 * cfg.draft, size)
+    # The lid sits on the first ring of hull vertices below the waterline: a lid that cuts
+    # through the middle of a hull panel made the coefficients depend on the panel size by
+    # several percent near k a ~ 1 (SPM surge at 15 rad/s); on a vertex ring they converge.
+    z_lid = float(profile[1, 1])
     lid_profile = np.array(_segment((0.0, z_lid), (r_wl, z_lid), size) + [(r_wl, z_lid)])
     lid = _revolve(cpt, lid_profile, nth)
     cog = (0.0, 0.0, -cfg.draft + cfg.cog_height)
@@ -134,6 +137,6 @@ def build_database(cfg: FloaterConfig, omega=None, panel_size=None, n_theta=None
         rho=cfg.rho, g=cfg.g, floater=cfg.name,
         attrs={"capytaine_version": cpt.__version__, "panel_size": panel_size or cfg.bem.panel_size,
                "n_theta": n_theta or cfg.bem.n_theta, "n_panels": int(body.mesh.nb_faces),
-               "lid": "interior lid below the waterline",
+               "lid": "interior lid on the first hull vertex ring below the waterline",
                "capytaine_disp_volume": float(hydrostatics["disp_volume"])},
     )

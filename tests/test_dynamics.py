@@ -1,0 +1,154 @@
+"""The coupled floater-tether kernel against closed forms: equilibrium, linear modes,
+constraint, actuators, events."""
+
+import numpy as np
+import pytest
+
+from tether_env.config.floater import load_floater
+from tether_env.dynamics import layout as L
+from tether_env.dynamics.model import build_model
+from tether_env.dynamics.simulator import BatchSimulator
+from tether_env.errors import ConfigError
+
+
+@pytest.fixture(scope="module")
+def spm():
+    return load_floater("spm")
+
+
+@pytest.mark.parametrize("tether", ["rigid", "elastic"])
+@pytest.mark.parametrize("ablation", ["full", "nc", "lm", "lmnc"])
+def test_rest_is_equilibrium(spm, tether, ablation):
+    model = build_model(spm, tether=tether, ablation=ablation)
+    sim = BatchSimulator(model, 2)
+    sim.advance(int(5 / model.dt))
+    assert np.max(np.abs(sim.y[:, :6])) < 1e-9
+    obs = sim.observe()
+    np.testing.assert_allclose(obs[:, L.C_TENSION], spm.buoyancy - spm.weight, rtol=1e-6)
+
+
+@pytest.mark.parametrize("name", ["spm", "tlspar"])
+@pytest.mark.parametrize("tether", ["rigid", "elastic"])
+def test_small_oscillation_at_linear_pitch_frequency(name, tether):
+    """Undamped small pitch-mode oscillation runs at the coupled closed-form frequency."""
+    cfg = load_floater(name)
+    model = build_model(cfg, tether=tether, radiation="constant")
+    sim = BatchSimulator(model, 1)
+    sim.params[0, L.P_DAMP:L.P_DAMP + 9] = 0.0
+    sim.reset([0], state=model.mode_state(1e-4), params=sim.params[0].copy())
+    every = 2
+    rec = sim.advance(int(30 / model.dt), record_every=every)[0]
+    t = np.arange(len(rec)) * every * model.dt
+    th = rec[:, 0]
+    up = np.nonzero((th[:-1] < 0) & (th[1:] >= 0))[0]
+    crossings = t[up] - th[up] * (t[up + 1] - t[up]) / (th[up + 1] - th[up])
+    w = 2 * np.pi / np.mean(np.diff(crossings))
+    assert w == pytest.approx(model.pitch_frequency, rel=5e-3)
+
+
+def test_rigid_constraint_holds_in_waves(spm):
+    from tether_env.experiments.regular import RegularCase, run_regular
+
+    model = build_model(spm, tether="rigid")
+    (res,) = run_regular(spm, [RegularCase(9.6, 0.0344)], duration=40, model=model)
+    x, z, th = res.series[:, 1], res.series[:, 2], res.series[:, 0]
+    l1, l2 = spm.tether.length, spm.cog_height
+    r = np.hypot(x - l2 * np.sin(th), l1 + l2 + z - l2 * np.cos(th))
+    assert np.max(np.abs(r - l1)) < 1e-6 * l1
+
+
+def test_tensioner_moves_equilibrium_by_closed_form(spm):
+    """Paying out s of line: elastic tension drops by about rho g A_w k/(k + rho g A_w) s,
+    the rigid floater rises by s."""
+    stroke = 0.003
+    kh = spm.rho * spm.g * spm.waterplane_area
+    for tether in ("elastic", "rigid"):
+        model = build_model(spm, tether=tether)
+        sim = BatchSimulator(model, 1)
+        sim.command(stroke=stroke)
+        sim.advance(int(20 / model.dt))
+        obs = sim.observe()[0]
+        if tether == "rigid":
+            assert obs[L.C_HEAVE] == pytest.approx(stroke, rel=1e-4)
+            assert obs[L.C_TENSION] == pytest.approx(spm.buoyancy - spm.weight - kh * stroke,
+                                                     rel=1e-3)
+        else:
+            k = spm.tether.axial_stiffness / spm.tether.length
+            drop = kh * k / (k + kh) * stroke
+            assert obs[L.C_TENSION] == pytest.approx(spm.buoyancy - spm.weight - drop, rel=1e-3)
+    # the ram never exceeds its stroke
+    sim.command(stroke=10.0)
+    sim.advance(int(5 / model.dt))
+    assert sim.y[0, L.Y_STROKE] == pytest.approx(spm.actuators.tensioner_stroke)
+
+
+def test_tensioner_rate_limit(spm):
+    model = build_model(spm, tether="elastic")
+    sim = BatchSimulator(model, 1)
+    sim.command(stroke=spm.actuators.tensioner_stroke)
+    n = int(0.02 / model.dt)
+    sim.advance(n)
+    assert sim.y[0, L.Y_STROKE] <= spm.actuators.tensioner_rate * n * model.dt * (1 + 1e-9)
+
+
+def test_keel_damper_only_dissipates(spm):
+    """With the damper at c_max the mechanical energy of a free oscillation falls faster,
+    and the pitch-mode decay gets more damped."""
+    from tether_env.analysis.harmonics import decay_analysis
+
+    model = build_model(spm, tether="elastic")
+    ratios = []
+    for c in (0.0, 0.2 * spm.actuators.damper_max):
+        sim = BatchSimulator(model, 1)
+        sim.reset([0], state=model.mode_state(0.05))
+        sim.y[0, L.Y_DAMPER] = c
+        sim.command(damper=c)
+        rec = sim.advance(int(15 / model.dt), record_every=1)[0]
+        t = np.arange(len(rec)) * model.dt
+        ratios.append(decay_analysis(t, rec[:, 0], cycles=3).damping_ratio)
+    # linear estimate: the hinge damper adds c (1 - lambda)^2 / (2 J_eff w1) to the pitch mode
+    lam = model.pitch_motion_ratio
+    j_eff = spm.pitch_inertia + model.mass_matrix[2, 2] - spm.pitch_inertia
+    added = 0.2 * spm.actuators.damper_max * (1 - lam) ** 2 / (2 * j_eff * model.pitch_frequency)
+    assert ratios[1] - ratios[0] == pytest.approx(added, rel=0.3)
+    # commands beyond the limits are clipped to [0, c_max]
+    sim.command(damper=-5.0)
+    sim.advance(int(1 / model.dt))
+    assert sim.y[0, L.Y_DAMPER] >= -1e-12
+
+
+def test_slack_is_detected_and_tension_never_negative(spm):
+    """Pull the floater down far enough that the elastic tether goes slack on the rebound."""
+    model = build_model(spm, tether="elastic")
+    sim = BatchSimulator(model, 1)
+    y0 = model.rest_state()
+    y0[L.Y_Z] = 0.004  # 4 mm up: the line stretch (0.076 mm) is gone, the tether is slack
+    sim.reset([0], state=y0)
+    rec = sim.advance(int(2 / model.dt), record_every=1)[0]
+    ev = sim.events_of(0)
+    assert rec[:, L.C_TENSION].min() >= 0
+    assert ev.slack_time > 0 and ev.slack_events >= 1 and ev.snap_load > ev.min_tension
+    assert not ev.diverged
+
+
+def test_rigid_reports_negative_tension(spm):
+    model = build_model(spm, tether="rigid")
+    sim = BatchSimulator(model, 1)
+    sim.y[0, L.Y_VZ] = -0.5  # a downward kick only a link that pushes could stop
+    sim.advance(10)
+    assert sim.events_of(0).min_tension < 0
+
+
+def test_divergence_is_flagged_not_silent(spm):
+    model = build_model(spm, tether="elastic")
+    sim = BatchSimulator(model, 1)
+    sim.y[0, L.Y_VTH] = 1e3
+    sim.advance(100)
+    assert sim.events_of(0).diverged
+
+
+def test_unknown_options_are_clear_errors(spm):
+    with pytest.raises(ConfigError, match="tether"):
+        build_model(spm, tether="chain")
+    with pytest.raises(ConfigError, match="model"):
+        build_model(spm, ablation="fancy")

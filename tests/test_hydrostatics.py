@@ -1,0 +1,68 @@
+"""Analytic stacked-cylinder hydrostatics against closed forms and Capytaine's own."""
+
+import math
+
+import numpy as np
+import pytest
+
+from tether_env.config import geometry
+from tether_env.config.floater import load_floater
+from tether_env.hydro.hydrostatics import Hydrostatics
+
+
+def test_cylinder_closed_forms():
+    cfg = load_floater("spm")
+    r, d = 0.05, 0.15
+    assert cfg.displacement == pytest.approx(math.pi * r**2 * d)
+    assert geometry.buoyancy_centre(cfg.sections, d) == pytest.approx(d / 2)
+    bm = (math.pi * r**4 / 4) / (math.pi * r**2 * d)
+    assert cfg.gm0 == pytest.approx(d / 2 + bm - 0.073)
+
+
+def test_stepped_spar_centre_of_buoyancy():
+    cfg = load_floater("tlspar")
+    a1, a2 = math.pi * 0.035**2, math.pi * 0.125**2
+    h1, h2 = 0.9747, 1.09 - 0.9747
+    v = a1 * h1 + a2 * h2
+    kb = (a1 * h1 * h1 / 2 + a2 * h2 * (h1 + h2 / 2)) / v
+    assert cfg.displacement == pytest.approx(v)
+    assert geometry.buoyancy_centre(cfg.sections, cfg.draft) == pytest.approx(kb)
+    assert cfg.waterplane_area == pytest.approx(a2)
+
+
+@pytest.mark.parametrize("name", ["spm", "tlspar"])
+def test_following_hydrostatics_linearise_to_gm0(name):
+    cfg = load_floater(name)
+    hs = Hydrostatics(cfg)
+    eps = 1e-5
+    fb0, m0 = hs.force(0.0, 0.0)
+    assert fb0 == pytest.approx(cfg.buoyancy) and m0 == 0
+    _, m = hs.force(0.0, eps)
+    assert m / eps == pytest.approx(-cfg.buoyancy * cfg.gm0, rel=1e-4)
+    fb, _ = hs.force(-eps, 0.0)
+    assert (fb - fb0) / eps == pytest.approx(cfg.rho * cfg.g * cfg.waterplane_area, rel=1e-6)
+    # frozen ("nc") option keeps the still-water values
+    frozen = Hydrostatics(cfg, following=False)
+    fb, m = frozen.force(-0.01, 0.1)
+    assert fb == cfg.buoyancy and m == pytest.approx(-cfg.buoyancy * cfg.gm0 * np.sin(0.1))
+
+
+@pytest.mark.bem
+@pytest.mark.parametrize("name, n_theta", [("spm", 120), ("tlspar", 120)])
+def test_against_capytaine_hydrostatics(name, n_theta):
+    pytest.importorskip("capytaine")
+    from tether_env.hydro.bem import capytaine_hydrostatics, make_body
+
+    cfg = load_floater(name)
+    body = make_body(cfg, panel_size=0.005 if name == "spm" else 0.01, n_theta=n_theta)
+    cpt = capytaine_hydrostatics(body, cfg)
+    assert float(cpt["disp_volume"]) == pytest.approx(cfg.displacement, rel=0.01)
+    k = cpt["hydrostatic_stiffness"]
+    k33 = float(k.sel(influenced_dof="Heave", radiating_dof="Heave"))
+    k55 = float(k.sel(influenced_dof="Pitch", radiating_dof="Pitch"))
+    assert k33 == pytest.approx(cfg.rho * cfg.g * cfg.waterplane_area, rel=0.01)
+    # about the CoG, Capytaine's pitch stiffness is rho g (I_wp + V z_B) - m g z_G = F_B0 GM0
+    assert k55 == pytest.approx(cfg.buoyancy * cfg.gm0, rel=0.01)
+    cob = np.asarray(cpt["center_of_buoyancy"])
+    kb = geometry.buoyancy_centre(cfg.sections, cfg.draft)
+    assert cob[2] + cfg.draft == pytest.approx(kb, rel=0.01)
