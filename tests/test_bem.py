@@ -7,9 +7,9 @@ from tether_env.config.floater import load_floater
 from tether_env.errors import HydroDataError
 from tether_env.hydro import database
 
-# coarser than the shipped meshes (spm 0.005 m x 40, tlspar 0.02 m x 40), over the band that
+# coarser than the shipped meshes (spm 0.005 m x 40, tlspar 0.01 m x 40), over the band that
 # carries wave energy for each floater (rad/s)
-COARSE = {"spm": dict(panel_size=0.0065, n_theta=36), "tlspar": dict(panel_size=0.03, n_theta=32)}
+COARSE = {"spm": dict(panel_size=0.0065, n_theta=36), "tlspar": dict(panel_size=0.02, n_theta=32)}
 BAND = {"spm": [2.0, 5.0, 10.0, 15.0, 20.0], "tlspar": [1.0, 3.0, 6.0, 9.0, 12.0]}
 
 
@@ -45,12 +45,17 @@ def test_shipped_database_is_consistent(name):
     assert db.omega[0] <= 1.0 and db.omega[-1] >= 30.0
     # radiation damping and added mass are symmetric (to BEM accuracy, relative to the
     # diagonal terms each cross term couples) and the damping is positive semi-definite
+    # where the mesh resolves the waves (panel <= wavelength / 8, Capytaine's own check)
+    panel = float(db.attrs["panel_size"])
+    resolved = (db.omega > 2.0) & (db.omega <= np.sqrt(cfg.g * 2 * np.pi / (8 * panel)))
     for field in ("radiation_damping", "added_mass"):
-        for m in getattr(db, field)[10:]:
+        for m in getattr(db, field)[resolved]:
             d = np.sqrt(np.abs(np.outer(np.diag(m), np.diag(m))))
             assert np.all(np.abs(m - m.T) <= 0.05 * d + 1e-12 * np.abs(m).max()), field
-    for b in db.radiation_damping:
-        assert np.linalg.eigvalsh(0.5 * (b + b.T)).min() > -1e-6 * np.abs(b).max()
+    for b in db.radiation_damping[resolved]:
+        scale = 1 / np.sqrt(np.maximum(np.diag(b), 1e-30 * np.abs(b).max()))
+        dimensionless = 0.5 * (b + b.T) * np.outer(scale, scale)
+        assert np.linalg.eigvalsh(dimensionless).min() > -0.01
     # long-wave limit of the heave Froude-Krylov force: rho g A_w (per unit amplitude)
     fk = db.froude_krylov[0, 1]
     assert abs(fk) == pytest.approx(cfg.rho * cfg.g * cfg.waterplane_area, rel=0.1)

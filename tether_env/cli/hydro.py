@@ -15,6 +15,7 @@ from tether_env.cli.common import (
     floater_from_args,
     positive,
 )
+from tether_env.errors import TetherEnvError
 from tether_env.hydro import database
 
 
@@ -30,6 +31,20 @@ def register(sub) -> None:
     b.add_argument("--panel-size", type=positive("--panel-size"), default=None, help="m")
     add_json_flag(b)
     b.set_defaults(func=run_build)
+    m = hsub.add_parser("memory", help="radiation memory: Ogilvie check and state-space fit")
+    add_floater_args(m)
+    m.add_argument("--band", type=positive("--band"), nargs=2, metavar=("LO", "HI"),
+                   default=None, help="wave band for the fit errors, rad/s "
+                                      "(default: the floater's, spm 1-20, tlspar 0.5-12)")
+    m.add_argument("--tol", type=positive("--tol"), default=0.05,
+                   help="relative error allowed per term (default 0.05)")
+    m.add_argument("--max-order", type=int, default=10, help="largest SISO order per term")
+    m.add_argument("--max-pole", type=positive("--max-pole"), default=1000.0,
+                   help="fastest pole allowed, rad/s")
+    m.add_argument("--plot", type=Path, default=None, metavar="FILE.png",
+                   help="plot K(t) and the rebuilt A, B against the BEM ones")
+    add_json_flag(m)
+    m.set_defaults(func=run_memory)
 
 
 def run_build(args) -> None:
@@ -44,3 +59,103 @@ def run_build(args) -> None:
     payload = {"path": str(out), "n_omega": n, "omega": [float(omega[0]), float(omega[-1])],
                "n_panels": db.attrs["n_panels"], "units": {"omega": "rad/s"}}
     emit(args, payload, f"wrote {out} ({n} frequencies, {db.attrs['n_panels']} panels)")
+
+
+def run_memory(args) -> None:
+    import time
+
+    from tether_env.hydro import radiation
+
+    cfg = floater_from_args(args)
+    db = database.load_for(cfg)
+    if args.max_order < 1:
+        raise TetherEnvError("--max-order must be at least 1")
+    band = tuple(args.band) if args.band else radiation.wave_band(db)
+    t0 = time.perf_counter()
+    ss = radiation.fit_state_space(db, band, tol=args.tol, max_order=args.max_order,
+                                   max_pole=args.max_pole)
+    fit_time = time.perf_counter() - t0
+    ogilvie_band = radiation.default_ogilvie_band(db, ss.omega_cut)
+    check = radiation.ogilvie_check(db, ogilvie_band, ss.omega_cut)
+    payload = {
+        "floater": cfg.name, "omega_cut": ss.omega_cut, "ogilvie_band": ogilvie_band,
+        "ogilvie": check, "a_inf": ss.a_inf, "omega_band": ss.omega_band, "tol": ss.tol,
+        "n_states": ss.n_states, "fastest_pole": ss.fastest_pole,
+        "rk4_step_limit": 2.7 / ss.fastest_pole if ss.fastest_pole else None,
+        "fit_seconds": fit_time, "notes": list(ss.notes),
+        "terms": {t.name: {"order": t.order, "states": t.n_states,
+                           "err_added_mass": t.err_added_mass, "err_damping": t.err_damping,
+                           "converged": t.converged, "note": t.note} for t in ss.terms},
+        "units": {"omega": "rad/s", "a_inf": "kg | kg m | kg m^2", "fastest_pole": "rad/s",
+                  "rk4_step_limit": "s", "errors": "fraction of the term's scale"},
+    }
+    if args.plot:
+        _plot_memory(db, ss, args.plot)
+        payload["plot"] = str(args.plot)
+    emit(args, payload, _memory_text(payload))
+
+
+def _memory_text(p: dict) -> str:
+    lines = [f"{p['floater']}: BEM damping used up to {p['omega_cut']:.2f} rad/s",
+             f"Ogilvie check over {p['ogilvie_band'][0]:.2f}-{p['ogilvie_band'][1]:.2f} "
+             f"rad/s (relative):"]
+    for name, c in p["ogilvie"].items():
+        lines.append(f"  {name:12s} A(inf) = {c['a_inf']:.5g}  spread {c['a_inf_spread']:.2%}"
+                     f"  rebuilt B error {c['rebuilt_damping_error']:.2%}")
+    lines.append(f"state space: {p['n_states']} states, fastest pole {p['fastest_pole']:.1f} "
+                 f"rad/s, fit in {p['fit_seconds']:.2f} s; errors over "
+                 f"{p['omega_band'][0]:g}-{p['omega_band'][1]:g} rad/s (tol {p['tol']:.0%}):")
+    for name, t in p["terms"].items():
+        if t["order"] == 0:
+            lines.append(f"  {name:12s} skipped ({t['note']})")
+        else:
+            lines.append(f"  {name:12s} order {t['order']} ({t['states']} states)  "
+                         f"A-A(inf) {t['err_added_mass']:.2%}  B {t['err_damping']:.2%}"
+                         + ("" if t["converged"] else "  NOT CONVERGED"))
+    lines += [f"note: {n}" for n in p["notes"]]
+    if "plot" in p:
+        lines.append(f"plot: {p['plot']}")
+    return "\n".join(lines)
+
+
+def _plot_memory(db, ss, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from tether_env.hydro import radiation
+
+    terms = [t for t in ss.terms if t.order]
+    t = np.linspace(0.0, 5.0, 2001)
+    k_bem = radiation.retardation(db, t, ss.omega_cut)
+    k_ss = ss.kernel(t)
+    w = db.omega[db.omega <= ss.omega_cut]
+    wf = np.linspace(w[0], w[-1], 600)
+    a_ss, b_ss = ss.frequency_response(wf)
+    fig, axes = plt.subplots(3, len(terms), figsize=(3.6 * len(terms), 8), squeeze=False)
+    for col, term in enumerate(terms):
+        i, j = term.i, term.j
+        ax = axes[0, col]
+        ax.plot(t, k_bem[:, i, j], label="from BEM B(w)")
+        ax.plot(t, k_ss[:, i, j], "--", label=f"state space (order {term.order})")
+        ax.set(title=term.name, xlabel="t (s)", ylabel="K(t)")
+        ax = axes[1, col]
+        ax.plot(w, db.added_mass[db.omega <= ss.omega_cut, i, j], ".", label="BEM A(w)")
+        ax.plot(wf, ss.a_inf[i, j] + a_ss[:, i, j], label="A(inf) + state space")
+        ax.axhline(ss.a_inf[i, j], color="k", lw=0.5)
+        ax.set(xlabel="w (rad/s)", ylabel="A(w)")
+        ax = axes[2, col]
+        ax.plot(w, db.radiation_damping[db.omega <= ss.omega_cut, i, j], ".", label="BEM")
+        ax.plot(wf, b_ss[:, i, j], label="state space")
+        ax.set(xlabel="w (rad/s)", ylabel="B(w)")
+        for ax in axes[1:, col]:
+            ax.axvspan(*ss.omega_band, color="0.9", zorder=0)
+    axes[0, 0].legend(fontsize=7)
+    axes[1, 0].legend(fontsize=7)
+    fig.suptitle(f"{db.floater}: radiation memory ({ss.n_states} states; "
+                 f"grey: band of the error check)")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

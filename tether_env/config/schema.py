@@ -21,7 +21,8 @@ def _type_name(tp: Any) -> str:
 def build(cls: type, data: Any, where: str, source: str) -> Any:
     """Build dataclass `cls` from mapping `data`; `where` is the dotted field path for messages."""
     if not isinstance(data, dict):
-        raise ConfigError(f"{source}: '{where or cls.__name__}' must be a mapping, got {_kind(data)}")
+        raise ConfigError(
+            f"{source}: '{where or cls.__name__}' must be a mapping, got {_kind(data)}")
     hints = typing.get_type_hints(cls)
     fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
     unknown = sorted(set(data) - set(fields))
@@ -34,7 +35,9 @@ def build(cls: type, data: Any, where: str, source: str) -> Any:
     for name, field in fields.items():
         path = _join(where, name)
         if name not in data:
-            if field.default is dataclasses.MISSING and field.default_factory is dataclasses.MISSING:
+            required = (field.default is dataclasses.MISSING
+                        and field.default_factory is dataclasses.MISSING)
+            if required:
                 raise ConfigError(f"{source}: missing required key '{path}'")
             continue
         kwargs[name] = _convert(hints[name], data[name], path, source)
@@ -71,7 +74,8 @@ def _convert(tp: Any, value: Any, path: str, source: str) -> Any:
         return float(value)
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(f"{source}: '{path}' must be an integer, got {_kind(value)} {value!r}")
+            raise ConfigError(
+                f"{source}: '{path}' must be an integer, got {_kind(value)} {value!r}")
         return value
     if tp is bool:
         if not isinstance(value, bool):

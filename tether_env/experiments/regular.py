@@ -20,8 +20,9 @@ from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError
 from tether_env.hydro import database
-from tether_env.waves import dispersion
-from tether_env.waves.synthesis import harmonic_sum, ramp_factor, regular_components
+from tether_env.waves.excitation import excitation_series
+from tether_env.waves.limits import check_regular
+from tether_env.waves.synthesis import regular_components
 
 PERTURBATION = 1e-3  # rad, standard deviation of the initial pitch-mode perturbation
 TABLE_DT = 0.005  # s, spacing of the precomputed excitation table
@@ -67,15 +68,7 @@ def excitation_table(db, omega: float, amplitude: float, duration: float, ramp: 
                      dt: float = TABLE_DT) -> np.ndarray:
     """(n_t, 3) wave force/moment on the floater, F = r(t) Re(a X e^{-i w t}), every dt s."""
     comps = regular_components(amplitude, omega, db.water_depth, db.g)
-    t = np.arange(int(np.ceil(duration / dt)) + 4) * dt
-    coeffs = (comps.amplitude[:, None] * db.interp_excitation(comps.omega))
-    return harmonic_sum(comps.omega, comps.phase, coeffs, t) * ramp_factor(t, ramp)[:, None]
-
-
-def _checked(cfg: FloaterConfig, case: RegularCase) -> None:
-    ratio = dispersion.breaking_ratio(2 * case.amplitude, case.omega, cfg.water_depth, cfg.g)
-    dispersion.check_breaking(float(ratio), f"regular wave a = {case.amplitude} m at "
-                                            f"{case.omega} rad/s, depth {cfg.water_depth} m")
+    return excitation_series(comps, db, duration + 4 * dt, dt, ramp=ramp)
 
 
 def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float = 10.0,
@@ -85,7 +78,7 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
     """Run every case of `cases` (RegularCase list) together; return their analyses."""
     cases = list(cases)
     for case in cases:
-        _checked(cfg, case)
+        check_regular(case.amplitude, case.omega, cfg.water_depth)
     model = model or build_model(cfg, tether=tether, ablation=ablation, dt=dt)
     db = database.load_for(cfg)
     sim = BatchSimulator(model, len(cases), table_dt=TABLE_DT)

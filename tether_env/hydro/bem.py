@@ -36,10 +36,17 @@ def _segment(p0, p1, size):
     return [(p0[0] + (p1[0] - p0[0]) * t, p0[1] + (p1[1] - p0[1]) * t) for t in s]
 
 
+def lid_depth(cfg: FloaterConfig, panel_size: float) -> float:
+    """Depth of the interior lid (m): shallow enough that the sloshing of the thin water
+    layer above it, at about sqrt(g / depth), lies above the grid's highest frequency."""
+    return float(min(panel_size, 0.5 * cfg.g / cfg.bem.omega_max**2))
+
+
 def wetted_profile(cfg: FloaterConfig, panel_size: float) -> np.ndarray:
     """Meridian of the wetted hull, (r, z) from the waterline down to the keel axis, m.
 
-    z is measured from the still-water level (keel at -draft).
+    z is measured from the still-water level (keel at -draft). The second point is a vertex
+    ring at the lid depth, so the lid meets the hull on a ring of vertices.
     """
     bounds = geometry.section_bounds(cfg.sections) - cfg.draft
     radii = [s.diameter / 2 for s in cfg.sections]
@@ -49,6 +56,9 @@ def wetted_profile(cfg: FloaterConfig, panel_size: float) -> np.ndarray:
     z_hi = 0.0
     for k in range(top, -1, -1):
         r, z_lo = radii[k], bounds[k]
+        if k == top:
+            pts.append((r, 0.0))
+            z_hi = -lid_depth(cfg, panel_size)
         pts += _segment((r, z_hi), (r, z_lo), panel_size)
         r_next = radii[k - 1] if k > 0 else 0.0
         pts += _segment((r, z_lo), (r_next, z_lo), panel_size)
@@ -78,9 +88,9 @@ def make_body(cfg: FloaterConfig, panel_size: float | None = None, n_theta: int 
     profile = wetted_profile(cfg, size)
     mesh = _revolve(cpt, profile, nth)
     r_wl = profile[0, 0]
-    # The lid sits on the first ring of hull vertices below the waterline: a lid that cuts
-    # through the middle of a hull panel made the coefficients depend on the panel size by
-    # several percent near k a ~ 1 (SPM surge at 15 rad/s); on a vertex ring they converge.
+    # The lid sits on a ring of hull vertices: a lid that cuts through the middle of a hull
+    # panel made the coefficients depend on the panel size by several percent near k a ~ 1
+    # (SPM surge at 15 rad/s); on a vertex ring they converge.
     z_lid = float(profile[1, 1])
     lid_profile = np.array(_segment((0.0, z_lid), (r_wl, z_lid), size) + [(r_wl, z_lid)])
     lid = _revolve(cpt, lid_profile, nth)
@@ -137,6 +147,6 @@ def build_database(cfg: FloaterConfig, omega=None, panel_size=None, n_theta=None
         rho=cfg.rho, g=cfg.g, floater=cfg.name,
         attrs={"capytaine_version": cpt.__version__, "panel_size": panel_size or cfg.bem.panel_size,
                "n_theta": n_theta or cfg.bem.n_theta, "n_panels": int(body.mesh.nb_faces),
-               "lid": "interior lid on the first hull vertex ring below the waterline",
+               "lid": f"interior lid at z = {-lid_depth(cfg, panel_size or cfg.bem.panel_size):.4g} m",
                "capytaine_disp_volume": float(hydrostatics["disp_volume"])},
     )

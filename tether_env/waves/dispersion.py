@@ -15,7 +15,10 @@ from tether_env.constants import GRAVITY
 from tether_env.errors import WaveError
 
 MICHE_COEFFICIENT = 0.142  # H/L limit of deep-water waves (Miche 1944)
-DESIGN_WAVE_FACTOR = 1.86  # H_max / Hs: most probable largest of ~1000 Rayleigh waves
+# H_max / Hs for irregular seas: the most probable largest of ~3000 Rayleigh waves
+# (sqrt(ln N / 2) = 2.0). In deep water this caps the significant steepness Hs/Lp at
+# 0.071 = 1/14, between the observed 1/13 and DNV-RP-C205's 1/15.
+DESIGN_WAVE_FACTOR = 2.0
 
 
 def is_deep(depth: float | None) -> bool:
@@ -107,16 +110,21 @@ def breaking_ratio(height: float, omega: float, depth: float | None = None,
 
 def sea_state_breaking_ratio(hs: float, tp: float, depth: float | None = None,
                              g: float = GRAVITY) -> float:
-    """Breaking ratio of an irregular sea: the design wave 1.86 Hs at the peak period Tp (s).
+    """Breaking ratio of an irregular sea: the design wave 2 Hs (m) against Miche at Tp (s).
 
-    1.86 Hs is the most probable largest of about 1000 waves of a Rayleigh sea; in deep water
-    the rule caps the significant steepness Hs/Lp at 0.076, near the observed 1/13-1/15.
+    See DESIGN_WAVE_FACTOR; equivalently Hs against the limit Hs_max = H_Miche(Tp) / 2.
     """
+    if not (math.isfinite(tp) and tp > 0):
+        raise WaveError(f"Tp must be a positive period in s, got {tp}")
     return breaking_ratio(DESIGN_WAVE_FACTOR * hs, 2.0 * np.pi / tp, depth, g)
 
 
 def check_breaking(ratio: float, what: str) -> None:
-    """Raise WaveError if `ratio` (from the functions above) exceeds 1."""
+    """Raise WaveError if `ratio` (from the functions above) exceeds 1.
+
+    `what` names the wave (e.g. "regular wave a = 0.05 m at 9 rad/s, depth 0.42 m").
+    `tether_env.waves.limits.check` words the message in heights and periods.
+    """
     if ratio > 1.0:
         raise WaveError(f"{what} is beyond the breaking limit (Miche H/L <= 0.142 tanh kh): "
                         f"height is {ratio:.2f} x the limit")

@@ -40,6 +40,6 @@ bem:
   omega_min: 0.4          # rad/s; Capytaine 3.0 finite depth fails below kh ~ 0.15
   omega_max: 30.0
   n_omega: 120
-  panel_size: 0.02
+  panel_size: 0.01
   n_theta: 40
   database: tlspar.nc

@@ -1,0 +1,136 @@
+"""Wave excitation and flow kinematics as precomputed time series for the simulator.
+
+Convention (Capytaine, e^{-i w t}): the hydro database gives X(w) per unit amplitude for
+surge, heave (N/m) and pitch about the CoG (N m/m), such that the elevation a cos(w t) at
+x = 0 produces F(t) = Re(a X e^{-i w t}) = a |X| cos(w t - arg X). For a sea
+eta = sum a_i cos(w_i t + phi_i),
+
+    F(t) = r(t) Re sum_i a_i X(w_i) e^{-i (w_i t + phi_i)}
+
+with r(t) the half-cosine wave ramp (`synthesis.ramp_factor`). Series are sampled on the
+uniform grid t_k = k dt_table, k = 0 .. n_t - 1, n_t = ceil(duration / dt_table) + 1, so an
+RK4 integrator of step dt that asks for dt_table = dt/2 reads F(t_n), F(t_n + dt/2) and
+F(t_n + dt) at rows 2n, 2n + 1 and 2n + 2 directly. The sum over components is evaluated by
+blocks (one matrix product per chunk, memory bounded; see `synthesis`), e.g. 3.6e6 samples
+of 200 components in a few seconds.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from collections.abc import Sequence
+
+import numpy as np
+
+from tether_env.errors import WaveError
+from tether_env.waves.synthesis import (
+    DEFAULT_RAMP,
+    WaveComponents,
+    harmonic_sum,
+    ramp_factor,
+    uniform_harmonic_sum,
+)
+
+
+def n_samples(duration: float, dt_table: float) -> int:
+    """Number of samples n_t = ceil(duration / dt_table) + 1 (both in s); t_last >= duration."""
+    if not (math.isfinite(duration) and duration >= 0):
+        raise WaveError(f"duration must be a non-negative time (s), got {duration}")
+    if not (math.isfinite(dt_table) and dt_table > 0):
+        raise WaveError(f"table time step must be positive (s), got {dt_table}")
+    return int(math.ceil(duration / dt_table - 1e-9)) + 1
+
+
+def time_grid(duration: float, dt_table: float) -> np.ndarray:
+    """The table times t_k = k dt_table (s), k < n_samples(duration, dt_table)."""
+    return np.arange(n_samples(duration, dt_table)) * dt_table
+
+
+def _same_depth(a, b) -> bool:
+    deep_a = a is None or math.isinf(a)
+    deep_b = b is None or math.isinf(b)
+    if deep_a or deep_b:
+        return deep_a and deep_b
+    return abs(a - b) <= 0.01 * b
+
+
+def excitation_coefficients(components: WaveComponents, db) -> np.ndarray:
+    """Complex force amplitudes a_i X(w_i), (n, 3) in N and N m (surge, heave, pitch).
+
+    `db` is a HydroDatabase (or anything with `interp_excitation(omega) -> (..., 3)` and
+    `water_depth`). X is zero outside the database's frequency grid: a warning is issued if
+    more than 1 % of the sea's m0 lies there. Components synthesised for another depth
+    than the database's are a WaveError.
+    """
+    depth = getattr(db, "water_depth", components.depth)
+    if not _same_depth(components.depth, depth):
+        raise WaveError(f"wave components are for depth {components.depth} m but the hydro "
+                        f"database is for {depth} m: synthesise with depth=db.water_depth")
+    grid = getattr(db, "omega", None)
+    if grid is not None and components.m0 > 0:
+        outside = (components.omega < grid[0]) | (components.omega > grid[-1])
+        lost = 0.5 * float(np.sum(components.amplitude[outside] ** 2)) / components.m0
+        if lost > 0.01:
+            warnings.warn(f"{100 * lost:.1f} % of the sea's energy lies outside the hydro "
+                          f"database's {grid[0]:g}-{grid[-1]:g} rad/s: no excitation there",
+                          stacklevel=3)
+    return components.amplitude[:, None] * np.asarray(db.interp_excitation(components.omega))
+
+
+def excitation_series(components: WaveComponents, db, duration: float, dt_table: float,
+                      ramp: float = DEFAULT_RAMP) -> np.ndarray:
+    """Wave force series F(t_k) (n_t, 3) float64: surge (N), heave (N), pitch (N m) at the CoG.
+
+    duration, dt_table and ramp in s (ramp = 0: no ramp). See the module docstring.
+    """
+    n_t = n_samples(duration, dt_table)
+    coeffs = excitation_coefficients(components, db)
+    out = uniform_harmonic_sum(components.omega, components.phase, coeffs, 0.0, dt_table, n_t)
+    out *= ramp_factor(np.arange(n_t) * dt_table, ramp)[:, None]
+    return out
+
+
+def excitation_series_batch(components: Sequence[WaveComponents], db, duration: float,
+                            dt_table: float, ramp: float = DEFAULT_RAMP) -> np.ndarray:
+    """`excitation_series` for one sea per env: (n_env, n_t, 3) float64.
+
+    `db`: one database for all envs or a sequence of one per env.
+    """
+    components = list(components)
+    dbs = list(db) if isinstance(db, (list, tuple)) else [db] * len(components)
+    if len(dbs) != len(components):
+        raise WaveError(f"{len(components)} seas but {len(dbs)} hydro databases")
+    n_t = n_samples(duration, dt_table)
+    r = ramp_factor(np.arange(n_t) * dt_table, ramp)[:, None]
+    out = np.empty((len(components), n_t, 3))
+    for i, (comps, dbi) in enumerate(zip(components, dbs, strict=True)):
+        coeffs = excitation_coefficients(comps, dbi)
+        out[i] = uniform_harmonic_sum(comps.omega, comps.phase, coeffs, 0.0, dt_table, n_t)
+        out[i] *= r
+    return out
+
+
+def elevation_series(components: WaveComponents, duration: float, dt_table: float,
+                     ramp: float = DEFAULT_RAMP, x: float = 0.0) -> np.ndarray:
+    """Ramped elevation r(t_k) eta(x, t_k) (m), (n_t,), on the same grid as the excitation."""
+    n_t = n_samples(duration, dt_table)
+    eta = uniform_harmonic_sum(components.omega, components.phase_at(x),
+                               components.amplitude.astype(complex), 0.0, dt_table, n_t)[:, 0]
+    return eta * ramp_factor(np.arange(n_t) * dt_table, ramp)
+
+
+def kinematics_series(components: WaveComponents, z_points, t, x: float = 0.0,
+                      ramp: float = DEFAULT_RAMP):
+    """Ramped particle kinematics at x (m) and depths `z_points` (m, z up, >= -h).
+
+    t (s): 1-D times (uniform grids are evaluated by blocks). Returns (u, w, du/dt, dw/dt),
+    each (n_t, n_z): horizontal/vertical velocity (m/s) and acceleration (m/s^2), times the
+    ramp r(t) (the same ramp as the excitation, so Morison drag starts from calm water;
+    ramp = 0 for none). Linear theory; points above z = 0 get the still-water-level values.
+    """
+    t = np.asarray(t, dtype=float).reshape(-1)
+    coeffs, nz = components.kinematic_coefficients(z_points)
+    out = harmonic_sum(components.omega, components.phase_at(x), coeffs, t)
+    out *= ramp_factor(t, ramp)[:, None]
+    return tuple(out[:, q * nz:(q + 1) * nz] for q in range(4))

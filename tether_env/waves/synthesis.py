@@ -1,0 +1,374 @@
+"""Random-phase synthesis of a sea: discrete components, their elevation and kinematics.
+
+A sea is a frozen `WaveComponents`: circular frequencies w_i (rad/s), amplitudes a_i (m),
+phases phi_i (rad) and wavenumbers k_i (rad/m) at one water depth (m, None = deep). Waves
+travel along +x and
+
+    eta(x, t) = sum_i a_i cos(w_i t - k_i x + phi_i)        (z up, z = 0 still water)
+
+so at the floater's mean position x = 0, eta = sum a_i cos(w_i t + phi_i); a regular wave is
+one component with phi = 0 (eta = a cos w t). Particle kinematics follow linear (Airy)
+theory in finite depth, w^2 = g k tanh(k h).
+
+Discretisation (`synthesise`): the band [w_lo, w_hi] that holds all but `tail` of the
+spectrum's energy is split into `n_components` equal bins of width dw; each component sits
+at the bin centre, or (jitter=True, the default) at a uniformly random point of its bin, so
+that long records do not repeat with period 2 pi/dw. Amplitudes are deterministic,
+a_i = sqrt(2 S(w_i) dw), then scaled by one common factor so that the discrete zeroth moment
+sum a_i^2/2 is exactly Hs^2/16 (the spectrum is renormalised over the discretised band).
+With rayleigh=True the a_i are instead Rayleigh-distributed with E[a_i^2] equal to those
+renormalised values, so the realised m0 varies from seed to seed (which is the point).
+Phases are uniform on [0, 2 pi). All randomness comes from the `numpy.random.Generator`
+passed in; nothing touches numpy's global RNG.
+
+Time series over long uniform grids are evaluated block-wise: for t = t0 + j dt, the
+phasor exp(-i w (t0 + j dt)) is split into exp(-i w j dt) (one block basis, computed once)
+times exp(-i w t0) (one per block), which turns the sum over components into one matrix
+product per chunk of blocks, with bounded memory and no error accumulation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy import integrate
+
+from tether_env.constants import GRAVITY
+from tether_env.errors import WaveError
+from tether_env.waves import dispersion
+from tether_env.waves.spectra import RegularWave, read_csv_columns
+
+DEFAULT_RAMP = 10.0  # s, half-cosine ramp of the wave at the start of a run
+DEFAULT_COMPONENTS = 200
+DEFAULT_TAIL = 2e-3  # fraction of m0 left outside the synthesis band (1/4 below, 3/4 above)
+_BLOCK = 1024  # time samples per block of the uniform-grid evaluation
+_CHUNK_ELEMENTS = 1 << 21  # bound on the size of temporary (time x component) arrays
+
+
+# --------------------------------------------------------------------------- components
+
+
+@dataclass(frozen=True, eq=False)
+class WaveComponents:
+    """Discrete linear wave components; see the module docstring for the convention.
+
+    omega (rad/s, > 0), amplitude (m, >= 0), phase (rad), wavenumber (rad/m): equal 1-D
+    arrays, stored read-only. depth: water depth h (m), None for deep water.
+    """
+
+    omega: np.ndarray
+    amplitude: np.ndarray
+    phase: np.ndarray
+    wavenumber: np.ndarray
+    depth: float | None = None
+
+    def __post_init__(self):
+        arrays = [np.array(getattr(self, n), dtype=float).reshape(-1)
+                  for n in ("omega", "amplitude", "phase", "wavenumber")]
+        if len({a.size for a in arrays}) != 1:
+            raise WaveError("wave components need equal-length omega, amplitude, phase, "
+                            "wavenumber")
+        if not all(np.all(np.isfinite(a)) for a in arrays):
+            raise WaveError("wave components hold non-finite values")
+        if np.any(arrays[0] <= 0) or np.any(arrays[1] < 0) or np.any(arrays[3] <= 0):
+            raise WaveError("wave components need omega > 0, amplitude >= 0, wavenumber > 0")
+        dispersion.is_deep(self.depth)  # validates a finite depth
+        for name, a in zip(("omega", "amplitude", "phase", "wavenumber"), arrays, strict=True):
+            a.setflags(write=False)
+            object.__setattr__(self, name, a)
+        if self.depth is not None:
+            object.__setattr__(self, "depth", None if math.isinf(self.depth)
+                               else float(self.depth))
+
+    @property
+    def n(self) -> int:
+        """Number of components."""
+        return int(self.omega.size)
+
+    @property
+    def m0(self) -> float:
+        """Zeroth moment sum a_i^2 / 2 (m^2)."""
+        return float(0.5 * np.sum(self.amplitude**2))
+
+    @property
+    def hs(self) -> float:
+        """Significant wave height 4 sqrt(m0) of the components (m)."""
+        return 4.0 * math.sqrt(self.m0)
+
+    def elevation(self, t, x: float = 0.0) -> np.ndarray:
+        """Surface elevation eta(x, t) (m), same shape as `t` (s); x (m) along the waves."""
+        return harmonic_sum(self.omega, self.phase_at(x), self.amplitude.astype(complex),
+                            t)[..., 0]
+
+    def kinematics(self, t, z, x: float = 0.0):
+        """Particle kinematics at depths `z` (m, z up, -h <= z; clipped to <= 0).
+
+        Returns (u, w, du/dt, dw/dt), horizontal and vertical velocity (m/s) and
+        acceleration (m/s^2), each of shape t.shape + (n_z,). Linear theory, no stretching
+        above the still-water level.
+        """
+        coeffs, nz = self.kinematic_coefficients(z)
+        out = harmonic_sum(self.omega, self.phase_at(x), coeffs, t)
+        shape = np.shape(t) + (nz,)
+        return tuple(out[..., q * nz:(q + 1) * nz].reshape(shape) for q in range(4))
+
+    def phase_at(self, x: float) -> np.ndarray:
+        """Phase at position x (m): phi_i - k_i x."""
+        return self.phase if x == 0 else self.phase - self.wavenumber * float(x)
+
+    def kinematic_coefficients(self, z):
+        """Complex coefficients q with u, w, du/dt, dw/dt = Re sum q e^{-i(w t + phi)}."""
+        z = np.atleast_1d(np.asarray(z, dtype=float)).reshape(-1)
+        if self.depth is not None and np.any(z < -self.depth * (1.0 + 1e-9)):
+            raise WaveError(f"kinematics asked below the seabed: z = {z.min():g} m < "
+                            f"-h = {-self.depth:g} m")
+        c, s = dispersion.depth_factors(self.wavenumber[:, None], z[None, :], self.depth)
+        aw = (self.amplitude * self.omega)[:, None]
+        aw2 = aw * self.omega[:, None]
+        # u = aw C cos, w = -aw S sin, du/dt = -aw2 C sin, dw/dt = -aw2 S cos (theta = wt+phi)
+        # with cos = Re e^{-i theta}, sin = Re(i e^{-i theta}).
+        coeffs = np.concatenate([aw * c, -1j * aw * s, -1j * aw2 * c, -aw2 * s], axis=1)
+        return coeffs.astype(complex), z.size
+
+
+def make_components(omega, amplitude, phase, depth: float | None = None,
+                    g: float = GRAVITY) -> WaveComponents:
+    """Components with wavenumbers from the finite-depth dispersion relation."""
+    omega = np.asarray(omega, dtype=float).reshape(-1)
+    return WaveComponents(omega, amplitude, phase, dispersion.wavenumber(omega, depth, g), depth)
+
+
+def regular_components(amplitude: float, omega: float, depth: float | None = None,
+                       g: float = GRAVITY) -> WaveComponents:
+    """A regular wave eta = amplitude cos(omega t) at x = 0: one component, phase 0.
+
+    amplitude (m), omega (rad/s), depth (m, None = deep).
+    """
+    wave = RegularWave(amplitude, omega)  # validates
+    return make_components([wave.omega], [wave.amplitude], [0.0], depth, g)
+
+
+# --------------------------------------------------------------------------- ramp
+
+
+def ramp_factor(t, ramp: float = DEFAULT_RAMP) -> np.ndarray:
+    """Half-cosine ramp r(t) = (1 - cos(pi t / ramp)) / 2 for 0 <= t < ramp, 1 after, 0 before.
+
+    t (s), ramp (s); ramp = 0 gives r = 1 for t >= 0. The excitation (and the kinematics
+    used for drag) are multiplied by r(t) so that a run starts from calm water.
+    """
+    t = np.asarray(t, dtype=float)
+    if not (math.isfinite(ramp) and ramp >= 0):
+        raise WaveError(f"wave ramp must be a non-negative duration (s), got {ramp}")
+    if ramp == 0:
+        return np.where(t >= 0, 1.0, 0.0)
+    x = np.clip(t / ramp, 0.0, 1.0)
+    return 0.5 * (1.0 - np.cos(np.pi * x))
+
+
+# --------------------------------------------------------------------------- discretisation
+
+
+def spectral_band(spectrum, tail: float = DEFAULT_TAIL, n_grid: int = 8192):
+    """Frequency band (w_lo, w_hi) (rad/s) holding all but `tail` of the spectrum's energy.
+
+    A quarter of `tail` is left below w_lo and the rest above w_hi (the high-frequency
+    tail of w^-5 spectra is long). Found from the cumulative integral of S on a fine grid
+    over `spectrum.support()`.
+    """
+    if not 0 < tail < 0.5:
+        raise WaveError(f"spectral tail fraction must be in (0, 0.5), got {tail}")
+    lo, hi = spectrum.support()
+    w = np.linspace(lo, hi, n_grid)
+    cum = integrate.cumulative_trapezoid(spectrum.density(w), w, initial=0.0)
+    if not cum[-1] > 0:
+        return float(lo), float(hi)
+    cum /= cum[-1]
+    w_lo = float(np.interp(0.25 * tail, cum, w))
+    w_hi = float(np.interp(1.0 - 0.75 * tail, cum, w))
+    return w_lo, w_hi
+
+
+def discretise(spectrum, n_components: int = DEFAULT_COMPONENTS, rng=None, band=None,
+               jitter: bool = True):
+    """Component frequencies and bin widths: (omega (rad/s), d_omega (rad/s)), each (n,).
+
+    `band` (rad/s) defaults to `spectral_band(spectrum)`; equal bins, frequencies at the bin
+    centres or, with jitter, uniform within each bin (needs `rng`).
+    """
+    if not (isinstance(n_components, (int, np.integer)) and n_components >= 1):
+        raise WaveError(f"number of wave components must be a positive integer, "
+                        f"got {n_components}")
+    lo, hi = spectral_band(spectrum) if band is None else (float(band[0]), float(band[1]))
+    if not (0 < lo < hi and math.isfinite(hi)):
+        raise WaveError(f"synthesis band must satisfy 0 < low < high (rad/s), got ({lo}, {hi})")
+    if jitter and not isinstance(rng, np.random.Generator):
+        raise WaveError("frequency jitter needs a numpy.random.Generator")
+    dw = (hi - lo) / n_components
+    offset = rng.uniform(0.0, 1.0, n_components) if jitter else np.full(n_components, 0.5)
+    omega = lo + (np.arange(n_components) + offset) * dw
+    return omega, np.full(n_components, dw)
+
+
+def synthesise(spectrum, rng: np.random.Generator, n_components: int = DEFAULT_COMPONENTS,
+               depth: float | None = None, *, rayleigh: bool = False, jitter: bool = True,
+               band=None, g: float = GRAVITY) -> WaveComponents:
+    """Random-phase components of `spectrum` (see the module docstring), depth in m.
+
+    A `RegularWave` gives its single component (phase 0) and draws nothing from `rng`.
+    Draw order from `rng`: jitter offsets (n), phases (n), then Rayleigh variates (n).
+    """
+    if isinstance(spectrum, RegularWave):
+        return regular_components(spectrum.amplitude, spectrum.omega, depth, g)
+    if not isinstance(rng, np.random.Generator):
+        raise WaveError("synthesis needs a numpy.random.Generator (e.g. "
+                        "numpy.random.default_rng(seed)), never the global RNG")
+    omega, dw = discretise(spectrum, n_components, rng, band, jitter)
+    phase = rng.uniform(0.0, 2.0 * np.pi, omega.size)
+    variance = spectrum.density(omega) * dw  # a_i^2 / 2
+    target = spectrum.hs**2 / 16.0
+    total = float(np.sum(variance))
+    if target > 0 and not total > 0:
+        raise WaveError("the spectrum has no energy in the synthesis band")
+    variance = variance * (target / total) if total > 0 else variance
+    amplitude = np.sqrt(2.0 * variance)
+    if rayleigh:  # Rayleigh with E[a^2] = 2 variance: a = sqrt(variance) sqrt(-2 ln U)
+        amplitude = np.sqrt(variance) * np.sqrt(-2.0 * np.log1p(-rng.uniform(0, 1, omega.size)))
+    return make_components(omega, amplitude, phase, depth, g)
+
+
+# --------------------------------------------------------------------------- records
+
+
+def read_record(path):
+    """Read a measured elevation record: (t (s), eta (m)) as float arrays.
+
+    CSV with a header and columns `t` (s) and `eta` (m), or NetCDF (.nc) with a variable
+    `eta` on a coordinate `time` (s, or datetime64). Problems are WaveErrors naming the file.
+    """
+    path = Path(path)
+    if path.suffix.lower() in (".nc", ".nc4", ".netcdf", ".cdf"):
+        return _read_record_netcdf(path)
+    cols = read_csv_columns(path)
+    missing = [c for c in ("t", "eta") if c not in cols]
+    if missing:
+        raise WaveError(f"{path}: a record CSV needs columns 't' (s) and 'eta' (m); "
+                        f"missing {', '.join(missing)}")
+    return cols["t"], cols["eta"]
+
+
+def _read_record_netcdf(path: Path):
+    import xarray as xr
+
+    if not path.is_file():
+        raise WaveError(f"{path}: no such record file")
+    try:
+        with xr.open_dataset(path) as handle:
+            ds = handle.load()
+    except Exception as exc:  # noqa: BLE001 - any reader failure is a malformed file
+        raise WaveError(f"{path}: not a readable NetCDF record ({type(exc).__name__})") from None
+    if "eta" not in ds or "time" not in ds["eta"].coords or ds["eta"].ndim != 1:
+        raise WaveError(f"{path}: a record NetCDF needs a 1-D variable 'eta' (m) on a "
+                        f"coordinate 'time' (s)")
+    t = ds["time"].values
+    if np.issubdtype(t.dtype, np.datetime64):
+        t = (t - t[0]) / np.timedelta64(1, "s")
+    return np.asarray(t, dtype=float), np.asarray(ds["eta"].values, dtype=float)
+
+
+def components_from_record(t, eta, depth: float | None = None, *, omega_max: float | None = None,
+                           g: float = GRAVITY) -> WaveComponents:
+    """Replay a measured record eta(t) (m at s) by FFT decomposition into components.
+
+    The record must be uniformly sampled (>= 8 samples); its mean is removed and its start
+    becomes t = 0. The components reproduce the record exactly at the sample times and
+    repeat it with period N dt beyond its end. Optional `omega_max` (rad/s) low-passes.
+    The replay is not ramped here: use `ramp_factor` (the excitation and kinematics series
+    apply it, default 10 s) so that the floater starts from calm water.
+    """
+    t = np.asarray(t, dtype=float).reshape(-1)
+    eta = np.asarray(eta, dtype=float).reshape(-1)
+    if t.size != eta.size or t.size < 8:
+        raise WaveError("a wave record needs equal-length t and eta with at least 8 samples")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(eta))):
+        raise WaveError("a wave record holds non-finite values")
+    steps = np.diff(t)
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    if not (dt > 0 and np.all(np.abs(steps - dt) <= 1e-6 * dt)):
+        raise WaveError("a wave record must be uniformly sampled in increasing time")
+    spec = np.fft.rfft(eta - eta.mean())
+    n = eta.size
+    omega = 2.0 * np.pi * np.arange(spec.size) / (n * dt)
+    amplitude = 2.0 * np.abs(spec) / n
+    if n % 2 == 0:
+        amplitude[-1] *= 0.5  # the Nyquist term is not doubled
+    keep = omega > 0
+    if omega_max is not None:
+        keep &= omega <= omega_max
+    return make_components(omega[keep], amplitude[keep], np.angle(spec)[keep], depth, g)
+
+
+# --------------------------------------------------------------------------- evaluation
+
+
+def harmonic_sum(omega, phase, coeffs, t) -> np.ndarray:
+    """Q(t) = Re sum_i q_i exp(-i (w_i t + phi_i)) for complex coefficients q (n, m).
+
+    t (s) of any shape; returns t.shape + (m,) float64. Uniform 1-D grids use the block
+    method (module docstring); anything else a chunked direct evaluation.
+    """
+    omega = np.asarray(omega, dtype=float)
+    phase = np.asarray(phase, dtype=float)
+    coeffs = np.asarray(coeffs, dtype=complex).reshape(omega.size, -1)
+    t_arr = np.asarray(t, dtype=float)
+    flat = t_arr.reshape(-1)
+    if flat.size >= 2 * _BLOCK and _is_uniform(flat):
+        dt = (flat[-1] - flat[0]) / (flat.size - 1)
+        out = uniform_harmonic_sum(omega, phase, coeffs, flat[0], dt, flat.size)
+    else:
+        out = _direct_sum(omega, phase, coeffs, flat)
+    return out.reshape(t_arr.shape + (coeffs.shape[1],))
+
+
+def _is_uniform(t: np.ndarray) -> bool:
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    k = np.arange(t.size)
+    return bool(dt > 0 and np.all(np.abs(t - (t[0] + k * dt)) <= 1e-12 * max(abs(t[-1]), 1.0)))
+
+
+def _direct_sum(omega, phase, coeffs, t) -> np.ndarray:
+    out = np.empty((t.size, coeffs.shape[1]))
+    step = max(1, _CHUNK_ELEMENTS // max(omega.size, 1))
+    re, im = coeffs.real, coeffs.imag
+    for start in range(0, t.size, step):
+        theta = np.multiply.outer(t[start:start + step], omega) + phase
+        # Re(q e^{-i theta}) = Re q cos theta + Im q sin theta
+        out[start:start + step] = np.cos(theta) @ re + np.sin(theta) @ im
+    return out
+
+
+def uniform_harmonic_sum(omega, phase, coeffs, t0: float, dt: float, n_t: int) -> np.ndarray:
+    """`harmonic_sum` on the grid t_k = t0 + k dt, k < n_t, by blocks; returns (n_t, m)."""
+    omega = np.asarray(omega, dtype=float)
+    coeffs = np.asarray(coeffs, dtype=complex).reshape(omega.size, -1)
+    n, m = coeffs.shape
+    block = min(_BLOCK, n_t)
+    basis = np.exp(-1j * np.multiply.outer(np.arange(block) * dt, omega))  # (B, n)
+    basis_ri = np.concatenate([basis.real, basis.imag], axis=1)  # (B, 2n)
+    n_blocks = -(-n_t // block)
+    per_chunk = max(1, _CHUNK_ELEMENTS // (block * m + 2 * n * m))
+    out = np.empty((n_blocks * block, m))
+    for b0 in range(0, n_blocks, per_chunk):
+        b = np.arange(b0, min(b0 + per_chunk, n_blocks))
+        starts = t0 + b * block * dt  # (nb,)
+        c = coeffs[None, :, :] * np.exp(-1j * (np.multiply.outer(starts, omega)
+                                               + phase))[:, :, None]  # (nb, n, m)
+        c = np.moveaxis(c, 0, 1).reshape(n, -1)  # (n, nb*m)
+        # Re(basis c) = Re basis Re c - Im basis Im c
+        prod = basis_ri @ np.concatenate([c.real, -c.imag], axis=0)  # (B, nb*m)
+        out[b[0] * block:(b[-1] + 1) * block] = (
+            prod.reshape(block, b.size, m).transpose(1, 0, 2).reshape(-1, m))
+    return out[:n_t]
