@@ -62,8 +62,9 @@ MAX_PITCH = 1.2  # rad: beyond this the floater has capsized or the model has ex
 
 
 @njit(cache=True)
-def excitation_at(table, dte, t, out):
-    """Catmull-Rom interpolation of the (n_t, 3) force table sampled every `dte` s at t (s)."""
+def excitation_at(table, dte, t):
+    """Catmull-Rom interpolation of the (n_t, 3) force table sampled every `dte` s at t (s);
+    returns (F_x N, F_z N, M_y N m)."""
     n = table.shape[0]
     u = t / dte
     j = int(math.floor(u))
@@ -78,9 +79,9 @@ def excitation_at(table, dte, t, out):
     w1 = 1.5 * f3 - 2.5 * f2 + 1.0
     w2 = -1.5 * f3 + 2.0 * f2 + 0.5 * f
     w3 = 0.5 * f3 - 0.5 * f2
-    for d in range(3):
-        out[d] = (w0 * table[j0, d] + w1 * table[j1, d] + w2 * table[j2, d]
-                  + w3 * table[j3, d])
+    return (w0 * table[j0, 0] + w1 * table[j1, 0] + w2 * table[j2, 0] + w3 * table[j3, 0],
+            w0 * table[j0, 1] + w1 * table[j1, 1] + w2 * table[j2, 1] + w3 * table[j3, 1],
+            w0 * table[j0, 2] + w1 * table[j1, 2] + w2 * table[j2, 2] + w3 * table[j3, 2])
 
 
 @njit(cache=True)
@@ -131,9 +132,13 @@ def _actuators(y, cmd_s, cmd_c, p, dy):
 
 
 @njit(cache=True)
-def rhs(y, t, table, dte, cmd_s, cmd_c, p, zb, area, inertia, ar, br, cr,
+def rhs(y, t, table, dte, cmd_s, cmd_c, p, zb, area, inertia, a_ptr, a_idx, a_val, br, cr,
         tether, follow, linear_mooring, dy, aux):
-    """dy/dt of one floater; aux <- (tension at the anchor N, tether angle rad)."""
+    """dy/dt of one floater; aux <- (tension at the anchor N, tether angle rad).
+
+    The radiation matrix A_r comes in compressed-row form (a_ptr, a_idx, a_val): it is
+    block diagonal, so this is several times cheaper than a dense product.
+    """
     x, z, th = y[0], y[1], y[2]
     vx, vz, vth = y[3], y[4], y[5]
     dy[0], dy[1], dy[2] = vx, vz, vth
@@ -141,42 +146,40 @@ def rhs(y, t, table, dte, cmd_s, cmd_c, p, zb, area, inertia, ar, br, cr,
     s = y[Y_STROKE]
     c_d = max(y[Y_DAMPER], 0.0)
 
-    q = np.empty(3)
-    excitation_at(table, dte, t, q)
+    e0, e1, e2 = excitation_at(table, dte, t)
     fb, mhs = hydrostatics(z, th, p, zb, area, inertia, follow)
-    q[1] += fb - p[P_WEIGHT]
-    q[2] += mhs
-    v = (vx, vz, vth)
-    for i in range(3):
-        for j in range(3):
-            q[i] -= p[P_DAMP + 3 * i + j] * v[j]
-    nr = ar.shape[0]
+    q0 = e0 - (p[P_DAMP] * vx + p[P_DAMP + 1] * vz + p[P_DAMP + 2] * vth)
+    q1 = e1 + fb - p[P_WEIGHT] - (p[P_DAMP + 3] * vx + p[P_DAMP + 4] * vz
+                                    + p[P_DAMP + 5] * vth)
+    q2 = e2 + mhs - (p[P_DAMP + 6] * vx + p[P_DAMP + 7] * vz + p[P_DAMP + 8] * vth)
+    nr = br.shape[0]
     for i in range(nr):
-        acc = 0.0
-        for j in range(nr):
-            acc += ar[i, j] * y[Y_RAD + j]
-        dy[Y_RAD + i] = acc + br[i, 0] * vx + br[i, 1] * vz + br[i, 2] * vth
+        acc = br[i, 0] * vx + br[i, 1] * vz + br[i, 2] * vth
+        for k in range(a_ptr[i], a_ptr[i + 1]):
+            acc += a_val[k] * y[Y_RAD + a_idx[k]]
+        dy[Y_RAD + i] = acc
         xi = y[Y_RAD + i]
-        q[0] -= cr[0, i] * xi
-        q[1] -= cr[1, i] * xi
-        q[2] -= cr[2, i] * xi
+        q0 -= cr[0, i] * xi
+        q1 -= cr[1, i] * xi
+        q2 -= cr[2, i] * xi
 
     l1, l2 = p[P_L1], p[P_L2]
+    m0, m1, m2, m3, m4, m5, m6, m7, m8 = (p[P_MINV], p[P_MINV + 1], p[P_MINV + 2],
+                                          p[P_MINV + 3], p[P_MINV + 4], p[P_MINV + 5],
+                                          p[P_MINV + 6], p[P_MINV + 7], p[P_MINV + 8])
     if linear_mooring:
         # Section 3 linearisation: constant tension, small angles, heave on a linear spring.
         th1 = (x - l2 * th) / l1
         th1d = (vx - l2 * vth) / l1
         t0 = p[P_TEQ]
         tension = max(t0 + p[P_K] * (z - s) + p[P_CAX] * (vz - sd), 0.0)
-        q[0] -= t0 * th1
-        q[1] -= tension
-        q[2] += t0 * l2 * (th1 - th)
         w_rel = vth - th1d
-        q[0] += c_d * w_rel / l1
-        q[2] -= c_d * w_rel * (1.0 + l2 / l1)
-        m = p[P_MINV:P_MINV + 9]
-        for i in range(3):
-            dy[3 + i] = m[3 * i] * q[0] + m[3 * i + 1] * q[1] + m[3 * i + 2] * q[2]
+        q0 += -t0 * th1 + c_d * w_rel / l1
+        q1 -= tension
+        q2 += t0 * l2 * (th1 - th) - c_d * w_rel * (1.0 + l2 / l1)
+        dy[3] = m0 * q0 + m1 * q1 + m2 * q2
+        dy[4] = m3 * q0 + m4 * q1 + m5 * q2
+        dy[5] = m6 * q0 + m7 * q1 + m8 * q2
         aux[0], aux[1] = tension, th1
         return
 
@@ -193,29 +196,29 @@ def rhs(y, t, table, dte, cmd_s, cmd_c, p, zb, area, inertia, ar, br, cr,
     w_rel = vth - th1d
     fdx = c_d * w_rel * pz / r2
     fdz = -c_d * w_rel * px / r2
-    q[0] += fdx
-    q[1] += fdz
-    q[2] += -l2 * cs * fdx + l2 * sn * fdz - c_d * w_rel
+    q0 += fdx
+    q1 += fdz
+    q2 += -l2 * cs * fdx + l2 * sn * fdz - c_d * w_rel
 
-    m = p[P_MINV:P_MINV + 9]
     if tether == TETHER_RIGID:
         length = l1 + s
-        gx, gz_, gth = px, pz, -l2 * cs * px + l2 * sn * pz
+        gth = -l2 * cs * px + l2 * sn * pz
         g = 0.5 * (r2 - length * length)
         gd = px * vpx + pz * vpz - length * sd
         hx, hz = l2 * sn * vth * vth, l2 * cs * vth * vth
         alpha = p[P_BAUM]
         target = (-(vpx * vpx + vpz * vpz + px * hx + pz * hz - sd * sd - length * sdd)
                   - 2.0 * alpha * gd - alpha * alpha * g)
-        a0 = np.empty(3)
-        mg = np.empty(3)
-        for i in range(3):
-            a0[i] = m[3 * i] * q[0] + m[3 * i + 1] * q[1] + m[3 * i + 2] * q[2]
-            mg[i] = m[3 * i] * gx + m[3 * i + 1] * gz_ + m[3 * i + 2] * gth
-        lam = (target - (gx * a0[0] + gz_ * a0[1] + gth * a0[2])) / (
-            gx * mg[0] + gz_ * mg[1] + gth * mg[2])
-        for i in range(3):
-            dy[3 + i] = a0[i] + lam * mg[i]
+        a0 = m0 * q0 + m1 * q1 + m2 * q2
+        a1 = m3 * q0 + m4 * q1 + m5 * q2
+        a2 = m6 * q0 + m7 * q1 + m8 * q2
+        g0 = m0 * px + m1 * pz + m2 * gth
+        g1 = m3 * px + m4 * pz + m5 * gth
+        g2 = m6 * px + m7 * pz + m8 * gth
+        lam = (target - (px * a0 + pz * a1 + gth * a2)) / (px * g0 + pz * g1 + gth * g2)
+        dy[3] = a0 + lam * g0
+        dy[4] = a1 + lam * g1
+        dy[5] = a2 + lam * g2
         aux[0], aux[1] = -lam * r, th1
         return
 
@@ -226,11 +229,12 @@ def rhs(y, t, table, dte, cmd_s, cmd_c, p, zb, area, inertia, ar, br, cr,
         tension = max(p[P_K] * stretch + p[P_CAX] * (rd - sd), 0.0)
     fx = -tension * px / r
     fz = -tension * pz / r
-    q[0] += fx
-    q[1] += fz
-    q[2] += -l2 * cs * fx + l2 * sn * fz
-    for i in range(3):
-        dy[3 + i] = m[3 * i] * q[0] + m[3 * i + 1] * q[1] + m[3 * i + 2] * q[2]
+    q0 += fx
+    q1 += fz
+    q2 += -l2 * cs * fx + l2 * sn * fz
+    dy[3] = m0 * q0 + m1 * q1 + m2 * q2
+    dy[4] = m3 * q0 + m4 * q1 + m5 * q2
+    dy[5] = m6 * q0 + m7 * q1 + m8 * q2
     aux[0], aux[1] = tension, th1
 
 
@@ -255,8 +259,8 @@ def _update_events(ev, tension, dt, rigid):
 
 
 @njit(cache=True, parallel=True)
-def advance(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, ar, br, cr,
-            tether, follow, linear_mooring, dt, n_steps, rec, rec_every, events):
+def advance(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, a_ptr, a_idx, a_val, br,
+            cr, tether, follow, linear_mooring, dt, n_steps, rec, rec_every, events):
     """Advance every floater by `n_steps` RK4 steps of `dt` s, in place.
 
     y_all (n, ny) states, t_all (n,) times s, p_all (n, N_PARAM), tables (n, n_t, 3) force
@@ -284,8 +288,8 @@ def advance(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, ar, br, cr
         for k in range(n_steps):
             if ev[E_NONFINITE] > 0.0:
                 break
-            rhs(y, t, table, dte, cs_, cc_, p, zb, area, inertia, ar, br, cr,
-                tether, follow, linear_mooring, k1, aux)
+            rhs(y, t, table, dte, cs_, cc_, p, zb, area, inertia, a_ptr, a_idx, a_val,
+                br, cr, tether, follow, linear_mooring, k1, aux)
             if rec_every > 0 and k % rec_every == 0:
                 slot = k // rec_every
                 if slot < n_rec:
@@ -297,16 +301,16 @@ def advance(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, ar, br, cr
             _update_events(ev, aux[0], dt, rigid)
             for i in range(ny):
                 tmp[i] = y[i] + 0.5 * dt * k1[i]
-            rhs(tmp, t + 0.5 * dt, table, dte, cs_, cc_, p, zb, area, inertia, ar, br, cr,
-                tether, follow, linear_mooring, k2, aux_dummy)
+            rhs(tmp, t + 0.5 * dt, table, dte, cs_, cc_, p, zb, area, inertia, a_ptr, a_idx, a_val,
+                br, cr, tether, follow, linear_mooring, k2, aux_dummy)
             for i in range(ny):
                 tmp[i] = y[i] + 0.5 * dt * k2[i]
-            rhs(tmp, t + 0.5 * dt, table, dte, cs_, cc_, p, zb, area, inertia, ar, br, cr,
-                tether, follow, linear_mooring, k3, aux_dummy)
+            rhs(tmp, t + 0.5 * dt, table, dte, cs_, cc_, p, zb, area, inertia, a_ptr, a_idx, a_val,
+                br, cr, tether, follow, linear_mooring, k3, aux_dummy)
             for i in range(ny):
                 tmp[i] = y[i] + dt * k3[i]
-            rhs(tmp, t + dt, table, dte, cs_, cc_, p, zb, area, inertia, ar, br, cr,
-                tether, follow, linear_mooring, k4, aux_dummy)
+            rhs(tmp, t + dt, table, dte, cs_, cc_, p, zb, area, inertia, a_ptr, a_idx, a_val,
+                br, cr, tether, follow, linear_mooring, k4, aux_dummy)
             ok = True
             for i in range(ny):
                 y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -319,7 +323,8 @@ def advance(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, ar, br, cr
 
 
 @njit(cache=True)
-def observe(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, ar, br, cr,
+def observe(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, a_ptr, a_idx, a_val,
+            br, cr,
             tether, follow, linear_mooring, out):
     """Channels (pitch, surge, heave, tether angle, tension) of every floater now -> out (n, 5)."""
     n, ny = y_all.shape
@@ -328,7 +333,7 @@ def observe(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, ar, br, cr
     for e in range(n):
         y = y_all[e]
         rhs(y, t_all[e], tables[e], dte, cmd[e, 0], cmd[e, 1], p_all[e], zb, area, inertia,
-            ar, br, cr, tether, follow, linear_mooring, dy, aux)
+            a_ptr, a_idx, a_val, br, cr, tether, follow, linear_mooring, dy, aux)
         out[e, C_PITCH] = y[2]
         out[e, C_SURGE] = y[0]
         out[e, C_HEAVE] = y[1]

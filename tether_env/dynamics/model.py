@@ -47,6 +47,9 @@ class FloaterModel:
     rad_a: np.ndarray  # (n_r, n_r) 1/s
     rad_b: np.ndarray  # (n_r, 3)
     rad_c: np.ndarray  # (3, n_r)
+    rad_ptr: np.ndarray  # (n_r + 1,) int64: A_r in compressed rows (block diagonal)
+    rad_idx: np.ndarray  # (nnz,) int64 column indices
+    rad_val: np.ndarray  # (nnz,) values, 1/s
     mass_matrix: np.ndarray  # (3, 3) rigid body + A(inf) (or A(omega_ref))
     damping: LinearDamping
     pitch_frequency: float  # rad/s, coupled linear pitch mode
@@ -119,13 +122,20 @@ def _param_row(cfg: FloaterConfig, mass: np.ndarray, damp: np.ndarray, dt: float
     return p
 
 
+def _compressed_rows(a: np.ndarray):
+    """(row pointers, column indices, values) of the non-zero entries of `a`."""
+    rows, cols = np.nonzero(a)
+    ptr = np.searchsorted(rows, np.arange(a.shape[0] + 1)).astype(np.int64)
+    return ptr, cols.astype(np.int64), np.ascontiguousarray(a[rows, cols], float)
+
+
 def default_dt(cfg: FloaterConfig, mass: np.ndarray, fastest_pole: float = 0.0) -> float:
-    """Step (s) resolving the tether's axial mode (ω_ax dt <= 0.15), radiation poles and
+    """Step (s) resolving the tether's axial mode (ω_ax dt <= 0.3), radiation poles and
     the actuator lags, capped at 2 ms."""
     k = cfg.tether.axial_stiffness / cfg.tether.length
     w_axial = np.sqrt(k / mass[1, 1])
     a = cfg.actuators
-    limits = [0.002, 0.15 / w_axial, 0.2 * a.tensioner_time_constant,
+    limits = [0.002, 0.3 / w_axial, 0.2 * a.tensioner_time_constant,
               0.2 * a.damper_time_constant]
     if fastest_pole > 0:
         limits.append(1.0 / fastest_pole)
@@ -172,6 +182,8 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
         section_bounds=bounds, section_areas=np.pi * dia**2 / 4,
         section_inertias=np.pi * dia**4 / 64,
         rad_a=np.ascontiguousarray(ra, float), rad_b=np.ascontiguousarray(rb, float),
-        rad_c=np.ascontiguousarray(rc, float), mass_matrix=mass, damping=damping,
+        rad_c=np.ascontiguousarray(rc, float), mass_matrix=mass,
+        **dict(zip(("rad_ptr", "rad_idx", "rad_val"), _compressed_rows(np.asarray(ra, float)),
+                   strict=True)), damping=damping,
         pitch_frequency=pitch.omega, pitch_motion_ratio=pitch.motion_ratio,
     )

@@ -81,7 +81,8 @@ class BatchSimulator:
     def _args(self):
         m = self.model
         return (self.params, self.tables, self.table_dt, self.cmd, m.section_bounds,
-                m.section_areas, m.section_inertias, m.rad_a, m.rad_b, m.rad_c,
+                m.section_areas, m.section_inertias, m.rad_ptr, m.rad_idx, m.rad_val, m.rad_b,
+                m.rad_c,
                 m.tether_code, m.follow, m.linear_mooring)
 
     def advance(self, n_steps: int, record_every: int = 0) -> np.ndarray | None:
@@ -90,9 +91,7 @@ class BatchSimulator:
         rec = self._no_rec
         if record_every > 0:
             rec = np.full((self.n, n_steps // record_every, len(L.CHANNELS)), np.nan)
-        p, tables, dte, cmd, zb, area, inertia, ra, rb, rc, tether, follow, lm = self._args()
-        kernel.advance(self.y, self.t, p, tables, dte, cmd, zb, area, inertia, ra, rb, rc,
-                       tether, follow, lm, self.model.dt, int(n_steps), rec,
+        kernel.advance(self.y, self.t, *self._args(), self.model.dt, int(n_steps), rec,
                        int(record_every), self.events)
         return rec if record_every > 0 else None
 
