@@ -29,6 +29,7 @@ class TetherConfig:
     mass_per_length: float = 0.005  # kg/m, in air
     drag_coefficient: float = 1.2  # normal drag coefficient of the line
     segments: int = 10  # number of segments of the lumped-mass line
+    segment_damping_ratio: float = 0.5  # lumped line: fraction of one segment's critical
 
 
 @dataclass(frozen=True)
@@ -147,7 +148,8 @@ _POSITIVE = {
     "actuators.damper_time_constant", "damping.hull_strips",
 }
 _NON_NEGATIVE = {
-    "tether.axial_damping_ratio", "tether.drag_coefficient", "damping.pitch_ratio",
+    "tether.axial_damping_ratio", "tether.drag_coefficient", "tether.segment_damping_ratio",
+    "damping.pitch_ratio",
     "damping.surge_ratio", "damping.heave_ratio", "damping.hull_drag_coefficient",
 }
 

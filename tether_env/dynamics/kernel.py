@@ -35,6 +35,7 @@ from tether_env.dynamics.layout import (
     P_CMAX,
     P_DAMP,
     P_DRAFT,
+    P_EA,
     P_FB0,
     P_GM0,
     P_HEIGHT,
@@ -44,13 +45,20 @@ from tether_env.dynamics.layout import (
     P_L1,
     P_L2,
     P_MINV,
+    P_NODE_DRAG,
+    P_NODE_M,
+    P_NODE_MA,
+    P_NODE_W,
     P_RATE,
     P_RHOG,
+    P_SEG_C,
+    P_SEG_L0,
     P_STROKE,
     P_TAU_C,
     P_TAU_S,
     P_TEQ,
     P_WEIGHT,
+    TETHER_LUMPED,
     TETHER_RIGID,
     Y_DAMPER,
     Y_RAD,
@@ -132,6 +140,70 @@ def _actuators(y, cmd_s, cmd_c, p, dy):
 
 
 @njit(cache=True)
+def _segment_force(x0, z0, vx0, vz0, x1, z1, vx1, vz1, p):
+    """Tension (N) and unit vector (lower -> upper node) of one line segment; no
+    compression, damping on the rate of elongation."""
+    dx, dz = x1 - x0, z1 - z0
+    length = math.sqrt(dx * dx + dz * dz)
+    ux, uz = dx / length, dz / length
+    stretch = length - p[P_SEG_L0]
+    tension = 0.0
+    if stretch > 0.0:
+        rate = ux * (vx1 - vx0) + uz * (vz1 - vz0)
+        tension = max(p[P_EA] * stretch / p[P_SEG_L0] + p[P_SEG_C] * rate, 0.0)
+    return tension, ux, uz
+
+
+@njit(cache=True)
+def line_rhs(y, base, n_free, p, ax, az, avx, avz, kx, kz, kvx, kvz, fdx, fdz, dy):
+    """Lumped-mass line from the anchor (ax, az) to the keel pin (kx, kz), m and m/s.
+
+    Free nodes sit in y[base:] as (x, z, vx, vz); their derivatives go to dy. (fdx, fdz) is
+    an extra force (N) on the last free node (the keel damper's reaction). Node mass is
+    isotropic plus added mass normal to the line (the mean of the adjacent segments'
+    directions); normal Morison drag in still water; weight less buoyancy.
+    Returns (force on the keel pin x, z in N, tension at the anchor N).
+    """
+    # segment 0: anchor -> node 1 (or the keel if there is no free node)
+    if n_free > 0:
+        x1, z1, vx1, vz1 = y[base], y[base + 1], y[base + 2], y[base + 3]
+    else:
+        x1, z1, vx1, vz1 = kx, kz, kvx, kvz
+    t_prev, ux_prev, uz_prev = _segment_force(ax, az, avx, avz, x1, z1, vx1, vz1, p)
+    t_anchor = t_prev
+    m, ma = p[P_NODE_M], p[P_NODE_MA]
+    for i in range(n_free):
+        k = base + 4 * i
+        x0, z0, vx0, vz0 = y[k], y[k + 1], y[k + 2], y[k + 3]
+        if i + 1 < n_free:
+            x1, z1, vx1, vz1 = y[k + 4], y[k + 5], y[k + 6], y[k + 7]
+        else:
+            x1, z1, vx1, vz1 = kx, kz, kvx, kvz
+        t_next, ux, uz = _segment_force(x0, z0, vx0, vz0, x1, z1, vx1, vz1, p)
+        fx = t_next * ux - t_prev * ux_prev
+        fz = t_next * uz - t_prev * uz_prev - p[P_NODE_W]
+        qx, qz = ux + ux_prev, uz + uz_prev
+        qn = math.sqrt(qx * qx + qz * qz)
+        qx, qz = qx / qn, qz / qn
+        vt = vx0 * qx + vz0 * qz
+        vnx, vnz = vx0 - vt * qx, vz0 - vt * qz
+        vn = math.sqrt(vnx * vnx + vnz * vnz)
+        fx -= p[P_NODE_DRAG] * vn * vnx
+        fz -= p[P_NODE_DRAG] * vn * vnz
+        if i == n_free - 1:
+            fx += fdx
+            fz += fdz
+        # M = m I + ma (I - q q^T)  ->  M^-1 f = (f - (f.q) q)/(m + ma) + (f.q) q / m
+        ft = fx * qx + fz * qz
+        dy[k] = vx0
+        dy[k + 1] = vz0
+        dy[k + 2] = (fx - ft * qx) / (m + ma) + ft * qx / m
+        dy[k + 3] = (fz - ft * qz) / (m + ma) + ft * qz / m
+        t_prev, ux_prev, uz_prev = t_next, ux, uz
+    return -t_prev * ux_prev, -t_prev * uz_prev, t_anchor
+
+
+@njit(cache=True)
 def rhs(y, t, table, dte, cmd_s, cmd_c, p, zb, area, inertia, a_ptr, a_idx, a_val, br, cr,
         tether, follow, linear_mooring, dy, aux):
     """dy/dt of one floater; aux <- (tension at the anchor N, tether angle rad).
@@ -192,6 +264,33 @@ def rhs(y, t, table, dte, cmd_s, cmd_c, p, zb, area, inertia, a_ptr, a_idx, a_va
     r = math.sqrt(r2)
     th1 = math.atan2(px, pz)
     th1d = (vpx * pz - px * vpz) / r2
+    if tether == TETHER_LUMPED:
+        base = Y_RAD + nr
+        n_free = (y.shape[0] - base) // 4
+        # keel-hinge damper on the rotation relative to the last segment
+        if n_free > 0:
+            k = base + 4 * (n_free - 1)
+            dx, dz = px - y[k], pz - y[k + 1]
+            dvx, dvz = vpx - y[k + 2], vpz - y[k + 3]
+        else:
+            dx, dz, dvx, dvz = px, pz + s, vpx, vpz + sd
+        d2 = dx * dx + dz * dz
+        w_rel = vth - (dvx * dz - dx * dvz) / d2
+        fdx = c_d * w_rel * dz / d2
+        fdz = -c_d * w_rel * dx / d2
+        fx, fz, tension = line_rhs(y, base, n_free, p, 0.0, -s, 0.0, -sd, px, pz, vpx, vpz,
+                                   -fdx, -fdz, dy)
+        fx += fdx
+        fz += fdz
+        q0 += fx
+        q1 += fz
+        q2 += -l2 * cs * fx + l2 * sn * fz - c_d * w_rel
+        dy[3] = m0 * q0 + m1 * q1 + m2 * q2
+        dy[4] = m3 * q0 + m4 * q1 + m5 * q2
+        dy[5] = m6 * q0 + m7 * q1 + m8 * q2
+        aux[0], aux[1] = tension, th1
+        return
+
     # keel-hinge rotary damper: moment on the floater, reaction through the massless tether
     w_rel = vth - th1d
     fdx = c_d * w_rel * pz / r2

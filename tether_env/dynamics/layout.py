@@ -28,7 +28,15 @@ P_CMAX = 33  # N m s/rad, keel damper coefficient limit
 P_TAU_C = 34  # s, damper valve lag
 P_BAUM = 35  # 1/s, Baumgarte constant of the rigid constraint
 P_HEIGHT = 36  # m, hull height
-N_PARAM = 37
+# lumped-mass line (tether="lumped"): N segments, N - 1 free nodes
+P_SEG_L0 = 37  # m, unstretched segment length
+P_EA = 38  # N, axial stiffness EA
+P_SEG_C = 39  # N s/m, segment damping on its rate of elongation
+P_NODE_M = 40  # kg, node mass (in air)
+P_NODE_MA = 41  # kg, node added mass normal to the line
+P_NODE_W = 42  # N, node weight less buoyancy
+P_NODE_DRAG = 43  # kg/m, 1/2 rho C_dn d l0 (normal Morison drag)
+N_PARAM = 44
 
 # --- state vector y ------------------------------------------------------------------------
 Y_X, Y_Z, Y_TH = 0, 1, 2  # m, m, rad: CoG surge, heave (from rest), pitch
@@ -36,6 +44,7 @@ Y_VX, Y_VZ, Y_VTH = 3, 4, 5  # m/s, m/s, rad/s
 Y_STROKE = 6  # m, tensioner stroke (positive pays out line: longer tether, lower tension)
 Y_DAMPER = 7  # N m s/rad, present keel-damper coefficient
 Y_RAD = 8  # first radiation-memory state; n_rad of them follow
+# then, for the lumped line, 4 slots per free node from the anchor up: x, z, vx, vz
 
 # --- model switches -----------------------------------------------------------------------
 TETHER_RIGID, TETHER_ELASTIC, TETHER_LUMPED = 0, 1, 2

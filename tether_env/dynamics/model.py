@@ -68,28 +68,85 @@ class FloaterModel:
         return TETHERS[self.tether]
 
     @property
+    def n_free_nodes(self) -> int:
+        """Free nodes of the lumped line (0 for the massless tethers)."""
+        return self.cfg.tether.segments - 1 if self.tether == "lumped" else 0
+
+    @property
     def n_state(self) -> int:
-        return L.Y_RAD + self.rad_a.shape[0]
+        return L.Y_RAD + self.rad_a.shape[0] + 4 * self.n_free_nodes
 
-    def rest_state(self) -> np.ndarray:
-        """State vector at static equilibrium (zero stroke, damper off)."""
-        return np.zeros(self.n_state)
+    def rest_state(self, cfg: FloaterConfig | None = None) -> np.ndarray:
+        """State vector at static equilibrium (zero stroke, damper off) of this design or
+        of an installation variant `cfg`; the lumped line hangs in its static shape."""
+        y = np.zeros(self.n_state)
+        if self.n_free_nodes:
+            base = L.Y_RAD + self.rad_a.shape[0]
+            y[base + 1::4] = line_statics(cfg or self.cfg)["node_heights"]
+        return y
 
-    def mode_state(self, pitch: float) -> np.ndarray:
+    def mode_state(self, pitch: float, cfg: FloaterConfig | None = None) -> np.ndarray:
         """At rest in the pitch mode shape: theta2 = pitch, theta1 = lambda theta2 (exact
-        constraint geometry, so the tether keeps its static stretch)."""
-        y = self.rest_state()
+        constraint geometry, so the tether keeps its static stretch; lumped nodes on the
+        chord at their static fractions)."""
+        cfg = cfg or self.cfg
+        y = self.rest_state(cfg)
         th1 = self.pitch_motion_ratio * pitch
-        l1, l2 = self.cfg.tether.length, self.cfg.cog_height
+        l1, l2 = cfg.tether.length, cfg.cog_height
         y[L.Y_X] = l1 * np.sin(th1) + l2 * np.sin(pitch)
         y[L.Y_Z] = l1 * (np.cos(th1) - 1) + l2 * (np.cos(pitch) - 1)
         y[L.Y_TH] = pitch
+        if self.n_free_nodes:
+            base = L.Y_RAD + self.rad_a.shape[0]
+            frac = line_statics(cfg)["node_heights"] / l1
+            y[base::4] = frac * l1 * np.sin(th1)
+            y[base + 1::4] = frac * l1 * np.cos(th1)
         return y
 
     def params_for(self, cfg: FloaterConfig) -> np.ndarray:
         """Parameter row for an installation variant of the same hull (e.g. another
         pretension via FloaterConfig.with_pretension); mass and hydrodynamics are shared."""
         return _param_row(cfg, self.mass_matrix, self.damping.matrix, self.dt)
+
+
+def line_statics(cfg: FloaterConfig) -> dict:
+    """Static shape of the lumped line carrying T_eq at the keel: unstretched segment length
+    l0 (m), node mass and normal added mass (kg), node weight less buoyancy (N), node
+    heights above the anchor (m), segment tensions from the anchor up (N)."""
+    tc = cfg.tether
+    n = tc.segments
+    area = np.pi * tc.diameter**2 / 4
+    t_eq = cfg.buoyancy - cfg.weight
+    # node weights depend on l0 and l0 on the tensions: two fixed-point passes suffice
+    l0 = tc.length / n
+    for _ in range(3):
+        w_node = (tc.mass_per_length - cfg.rho * area) * cfg.g * l0
+        tensions = t_eq - (n - 1 - np.arange(n)) * w_node
+        l0 = tc.length / np.sum(1 + tensions / tc.axial_stiffness)
+    stretched = l0 * (1 + tensions / tc.axial_stiffness)
+    return {"l0": float(l0), "node_mass": tc.mass_per_length * l0,
+            "node_added_mass": cfg.rho * area * l0, "node_weight": float(w_node),
+            "node_heights": np.cumsum(stretched)[:-1], "tensions": tensions}
+
+
+def _line_params(p: np.ndarray, cfg: FloaterConfig) -> None:
+    tc = cfg.tether
+    st = line_statics(cfg)
+    k_seg = tc.axial_stiffness / st["l0"]
+    p[L.P_SEG_L0] = st["l0"]
+    p[L.P_EA] = tc.axial_stiffness
+    p[L.P_SEG_C] = 2 * tc.segment_damping_ratio * np.sqrt(k_seg * st["node_mass"])
+    p[L.P_NODE_M] = st["node_mass"]
+    p[L.P_NODE_MA] = st["node_added_mass"]
+    p[L.P_NODE_W] = st["node_weight"]
+    p[L.P_NODE_DRAG] = 0.5 * cfg.rho * tc.drag_coefficient * tc.diameter * st["l0"]
+
+
+def lumped_dt(cfg: FloaterConfig) -> float:
+    """Explicit step (s) of the lumped line: one radian of its highest axial mode,
+    2 sqrt(k_seg / m_node)."""
+    st = line_statics(cfg)
+    return float(1.0 / (2 * np.sqrt(cfg.tether.axial_stiffness / st["l0"] / st["node_mass"])))
 
 
 def _param_row(cfg: FloaterConfig, mass: np.ndarray, damp: np.ndarray, dt: float) -> np.ndarray:
@@ -119,6 +176,7 @@ def _param_row(cfg: FloaterConfig, mass: np.ndarray, damp: np.ndarray, dt: float
     p[L.P_TAU_C] = a.damper_time_constant
     p[L.P_BAUM] = 0.1 / dt
     p[L.P_HEIGHT] = cfg.height
+    _line_params(p, cfg)
     return p
 
 
@@ -151,8 +209,6 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
                                  (radiation, RADIATION, "radiation")):
         if value not in allowed:
             raise ConfigError(f"unknown {what} {value!r}: choose from {', '.join(allowed)}")
-    if tether == "lumped":
-        raise ConfigError("the lumped tether is not implemented yet; use rigid or elastic")
     db = db if db is not None else database.load_for(cfg)
     pitch, _ = coupled_modes(cfg, db)
     rigid = np.diag([cfg.mass, cfg.mass, cfg.pitch_inertia])
@@ -174,6 +230,8 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
         fastest = 0.0
     damping = dataclasses.replace(damping, matrix=damping.matrix + extra)
     dt = dt or default_dt(cfg, mass, fastest)
+    if tether == "lumped":
+        dt = min(dt, lumped_dt(cfg))
     bounds = geometry.section_bounds(cfg.sections)
     dia = np.array([s.diameter for s in cfg.sections])
     return FloaterModel(

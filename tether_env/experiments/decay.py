@@ -33,7 +33,7 @@ def run_decay(cfg: FloaterConfig, pitch: float = 0.05, duration: float = 30.0,
     """Release from theta2 = `pitch` rad, theta1 = lambda theta2, and analyse the decay."""
     model = model or build_model(cfg, tether=tether, ablation=ablation, dt=dt)
     sim = BatchSimulator(model, 1)
-    sim.reset([0], state=model.mode_state(pitch), params=model.params_for(cfg))
+    sim.reset([0], state=model.mode_state(pitch, cfg), params=model.params_for(cfg))
     every = max(1, int(round(RECORD_DT / model.dt)))
     rec = sim.advance(int(round(duration / model.dt)), record_every=every)[0]
     events = sim.events_of(0)

@@ -86,7 +86,7 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
     for i, case in enumerate(cases):
         variant = cfg if case.pretension is None else cfg.with_pretension(case.pretension)
         kick = perturbation * rng.standard_normal()
-        sim.reset([i], state=model.mode_state(kick), params=model.params_for(variant),
+        sim.reset([i], state=model.mode_state(kick, variant), params=model.params_for(variant),
                   table=excitation_table(db, case.omega, case.amplitude, duration, ramp))
     every = max(1, int(round(RECORD_DT / model.dt)))
     n_steps = int(round(duration / model.dt))

@@ -140,13 +140,14 @@ def build_database(cfg: FloaterConfig, omega=None, panel_size=None, n_theta=None
             f"rad/s (its finite-depth Green function fails at small k h); raise bem.omega_min")
     khs = np.asarray(hydrostatics["hydrostatic_stiffness"].sel(
         influenced_dof=order, radiating_dof=order).values, float)
+    size = panel_size or cfg.bem.panel_size
     return HydroDatabase(
         omega=np.asarray(omega, float), added_mass=am, radiation_damping=rd,
         froude_krylov=fk, diffraction=dif, hydrostatic_stiffness=khs,
         water_depth=cfg.water_depth, draft=cfg.draft, cog_height=cfg.cog_height,
         rho=cfg.rho, g=cfg.g, floater=cfg.name,
-        attrs={"capytaine_version": cpt.__version__, "panel_size": panel_size or cfg.bem.panel_size,
+        attrs={"capytaine_version": cpt.__version__, "panel_size": size,
                "n_theta": n_theta or cfg.bem.n_theta, "n_panels": int(body.mesh.nb_faces),
-               "lid": f"interior lid at z = {-lid_depth(cfg, panel_size or cfg.bem.panel_size):.4g} m",
+               "lid": f"interior lid at z = {-lid_depth(cfg, size):.4g} m",
                "capytaine_disp_volume": float(hydrostatics["disp_volume"])},
     )
