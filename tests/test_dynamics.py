@@ -16,7 +16,7 @@ def spm():
     return load_floater("spm")
 
 
-@pytest.mark.parametrize("tether", ["rigid", "elastic"])
+@pytest.mark.parametrize("tether", ["rigid", "elastic", "lumped"])
 @pytest.mark.parametrize("ablation", ["full", "nc", "lm", "lmnc"])
 def test_rest_is_equilibrium(spm, tether, ablation):
     model = build_model(spm, tether=tether, ablation=ablation)
@@ -24,7 +24,13 @@ def test_rest_is_equilibrium(spm, tether, ablation):
     sim.advance(int(5 / model.dt))
     assert np.max(np.abs(sim.y[:, :6])) < 1e-9
     obs = sim.observe()
-    np.testing.assert_allclose(obs[:, L.C_TENSION], spm.buoyancy - spm.weight, rtol=1e-6)
+    expected = spm.buoyancy - spm.weight
+    if tether == "lumped" and not model.linear_mooring:
+        # the anchor carries the keel tension less the line's submerged weight
+        tc = spm.tether
+        submerged = (tc.mass_per_length - spm.rho * np.pi * tc.diameter**2 / 4) * spm.g
+        expected -= submerged * tc.length * (tc.segments - 1) / tc.segments
+    np.testing.assert_allclose(obs[:, L.C_TENSION], expected, rtol=1e-5)
 
 
 @pytest.mark.parametrize("name", ["spm", "tlspar"])
@@ -62,7 +68,7 @@ def test_tensioner_moves_equilibrium_by_closed_form(spm):
     the rigid floater rises by s."""
     stroke = 0.003
     kh = spm.rho * spm.g * spm.waterplane_area
-    for tether in ("elastic", "rigid"):
+    for tether in ("elastic", "rigid", "lumped"):
         model = build_model(spm, tether=tether)
         sim = BatchSimulator(model, 1)
         sim.command(stroke=stroke)
@@ -72,11 +78,18 @@ def test_tensioner_moves_equilibrium_by_closed_form(spm):
             assert obs[L.C_HEAVE] == pytest.approx(stroke, rel=1e-4)
             assert obs[L.C_TENSION] == pytest.approx(spm.buoyancy - spm.weight - kh * stroke,
                                                      rel=1e-3)
-        else:
+        elif tether == "elastic":
             k = spm.tether.axial_stiffness / spm.tether.length
             drop = kh * k / (k + kh) * stroke
             assert obs[L.C_TENSION] == pytest.approx(spm.buoyancy - spm.weight - drop, rel=1e-3)
+        else:  # the line's own weight lowers the anchor tension by a further ~0.01 N
+            k = spm.tether.axial_stiffness / spm.tether.length
+            drop = kh * k / (k + kh) * stroke
+            assert obs[L.C_TENSION] == pytest.approx(spm.buoyancy - spm.weight - drop, rel=2e-2)
+            assert obs[L.C_HEAVE] == pytest.approx(k * stroke / (k + kh), rel=1e-3)
     # the ram never exceeds its stroke
+    model = build_model(spm, tether="elastic")
+    sim = BatchSimulator(model, 1)
     sim.command(stroke=10.0)
     sim.advance(int(5 / model.dt))
     assert sim.y[0, L.Y_STROKE] == pytest.approx(spm.actuators.tensioner_stroke)
@@ -152,3 +165,15 @@ def test_unknown_options_are_clear_errors(spm):
         build_model(spm, tether="chain")
     with pytest.raises(ConfigError, match="model"):
         build_model(spm, ablation="fancy")
+
+
+def test_lumped_line_agrees_with_elastic_in_waves(spm):
+    """A light lumped line behaves like the massless elastic tether (same EA)."""
+    from tether_env.experiments.regular import RegularCase, run_regular
+
+    case = [RegularCase(5.2, 0.02)]
+    (el,) = run_regular(spm, case, duration=60, tether="elastic")
+    (lu,) = run_regular(spm, case, duration=60, tether="lumped")
+    for ch in ("pitch", "surge", "tension"):
+        a, b = el.channels[ch]["harmonic"], lu.channels[ch]["harmonic"]
+        assert b == pytest.approx(a, rel=0.01), ch

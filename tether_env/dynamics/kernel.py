@@ -273,12 +273,13 @@ def rhs(y, t, table, dte, cmd_s, cmd_c, p, zb, area, inertia, a_ptr, a_idx, a_va
             dx, dz = px - y[k], pz - y[k + 1]
             dvx, dvz = vpx - y[k + 2], vpz - y[k + 3]
         else:
-            dx, dz, dvx, dvz = px, pz + s, vpx, vpz + sd
+            dx, dz, dvx, dvz = px, pz - s, vpx, vpz - sd
         d2 = dx * dx + dz * dz
         w_rel = vth - (dvx * dz - dx * dvz) / d2
         fdx = c_d * w_rel * dz / d2
         fdz = -c_d * w_rel * dx / d2
-        fx, fz, tension = line_rhs(y, base, n_free, p, 0.0, -s, 0.0, -sd, px, pz, vpx, vpz,
+        # the ram paying out s of line is the anchor raised by s
+        fx, fz, tension = line_rhs(y, base, n_free, p, 0.0, s, 0.0, sd, px, pz, vpx, vpz,
                                    -fdx, -fdz, dy)
         fx += fdx
         fz += fdz
