@@ -19,8 +19,11 @@ from tether_env.experiments.validation import (
 )
 
 pytestmark = pytest.mark.slow
-TETHERS = ["elastic", "rigid"]
+TETHERS = ["elastic", "rigid", "lumped"]
 A_SPM03 = 0.0344  # m
+# the lumped line steps at ~14 us (its axial mode): scan it on coarser grids
+SCAN = {"lumped": np.arange(9.2, 10.21, 0.2)}
+PRETENSION_FACTORS = {"lumped": np.array([0.8, 0.85, 0.9, 1.0])}
 
 
 @pytest.fixture(scope="module")
@@ -40,7 +43,8 @@ def decay(spm, tether):
 
 @pytest.fixture(scope="module")
 def scan(spm, tether):
-    return tongue_scan(spm, A_SPM03, np.arange(8.6, 11.001, 0.1), tether=tether)
+    return tongue_scan(spm, A_SPM03, SCAN.get(tether, np.arange(8.6, 11.001, 0.1)),
+                       tether=tether)
 
 
 @pytest.fixture(scope="module")
@@ -57,14 +61,15 @@ def test_free_decay(decay):
 def test_subharmonic_tongue_contains_twice_the_decay_frequency(scan, decay):
     assert scan["bands"], "no frequency where sub-harmonic pitch exceeds harmonic"
     two_w1 = 2 * decay.decay.frequency
-    hits = [(lo or 8.6, hi or 11.0) for lo, hi in scan["bands"]
-            if (lo or 8.6) * 0.97 <= two_w1 <= (hi or 11.0) * 1.03]
+    w_lo, w_hi = scan["omega"][0], scan["omega"][-1]
+    hits = [(lo or w_lo, hi or w_hi) for lo, hi in scan["bands"]
+            if (lo or w_lo) * 0.97 <= two_w1 <= (hi or w_hi) * 1.03]
     assert hits, f"bands {scan['bands']} miss 2 w1 = {two_w1:.3f} rad/s"
 
 
 def test_spm03_observation_reproduced_within_30_percent_pretension(spm, tether):
     spm03 = next(c for c in SPM if c.name == "SPM_03")
-    factors = np.arange(0.70, 1.301, 0.05)
+    factors = PRETENSION_FACTORS.get(tether, np.arange(0.70, 1.301, 0.05))
     res = pretension_scan(spm, spm03, factors, tether=tether)
     assert np.any(res["ratio"] > 1.0), dict(zip(res["pretension"], res["ratio"], strict=True))
 
@@ -92,8 +97,9 @@ def test_rigid_flags_the_slack_cases(paper, tether):
 def ablations(spm, scan, decay, tether):
     """Runs at the centre of the tongue (midpoint of the band holding 2 w1) per ablation."""
     two_w1 = 2 * decay.decay.frequency
-    lo, hi = next((lo or 8.6, hi or 11.0) for lo, hi in scan["bands"]
-                  if (lo or 8.6) * 0.97 <= two_w1 <= (hi or 11.0) * 1.03)
+    w_lo, w_hi = scan["omega"][0], scan["omega"][-1]
+    lo, hi = next((lo or w_lo, hi or w_hi) for lo, hi in scan["bands"]
+                  if (lo or w_lo) * 0.97 <= two_w1 <= (hi or w_hi) * 1.03)
     case = [RegularCase(0.5 * (lo + hi), A_SPM03)]
     return {ab: run_regular(spm, case, duration=300, tether=tether, ablation=ab)[0]
             for ab in ("full", "nc", "lm", "lmnc")}
@@ -131,6 +137,8 @@ def test_halving_the_step(spm, tether):
 
     cases = [RegularCase(9.8, A_SPM03), RegularCase(9.0, A_SPM03, 1.19),
              RegularCase(5.2, 0.03173), RegularCase(12.6, 0.01793)]
+    if tether == "lumped":
+        cases = cases[:2]
     base = build_model(spm, tether=tether)
     a = run_regular(spm, cases, duration=300, model=base)
     b = run_regular(spm, cases, duration=300, tether=tether, dt=base.dt / 2)

@@ -61,3 +61,20 @@ def fit_linear_damping(cfg: FloaterConfig, db: HydroDatabase,
         cfg.rho * cfg.g * cfg.waterplane_area * (cfg.mass + a33))
     matrix = np.array([[c11, 0.0, c15], [0.0, c33, 0.0], [c15, 0.0, c55]])
     return LinearDamping(matrix, omegas, targets, tuple(rad))
+
+
+def morison_equivalent_ratio(model, amplitude: float) -> float:
+    """Equivalent linear damping ratio of the pitch mode from the hull strips' Morison drag
+    at pitch amplitude `amplitude` (rad): per strip c_eq = 8/(3 pi) k |v|, v the strip's
+    normal velocity amplitude in the mode (Borgman's energy equivalence)."""
+    cfg = model.cfg
+    lam, w = model.pitch_motion_ratio, model.pitch_frequency
+    # mode shape per unit pitch: X = L1 lambda + L2 (CoG), strip normal displacement X + arm
+    x_cog = cfg.tether.length * lam + cfg.cog_height
+    arms = model.strip_heights - cfg.cog_height
+    disp = x_cog + arms
+    c_modal = float(np.sum(8 / (3 * np.pi) * model.strip_drag * np.abs(disp) * w * amplitude
+                           * disp**2))
+    phi = np.array([x_cog, 0.0, 1.0])
+    modal_mass = float(phi @ model.mass_matrix @ phi)
+    return c_modal / (2 * w * modal_mass)

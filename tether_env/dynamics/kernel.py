@@ -121,6 +121,35 @@ def hydrostatics(z, th, p, zb, area, inertia, follow):
 
 
 @njit(cache=True)
+def hull_drag(x, z, th, vx, vz, vth, t, kin, dte, strip_z, strip_k, l2):
+    """Morison drag of the hull strips normal to the axis, relative to the water.
+
+    strip_z (m above the keel), strip_k = 1/2 rho C_D D h (kg/m) per strip; kin (n_t, 2 n)
+    holds the water velocity (u, w) at each strip's mean depth every dte s. Returns the
+    generalised force (F_x N, F_z N, M_y N m) about the CoG.
+    """
+    n = strip_z.shape[0]
+    if n == 0:
+        return 0.0, 0.0, 0.0
+    sn, cs = math.sin(th), math.cos(th)
+    nt = kin.shape[0]
+    u = t / dte
+    j = min(max(int(math.floor(u)), 0), nt - 2)
+    f = min(max(u - j, 0.0), 1.0)
+    fx = fz = m = 0.0
+    for i in range(n):
+        arm = strip_z[i] - l2
+        uw = (1.0 - f) * kin[j, 2 * i] + f * kin[j + 1, 2 * i]
+        ww = (1.0 - f) * kin[j, 2 * i + 1] + f * kin[j + 1, 2 * i + 1]
+        vn = (vx + arm * cs * vth - uw) * cs - (vz - arm * sn * vth - ww) * sn
+        fn = -strip_k[i] * abs(vn) * vn
+        fx += fn * cs
+        fz -= fn * sn
+        m += arm * fn
+    return fx, fz, m
+
+
+@njit(cache=True)
 def _actuators(y, cmd_s, cmd_c, p, dy):
     """Ram stroke (first-order lag, rate and stroke limited) and damper valve lag.
 
@@ -204,13 +233,18 @@ def line_rhs(y, base, n_free, p, ax, az, avx, avz, kx, kz, kvx, kvz, fdx, fdz, d
 
 
 @njit(cache=True)
-def rhs(y, t, table, dte, cmd_s, cmd_c, p, zb, area, inertia, a_ptr, a_idx, a_val, br, cr,
-        tether, follow, linear_mooring, dy, aux):
+def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux):
     """dy/dt of one floater; aux <- (tension at the anchor N, tether angle rad).
+
+    shared = (section bounds, areas, inertias, strip heights, strip drag constants, A_r row
+    pointers, indices, values, B_r, C_r) of the design; flags = (tether model, following
+    hydrostatics, linear mooring).
 
     The radiation matrix A_r comes in compressed-row form (a_ptr, a_idx, a_val): it is
     block diagonal, so this is several times cheaper than a dense product.
     """
+    zb, area, inertia, strip_z, strip_k, a_ptr, a_idx, a_val, br, cr = shared
+    tether, follow, linear_mooring = flags
     x, z, th = y[0], y[1], y[2]
     vx, vz, vth = y[3], y[4], y[5]
     dy[0], dy[1], dy[2] = vx, vz, vth
@@ -219,6 +253,10 @@ def rhs(y, t, table, dte, cmd_s, cmd_c, p, zb, area, inertia, a_ptr, a_idx, a_va
     c_d = max(y[Y_DAMPER], 0.0)
 
     e0, e1, e2 = excitation_at(table, dte, t)
+    d0, d1, d2 = hull_drag(x, z, th, vx, vz, vth, t, kin, dte, strip_z, strip_k, p[P_L2])
+    e0 += d0
+    e1 += d1
+    e2 += d2
     fb, mhs = hydrostatics(z, th, p, zb, area, inertia, follow)
     q0 = e0 - (p[P_DAMP] * vx + p[P_DAMP + 1] * vz + p[P_DAMP + 2] * vth)
     q1 = e1 + fb - p[P_WEIGHT] - (p[P_DAMP + 3] * vx + p[P_DAMP + 4] * vz
@@ -359,8 +397,8 @@ def _update_events(ev, tension, dt, rigid):
 
 
 @njit(cache=True, parallel=True)
-def advance(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, a_ptr, a_idx, a_val, br,
-            cr, tether, follow, linear_mooring, dt, n_steps, rec, rec_every, events):
+def advance(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps, rec,
+            rec_every, events):
     """Advance every floater by `n_steps` RK4 steps of `dt` s, in place.
 
     y_all (n, ny) states, t_all (n,) times s, p_all (n, N_PARAM), tables (n, n_t, 3) force
@@ -370,11 +408,12 @@ def advance(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, a_ptr, a_i
     """
     n, ny = y_all.shape
     n_rec = rec.shape[1]
-    rigid = tether == TETHER_RIGID
+    rigid = flags[0] == TETHER_RIGID
     for e in prange(n):
         y = y_all[e]
         p = p_all[e]
         table = tables[e]
+        kin = kins[e]
         ev = events[e]
         cs_, cc_ = cmd[e, 0], cmd[e, 1]
         k1 = np.empty(ny)
@@ -388,8 +427,7 @@ def advance(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, a_ptr, a_i
         for k in range(n_steps):
             if ev[E_NONFINITE] > 0.0:
                 break
-            rhs(y, t, table, dte, cs_, cc_, p, zb, area, inertia, a_ptr, a_idx, a_val,
-                br, cr, tether, follow, linear_mooring, k1, aux)
+            rhs(y, t, table, kin, dte, cs_, cc_, p, shared, flags, k1, aux)
             if rec_every > 0 and k % rec_every == 0:
                 slot = k // rec_every
                 if slot < n_rec:
@@ -401,16 +439,13 @@ def advance(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, a_ptr, a_i
             _update_events(ev, aux[0], dt, rigid)
             for i in range(ny):
                 tmp[i] = y[i] + 0.5 * dt * k1[i]
-            rhs(tmp, t + 0.5 * dt, table, dte, cs_, cc_, p, zb, area, inertia, a_ptr, a_idx, a_val,
-                br, cr, tether, follow, linear_mooring, k2, aux_dummy)
+            rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k2, aux_dummy)
             for i in range(ny):
                 tmp[i] = y[i] + 0.5 * dt * k2[i]
-            rhs(tmp, t + 0.5 * dt, table, dte, cs_, cc_, p, zb, area, inertia, a_ptr, a_idx, a_val,
-                br, cr, tether, follow, linear_mooring, k3, aux_dummy)
+            rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k3, aux_dummy)
             for i in range(ny):
                 tmp[i] = y[i] + dt * k3[i]
-            rhs(tmp, t + dt, table, dte, cs_, cc_, p, zb, area, inertia, a_ptr, a_idx, a_val,
-                br, cr, tether, follow, linear_mooring, k4, aux_dummy)
+            rhs(tmp, t + dt, table, kin, dte, cs_, cc_, p, shared, flags, k4, aux_dummy)
             ok = True
             for i in range(ny):
                 y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -423,17 +458,15 @@ def advance(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, a_ptr, a_i
 
 
 @njit(cache=True)
-def observe(y_all, t_all, p_all, tables, dte, cmd, zb, area, inertia, a_ptr, a_idx, a_val,
-            br, cr,
-            tether, follow, linear_mooring, out):
+def observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out):
     """Channels (pitch, surge, heave, tether angle, tension) of every floater now -> out (n, 5)."""
     n, ny = y_all.shape
     dy = np.empty(ny)
     aux = np.empty(2)
     for e in range(n):
         y = y_all[e]
-        rhs(y, t_all[e], tables[e], dte, cmd[e, 0], cmd[e, 1], p_all[e], zb, area, inertia,
-            a_ptr, a_idx, a_val, br, cr, tether, follow, linear_mooring, dy, aux)
+        rhs(y, t_all[e], tables[e], kins[e], dte, cmd[e, 0], cmd[e, 1], p_all[e], shared, flags,
+            dy, aux)
         out[e, C_PITCH] = y[2]
         out[e, C_SURGE] = y[0]
         out[e, C_HEAVE] = y[1]

@@ -50,6 +50,8 @@ class FloaterModel:
     rad_ptr: np.ndarray  # (n_r + 1,) int64: A_r in compressed rows (block diagonal)
     rad_idx: np.ndarray  # (nnz,) int64 column indices
     rad_val: np.ndarray  # (nnz,) values, 1/s
+    strip_heights: np.ndarray  # (n_strips,) m above the keel (Morison hull drag; 0 strips if off)
+    strip_drag: np.ndarray  # (n_strips,) kg/m, 1/2 rho C_D D h of each strip
     mass_matrix: np.ndarray  # (3, 3) rigid body + A(inf) (or A(omega_ref))
     damping: LinearDamping
     pitch_frequency: float  # rad/s, coupled linear pitch mode
@@ -66,6 +68,10 @@ class FloaterModel:
     @property
     def tether_code(self) -> int:
         return TETHERS[self.tether]
+
+    @property
+    def n_strips(self) -> int:
+        return int(self.strip_heights.shape[0])
 
     @property
     def n_free_nodes(self) -> int:
@@ -107,6 +113,18 @@ class FloaterModel:
         """Parameter row for an installation variant of the same hull (e.g. another
         pretension via FloaterConfig.with_pretension); mass and hydrodynamics are shared."""
         return _param_row(cfg, self.mass_matrix, self.damping.matrix, self.dt)
+
+
+def hull_strips(cfg: FloaterConfig) -> tuple[np.ndarray, np.ndarray]:
+    """Strips of the wetted hull at rest: mid-heights above the keel (m) and their Morison
+    constants 1/2 rho C_D D h (kg/m)."""
+    n = cfg.damping.hull_strips
+    h = cfg.draft / n
+    mid = (np.arange(n) + 0.5) * h
+    bounds = geometry.section_bounds(cfg.sections)
+    idx = np.clip(np.searchsorted(bounds, mid, side="right") - 1, 0, len(cfg.sections) - 1)
+    dia = np.array([s.diameter for s in cfg.sections])[idx]
+    return mid, 0.5 * cfg.rho * cfg.damping.hull_drag_coefficient * dia * h
 
 
 def line_statics(cfg: FloaterConfig) -> dict:
@@ -228,7 +246,13 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
         damping = fit_linear_damping(cfg, db, include_radiation=True)
         extra = db.interp_damping(pitch.omega)
         fastest = 0.0
-    damping = dataclasses.replace(damping, matrix=damping.matrix + extra)
+    matrix = damping.matrix + extra
+    strip_z, strip_k = np.zeros(0), np.zeros(0)
+    if cfg.damping.model == "morison":
+        # viscous surge/pitch damping from the hull strips instead of the fitted matrix
+        strip_z, strip_k = hull_strips(cfg)
+        matrix = np.diag([0.0, damping.matrix[1, 1], 0.0]) + extra
+    damping = dataclasses.replace(damping, matrix=matrix)
     dt = dt or default_dt(cfg, mass, fastest)
     if tether == "lumped":
         dt = min(dt, lumped_dt(cfg))
@@ -241,6 +265,7 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
         section_inertias=np.pi * dia**4 / 64,
         rad_a=np.ascontiguousarray(ra, float), rad_b=np.ascontiguousarray(rb, float),
         rad_c=np.ascontiguousarray(rc, float), mass_matrix=mass,
+        strip_heights=strip_z, strip_drag=strip_k,
         **dict(zip(("rad_ptr", "rad_idx", "rad_val"), _compressed_rows(np.asarray(ra, float)),
                    strict=True)), damping=damping,
         pitch_frequency=pitch.omega, pitch_motion_ratio=pitch.motion_ratio,

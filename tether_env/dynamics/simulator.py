@@ -39,15 +39,18 @@ class BatchSimulator:
         self.t = np.zeros(n)
         self.params = np.tile(model.params, (n, 1))
         self.tables = np.zeros((n, 4, 3))
+        self.kinematics = np.zeros((n, 4, 2 * model.n_strips))
         self.cmd = np.zeros((n, 2))
         self.events = np.zeros((n, L.N_EVENTS))
         self._no_rec = np.zeros((n, 0, len(L.CHANNELS)))
         self.reset(np.arange(n))
 
     # --- setting up ---------------------------------------------------------------------
-    def reset(self, idx, state=None, table=None, params=None) -> None:
+    def reset(self, idx, state=None, table=None, params=None, kinematics=None) -> None:
         """Put floaters `idx` back to t = 0 with `state` (default rest), force `table`
-        ((n_t, 3) or (len(idx), n_t, 3), default still water) and parameter rows."""
+        ((n_t, 3) or (len(idx), n_t, 3), default still water), parameter rows and, for
+        Morison hull drag, the water velocity at the strips ((n_t, 2 n_strips), same
+        sampling as the table; default still water)."""
         idx = np.atleast_1d(idx)
         self.y[idx] = self.model.rest_state() if state is None else state
         self.t[idx] = 0.0
@@ -56,17 +59,9 @@ class BatchSimulator:
         self.events[idx, L.E_TMIN] = np.inf
         self.events[idx, L.E_TMAX] = -np.inf
         self.params[idx] = self.model.params if params is None else params
-        if table is not None:
-            table = np.asarray(table, float)
-            n_t = table.shape[-2]
-            if n_t != self.tables.shape[1]:
-                grown = np.zeros((self.n, n_t, 3))
-                keep = min(n_t, self.tables.shape[1])
-                grown[:, :keep] = self.tables[:, :keep]
-                self.tables = grown
-            self.tables[idx] = table
-        else:
-            self.tables[idx] = 0.0
+        self.tables = _store(self.tables, idx, table, 3)
+        if self.model.n_strips:
+            self.kinematics = _store(self.kinematics, idx, kinematics, 2 * self.model.n_strips)
 
     def command(self, stroke=None, damper=None, idx=None) -> None:
         """Actuator commands in physical units: ram stroke (m, + pays out line) and keel
@@ -80,10 +75,11 @@ class BatchSimulator:
     # --- running ------------------------------------------------------------------------
     def _args(self):
         m = self.model
-        return (self.params, self.tables, self.table_dt, self.cmd, m.section_bounds,
-                m.section_areas, m.section_inertias, m.rad_ptr, m.rad_idx, m.rad_val, m.rad_b,
-                m.rad_c,
-                m.tether_code, m.follow, m.linear_mooring)
+        shared = (m.section_bounds, m.section_areas, m.section_inertias, m.strip_heights,
+                  m.strip_drag, m.rad_ptr, m.rad_idx, m.rad_val, m.rad_b, m.rad_c)
+        flags = (m.tether_code, m.follow, m.linear_mooring)
+        return (self.params, self.tables, self.kinematics, self.table_dt, self.cmd, shared,
+                flags)
 
     def advance(self, n_steps: int, record_every: int = 0) -> np.ndarray | None:
         """Step every floater `n_steps` times; with record_every > 0 return the channels
@@ -107,3 +103,20 @@ class BatchSimulator:
                       slack_time=float(ev[L.E_SLACK_TIME]),
                       slack_events=int(ev[L.E_SLACK_EVENTS]), snap_load=float(ev[L.E_SNAP_MAX]),
                       diverged=bool(ev[L.E_NONFINITE] > 0))
+
+
+def _store(buffer: np.ndarray, idx, series, width: int) -> np.ndarray:
+    """Write per-floater time series into `buffer` (n, n_t, width), growing it if needed;
+    None means zeros (still water)."""
+    if series is None:
+        buffer[idx] = 0.0
+        return buffer
+    series = np.asarray(series, float)
+    n_t = series.shape[-2]
+    if n_t != buffer.shape[1]:
+        grown = np.zeros((buffer.shape[0], n_t, width))
+        keep = min(n_t, buffer.shape[1])
+        grown[:, :keep] = buffer[:, :keep]
+        buffer = grown
+    buffer[idx] = series
+    return buffer

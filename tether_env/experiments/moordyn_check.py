@@ -31,6 +31,13 @@ MoorDyn does not compute a force on a Fixed point, GetPointForce gives 0 there);
 `tension_keel` = |tension of the last segment| (GetLineNodeTen at node N); `force_keel` =
 |force MoorDyn returns on the coupled keel point| (the line's net pull on the keel: last
 segment tension plus half a segment of wet weight and drag).
+
+MoorDyn-C quirks met (v2.7.2): tensions are zero until the first Step (so the record starts
+at t = coupling_dt); the Python wrappers GetDt/GetCFL/GetTimeScheme drop their return value
+(cmoordyn.get_dt works); TmaxIC = 0 skips the initial-condition solver (it then logs a
+meaningless "remaining error 1.6e307"), the straight taut line being already static up to
+its own weight, which it takes up within milliseconds; the banner and log go to the C
+stdout (fd 1), redirected here to a file; errors go to stderr.
 """
 
 from __future__ import annotations
@@ -87,8 +94,10 @@ class LineProperties:
         return (self.mass_per_length - self.rho * math.pi * self.diameter ** 2 / 4) * self.g
 
 
-def line_properties(cfg: FloaterConfig, n_segments: int | None = None) -> LineProperties:
-    """The MoorDyn line that matches `cfg`'s tether and the simulator's axial damping."""
+def line_properties(cfg: FloaterConfig, n_segments: int | None = None,
+                    ba: float | None = None) -> LineProperties:
+    """The MoorDyn line that matches `cfg`'s tether and the simulator's axial damping
+    (`ba` N s overrides the internal damping BA = c_ax L1)."""
     from tether_env.dynamics import layout
     from tether_env.dynamics.model import build_model
 
@@ -98,7 +107,8 @@ def line_properties(cfg: FloaterConfig, n_segments: int | None = None) -> LinePr
     c_ax = float(build_model(cfg).params[layout.P_CAX])
     return LineProperties(
         diameter=tc.diameter, mass_per_length=tc.mass_per_length, ea=tc.axial_stiffness,
-        length=tc.length - t_eq / k, span=tc.length, ba=c_ax * tc.length, can=1.0, cat=0.0,
+        length=tc.length - t_eq / k, span=tc.length,
+        ba=c_ax * tc.length if ba is None else float(ba), can=1.0, cat=0.0,
         cdn=tc.drag_coefficient, cdt=0.0, segments=int(n_segments or tc.segments),
         t_eq=t_eq, depth=cfg.water_depth, rho=cfg.rho, g=cfg.g)
 
@@ -166,6 +176,16 @@ def _c_stdout_to(path: Path):
             os.close(saved)
 
 
+def _moordyn_dt(system, fallback: float) -> float:
+    try:
+        import cmoordyn
+
+        value = cmoordyn.get_dt(system)
+        return float(value) if value else fallback
+    except (ImportError, AttributeError, TypeError):
+        return fallback
+
+
 def keel_motion(t: float, omega: float, amp_x: float, amp_z: float, ramp: float):
     """Imposed keel displacement (dx, dz) m and velocity (vx, vz) m/s at t s."""
     r = float(ramp_factor(t, ramp))
@@ -178,16 +198,19 @@ def keel_motion(t: float, omega: float, amp_x: float, amp_z: float, ramp: float)
 def moordyn_imposed_line(cfg: FloaterConfig, omega: float, amp_x: float, amp_z: float,
                          duration: float, n_segments: int | None = None,
                          dt: float | None = None, ramp: float = RAMP,
-                         coupling_dt: float = COUPLING_DT, workdir: str | None = None) -> dict:
+                         coupling_dt: float = COUPLING_DT, workdir: str | None = None,
+                         ba: float | None = None) -> dict:
     """Run MoorDyn for `duration` s with the keel pin moved as in the module docstring.
 
     omega rad/s, amp_x/amp_z m, dt = MoorDyn's dtM (default `stable_dt`), coupling_dt s
-    between imposed positions (and samples). Returns dict(t s, tension_anchor N,
-    tension_keel N, force_keel N, wall_time s (stepping only), dt s, props, log path).
+    between imposed positions (and samples), ba N s: internal damping other than c_ax L1.
+    Returns dict(t s (from coupling_dt: MoorDyn fills its tensions during a step, so t = 0
+    is not sampled), tension_anchor N, tension_keel N, force_keel N, wall_time s (stepping
+    only), dt s, props, log: path of MoorDyn's captured stdout if `workdir` was given).
     """
     import moordyn
 
-    props = line_properties(cfg, n_segments)
+    props = line_properties(cfg, n_segments, ba)
     dt = float(dt or stable_dt(props))
     tmp = tempfile.TemporaryDirectory(prefix="tether_md_") if workdir is None else None
     root = Path(workdir or tmp.name)
@@ -206,9 +229,11 @@ def moordyn_imposed_line(cfg: FloaterConfig, omega: float, amp_x: float, amp_z: 
             try:
                 x = rest.tolist()
                 if moordyn.Init(system, x, [0.0, 0.0, 0.0]) != 0:
-                    raise RuntimeError(f"MoorDyn Init failed (see {log})")
+                    raise RuntimeError("MoorDyn Init failed")
                 line = moordyn.GetLine(system, 1)
                 nseg = props.segments
+                # moordyn.GetDt drops its return value (v2.7.2 wrapper): ask cmoordyn
+                dt_used = _moordyn_dt(system, dt)
 
                 def sample(i, force):
                     ten_a[i] = math.sqrt(sum(c * c for c in moordyn.GetLineNodeTen(line, 0)))
@@ -225,9 +250,12 @@ def moordyn_imposed_line(cfg: FloaterConfig, omega: float, amp_x: float, amp_z: 
                 wall = time.perf_counter() - wall0
             finally:
                 moordyn.Close(system)
+    except RuntimeError as exc:
+        tail = log.read_text(errors="replace")[-600:] if log.exists() else ""
+        raise RuntimeError(f"{exc} (dtM = {dt:.3g} s); MoorDyn's output ends:\n{tail}") from exc
     finally:
         if tmp is not None:
             tmp.cleanup()
     return {"t": t[1:], "tension_anchor": ten_a, "tension_keel": ten_k, "force_keel": f_keel,
-            "wall_time": wall, "dt": dt, "props": props,
+            "wall_time": wall, "dt": dt_used, "props": props,
             "log": None if tmp is not None else str(log)}

@@ -231,6 +231,8 @@ def reference_regular(cfg: FloaterConfig, omega: float, amplitude: float, durati
     if tether not in ("elastic", "rigid"):
         raise ValueError(f"reference tether must be 'elastic' or 'rigid', got {tether!r}")
     model = model or build_model(cfg, tether=tether)
+    if model.ablation != "full":
+        raise ValueError(f"the reference implements the full model only, not {model.ablation!r}")
     db = db if db is not None else database.load_for(cfg)
     fl = _Floater(cfg, model, db, omega, amplitude, ramp)
     t = record_times(model, duration) if t_eval is None else np.asarray(t_eval, float)
