@@ -43,12 +43,18 @@ def run(args) -> None:
         "frequency_from_periods": d.peak_frequency_from_periods, "cycles": d.cycles,
         "linear_frequency": res.linear_frequency, "initial_pitch": res.initial_pitch,
         "dt": model.dt, "events": events_payload(res.events),
+        "damping_model": cfg.damping.model,
+        "morison_equivalent_damping_ratio": res.morison_equivalent_ratio,
         "units": {"frequency": "rad/s", "frequency_from_periods": "rad/s",
                   "linear_frequency": "rad/s", "damping_ratio": "fraction of critical",
+                  "morison_equivalent_damping_ratio": "fraction of critical, at initial_pitch",
                   "initial_pitch": "rad", "pretension": "N", "dt": "s",
                   "events": "N (tensions), s (slack_time)"},
     }
     human = (f"{cfg.name} decay ({args.model}, {args.tether}): pitch mode "
              f"{d.frequency:.3f} rad/s, damping {d.damping_ratio * 100:.2f} % of critical "
              f"(linear model {res.linear_frequency:.3f} rad/s)")
+    if res.morison_equivalent_ratio is not None:
+        human += (f"\n  Morison hull drag: equivalent linear damping "
+                  f"{res.morison_equivalent_ratio * 100:.2f} % at {args.pitch} rad")
     emit(args, payload, human)

@@ -8,6 +8,7 @@ import numpy as np
 
 from tether_env.analysis.harmonics import Decay, decay_analysis
 from tether_env.config.floater import FloaterConfig
+from tether_env.dynamics.damping import morison_equivalent_ratio
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError
@@ -22,6 +23,7 @@ class DecayResult:
     decay: Decay
     initial_pitch: float  # rad
     linear_frequency: float  # rad/s, undamped coupled linear pitch mode of the model
+    morison_equivalent_ratio: float | None  # pitch-mode ratio of the hull drag at `pitch`
     events: Events
     time: np.ndarray = field(repr=False)
     series: np.ndarray = field(repr=False)  # (n_t, 5)
@@ -40,5 +42,6 @@ def run_decay(cfg: FloaterConfig, pitch: float = 0.05, duration: float = 30.0,
     if events.diverged:
         raise SimulationError("the decay run diverged (non-finite state or capsize)")
     t = np.arange(rec.shape[0]) * every * model.dt
-    return DecayResult(decay_analysis(t, rec[:, 0]), pitch, model.pitch_frequency, events,
+    eq = morison_equivalent_ratio(model, pitch) if model.n_strips else None
+    return DecayResult(decay_analysis(t, rec[:, 0]), pitch, model.pitch_frequency, eq, events,
                        t, rec)
