@@ -148,3 +148,21 @@ def test_halving_the_step(spm, tether):
             diff = abs(ra.channels["pitch"][order] - rb.channels["pitch"][order])
             assert diff < 0.01 * largest, (ra.case, order)
         assert ra.subharmonic == rb.subharmonic
+
+
+def test_results_do_not_depend_on_tether_stiffness(spm):
+    """physics.md 6.1: once EA/L1 is well above the heave restoring rho g A_w (77 N/m), the
+    pitch response does not depend on it (EA 5000 N is 240x; try 2x softer and 4x stiffer)."""
+    import dataclasses
+
+    cases = [RegularCase(9.8, A_SPM03), RegularCase(5.2, 0.03173)]
+    base = run_regular(spm, cases, duration=300)
+    for factor in (0.5, 4.0):
+        tether = dataclasses.replace(spm.tether, axial_stiffness=spm.tether.axial_stiffness
+                                     * factor)
+        other = run_regular(dataclasses.replace(spm, tether=tether), cases, duration=300)
+        for a, b in zip(base, other, strict=True):
+            largest = max(a.channels["pitch"].values())
+            for order in ("harmonic", "subharmonic"):
+                diff = abs(a.channels["pitch"][order] - b.channels["pitch"][order])
+                assert diff < 0.03 * largest, (factor, a.case.omega, order)
