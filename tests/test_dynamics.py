@@ -141,6 +141,7 @@ def test_slack_is_detected_and_tension_never_negative(spm):
     ev = sim.events_of(0)
     assert rec[:, L.C_TENSION].min() >= 0
     assert ev.slack_time > 0 and ev.slack_events >= 1 and ev.snap_load > ev.min_tension
+    assert 0 < ev.first_slack < ev.slack_time + 2
     assert not ev.diverged
 
 
@@ -149,7 +150,8 @@ def test_rigid_reports_negative_tension(spm):
     sim = BatchSimulator(model, 1)
     sim.y[0, L.Y_VZ] = -0.5  # a downward kick only a link that pushes could stop
     sim.advance(10)
-    assert sim.events_of(0).min_tension < 0
+    ev = sim.events_of(0)
+    assert ev.min_tension < 0 and ev.first_slack == 0.0
 
 
 def test_divergence_is_flagged_not_silent(spm):

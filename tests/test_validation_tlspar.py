@@ -7,12 +7,12 @@ purer than the buoy's (little harmonic background); these are what is checked.
 import numpy as np
 import pytest
 
+from tests.conftest import cli_json
 from tether_env.config.floater import load_floater
 from tether_env.experiments.decay import run_decay
 from tether_env.experiments.paper_cases import TLSPAR
 from tether_env.experiments.regular import run_regular
 from tether_env.experiments.validation import tongue_scan
-from tests.conftest import cli_json
 
 pytestmark = pytest.mark.slow
 

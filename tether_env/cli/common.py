@@ -100,4 +100,5 @@ def events_payload(events) -> dict:
     """JSON form of dynamics.simulator.Events."""
     return {"min_tension": events.min_tension, "max_tension": events.max_tension,
             "slack_time": events.slack_time, "slack_events": events.slack_events,
-            "snap_load": events.snap_load, "diverged": events.diverged}
+            "snap_load": events.snap_load, "first_slack": events.first_slack,
+            "diverged": events.diverged}

@@ -22,6 +22,8 @@ from tether_env.dynamics.layout import (
     C_PITCH,
     C_SURGE,
     C_TENSION,
+    E_CLOCK,
+    E_FIRST_SLACK,
     E_NONFINITE,
     E_SINCE_SLACK,
     E_SLACK_EVENTS,
@@ -383,6 +385,8 @@ def _update_events(ev, tension, dt, rigid):
     ev[E_TMAX] = max(ev[E_TMAX], tension)
     slack = tension < 0.0 if rigid else tension <= 0.0
     if slack:
+        if ev[E_FIRST_SLACK] < 0.0:
+            ev[E_FIRST_SLACK] = ev[E_CLOCK]
         ev[E_SLACK_TIME] += dt
         if ev[E_WAS_SLACK] == 0.0:
             ev[E_SLACK_EVENTS] += 1.0
@@ -394,6 +398,7 @@ def _update_events(ev, tension, dt, rigid):
         if ev[E_SLACK_EVENTS] > 0.0 and ev[E_SINCE_SLACK] < SNAP_WINDOW:
             ev[E_SNAP_MAX] = max(ev[E_SNAP_MAX], tension)
         ev[E_SINCE_SLACK] += dt
+    ev[E_CLOCK] += dt
 
 
 @njit(cache=True, parallel=True)

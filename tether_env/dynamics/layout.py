@@ -62,4 +62,6 @@ E_NONFINITE = 4  # 1 if the state became non-finite or exploded (the floater is 
 E_SNAP_MAX = 5  # N, largest tension peak within 1 s after a slack period ended
 E_SINCE_SLACK = 6  # s, time since the last slack period ended (internal)
 E_WAS_SLACK = 7  # 1 while slack (internal)
-N_EVENTS = 8
+E_FIRST_SLACK = 8  # s since reset when the tension first went slack / negative (-1: never)
+E_CLOCK = 9  # s since reset (internal)
+N_EVENTS = 10

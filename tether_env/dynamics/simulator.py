@@ -25,6 +25,8 @@ class Events:
     slack_time: float  # s (rigid: time with negative constraint tension)
     slack_events: int
     snap_load: float  # N, largest tension within 1 s after a slack period (0 if none)
+    first_slack: float | None  # s after reset when the tension first went slack (rigid:
+    # negative), None if never
     diverged: bool  # state non-finite or capsized; the floater was frozen
 
 
@@ -58,6 +60,7 @@ class BatchSimulator:
         self.events[idx] = 0.0
         self.events[idx, L.E_TMIN] = np.inf
         self.events[idx, L.E_TMAX] = -np.inf
+        self.events[idx, L.E_FIRST_SLACK] = -1.0
         self.params[idx] = self.model.params if params is None else params
         self.tables = _store(self.tables, idx, table, 3)
         if self.model.n_strips:
@@ -102,6 +105,8 @@ class BatchSimulator:
         return Events(min_tension=float(ev[L.E_TMIN]), max_tension=float(ev[L.E_TMAX]),
                       slack_time=float(ev[L.E_SLACK_TIME]),
                       slack_events=int(ev[L.E_SLACK_EVENTS]), snap_load=float(ev[L.E_SNAP_MAX]),
+                      first_slack=float(ev[L.E_FIRST_SLACK]) if ev[L.E_FIRST_SLACK] >= 0
+                      else None,
                       diverged=bool(ev[L.E_NONFINITE] > 0))
 
 

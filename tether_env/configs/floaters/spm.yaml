@@ -31,7 +31,7 @@ actuators:
   tensioner_stroke: 0.005
   tensioner_rate: 0.05
   tensioner_time_constant: 0.05
-  # Keel-hinge rotary damper: c_max (1 - lambda)^2 is about 0.3 of the pitch mode's critical
+  # Keel-hinge rotary damper: c_max (1 - lambda)^2 adds about 0.2 of the pitch mode's critical
   # damping 2 J w1 (J w1 ~ 0.045 N m s at model scale).
   damper_max: 0.01
   damper_time_constant: 0.02
