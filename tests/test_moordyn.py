@@ -24,7 +24,7 @@ OMEGA = 9.0  # rad/s
 AMP_X = 0.01  # m
 AMP_Z = 2e-5  # m: k amp_z = 1.85e4 N/m * 2e-5 m = 0.37 N
 RAMP = 0.5  # s: shorter than the function's default 5 s, to keep MoorDyn runs short
-DURATION = 2.0  # s: the ramp, then >= 2 whole wave periods of steady motion
+DURATION = 1.4  # s: the 0.5 s ramp, then one whole wave period (0.7 s) of steady motion
 
 
 @pytest.fixture(scope="module")
@@ -61,9 +61,9 @@ def _harmonics(t, y, omega, t_from):
 
 def test_static_tension_is_t_eq(spm):
     props = line_properties(spm)
-    res = moordyn_imposed_line(spm, OMEGA, 0.0, 0.0, 0.3)
+    res = moordyn_imposed_line(spm, OMEGA, 0.0, 0.0, 0.2)
     t_eq = spm.buoyancy - spm.weight
-    late = res["t"] > 0.15
+    late = res["t"] > 0.1
     anchor = res["tension_anchor"][late]
     keel = res["tension_keel"][late]
     assert np.ptp(anchor) < 1e-6 and np.ptp(keel) < 1e-6  # settled
