@@ -401,65 +401,82 @@ def _update_events(ev, tension, dt, rigid):
     ev[E_CLOCK] += dt
 
 
+@njit(cache=True)
+def _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+                 rec, rec_every, events):
+    """RK4 steps of floater `e` (see `advance`)."""
+    ny = y_all.shape[1]
+    n_rec = rec.shape[1]
+    rigid = flags[0] == TETHER_RIGID
+    y = y_all[e]
+    p = p_all[e]
+    table = tables[e]
+    kin = kins[e]
+    ev = events[e]
+    cs_, cc_ = cmd[e, 0], cmd[e, 1]
+    k1 = np.empty(ny)
+    k2 = np.empty(ny)
+    k3 = np.empty(ny)
+    k4 = np.empty(ny)
+    tmp = np.empty(ny)
+    aux = np.empty(2)
+    aux_dummy = np.empty(2)
+    t = t_all[e]
+    for k in range(n_steps):
+        if ev[E_NONFINITE] > 0.0:
+            break
+        rhs(y, t, table, kin, dte, cs_, cc_, p, shared, flags, k1, aux)
+        if rec_every > 0 and k % rec_every == 0:
+            slot = k // rec_every
+            if slot < n_rec:
+                rec[e, slot, C_PITCH] = y[2]
+                rec[e, slot, C_SURGE] = y[0]
+                rec[e, slot, C_HEAVE] = y[1]
+                rec[e, slot, C_ANGLE] = aux[1]
+                rec[e, slot, C_TENSION] = aux[0]
+        _update_events(ev, aux[0], dt, rigid)
+        for i in range(ny):
+            tmp[i] = y[i] + 0.5 * dt * k1[i]
+        rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k2, aux_dummy)
+        for i in range(ny):
+            tmp[i] = y[i] + 0.5 * dt * k2[i]
+        rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k3, aux_dummy)
+        for i in range(ny):
+            tmp[i] = y[i] + dt * k3[i]
+        rhs(tmp, t + dt, table, kin, dte, cs_, cc_, p, shared, flags, k4, aux_dummy)
+        ok = True
+        for i in range(ny):
+            y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            if not math.isfinite(y[i]):
+                ok = False
+        t += dt
+        if not ok or abs(y[2]) > MAX_PITCH:
+            ev[E_NONFINITE] = 1.0
+    t_all[e] = t
+
+
 @njit(cache=True, parallel=True)
 def advance(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps, rec,
             rec_every, events):
-    """Advance every floater by `n_steps` RK4 steps of `dt` s, in place.
+    """Advance every floater by `n_steps` RK4 steps of `dt` s, in place, in parallel.
 
     y_all (n, ny) states, t_all (n,) times s, p_all (n, N_PARAM), tables (n, n_t, 3) force
     tables every `dte` s, cmd (n, 2) = (stroke command m, damper command N m s/rad).
     rec (n, n_rec, 5) receives the channels every `rec_every` steps (n_rec may be 0).
     A floater whose state turns non-finite or capsizes is flagged in events and frozen.
     """
-    n, ny = y_all.shape
-    n_rec = rec.shape[1]
-    rigid = flags[0] == TETHER_RIGID
-    for e in prange(n):
-        y = y_all[e]
-        p = p_all[e]
-        table = tables[e]
-        kin = kins[e]
-        ev = events[e]
-        cs_, cc_ = cmd[e, 0], cmd[e, 1]
-        k1 = np.empty(ny)
-        k2 = np.empty(ny)
-        k3 = np.empty(ny)
-        k4 = np.empty(ny)
-        tmp = np.empty(ny)
-        aux = np.empty(2)
-        aux_dummy = np.empty(2)
-        t = t_all[e]
-        for k in range(n_steps):
-            if ev[E_NONFINITE] > 0.0:
-                break
-            rhs(y, t, table, kin, dte, cs_, cc_, p, shared, flags, k1, aux)
-            if rec_every > 0 and k % rec_every == 0:
-                slot = k // rec_every
-                if slot < n_rec:
-                    rec[e, slot, C_PITCH] = y[2]
-                    rec[e, slot, C_SURGE] = y[0]
-                    rec[e, slot, C_HEAVE] = y[1]
-                    rec[e, slot, C_ANGLE] = aux[1]
-                    rec[e, slot, C_TENSION] = aux[0]
-            _update_events(ev, aux[0], dt, rigid)
-            for i in range(ny):
-                tmp[i] = y[i] + 0.5 * dt * k1[i]
-            rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k2, aux_dummy)
-            for i in range(ny):
-                tmp[i] = y[i] + 0.5 * dt * k2[i]
-            rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k3, aux_dummy)
-            for i in range(ny):
-                tmp[i] = y[i] + dt * k3[i]
-            rhs(tmp, t + dt, table, kin, dte, cs_, cc_, p, shared, flags, k4, aux_dummy)
-            ok = True
-            for i in range(ny):
-                y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-                if not math.isfinite(y[i]):
-                    ok = False
-            t += dt
-            if not ok or abs(y[2]) > MAX_PITCH:
-                ev[E_NONFINITE] = 1.0
-        t_all[e] = t
+    for e in prange(y_all.shape[0]):
+        _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
+                     n_steps, rec, rec_every, events)
+
+
+@njit(cache=True)
+def advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+                   rec, rec_every, events):
+    """`advance` on one thread: no thread-pool start-up, for small batches and short calls."""
+    for e in range(y_all.shape[0]):
+        _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
+                     n_steps, rec, rec_every, events)
 
 
 @njit(cache=True)

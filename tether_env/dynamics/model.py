@@ -161,10 +161,10 @@ def _line_params(p: np.ndarray, cfg: FloaterConfig) -> None:
 
 
 def lumped_dt(cfg: FloaterConfig) -> float:
-    """Explicit step (s) of the lumped line: one radian of its highest axial mode,
-    2 sqrt(k_seg / m_node)."""
+    """Explicit step (s) of the lumped line: two radians of its highest axial mode,
+    2 sqrt(k_seg / m_node) (RK4 is stable to about 2.6 there at the segments' damping)."""
     st = line_statics(cfg)
-    return float(1.0 / (2 * np.sqrt(cfg.tether.axial_stiffness / st["l0"] / st["node_mass"])))
+    return float(2.0 / (2 * np.sqrt(cfg.tether.axial_stiffness / st["l0"] / st["node_mass"])))
 
 
 def _param_row(cfg: FloaterConfig, mass: np.ndarray, damp: np.ndarray, dt: float) -> np.ndarray:
@@ -206,15 +206,16 @@ def _compressed_rows(a: np.ndarray):
 
 
 def default_dt(cfg: FloaterConfig, mass: np.ndarray, fastest_pole: float = 0.0) -> float:
-    """Step (s) resolving the tether's axial mode (ω_ax dt <= 0.3), radiation poles and
-    the actuator lags, capped at 2 ms."""
+    """Step (s): the tether's axial (heave-bounce) mode at <= 0.6 rad per step (far inside
+    RK4's stability limit of 2.8; the mode is parasitic to the wave response), radiation
+    poles and actuator lags at <= 0.2, capped at 5 ms (0.06 rad per step at 12.6 rad/s)."""
     k = cfg.tether.axial_stiffness / cfg.tether.length
     w_axial = np.sqrt(k / mass[1, 1])
     a = cfg.actuators
-    limits = [0.002, 0.3 / w_axial, 0.2 * a.tensioner_time_constant,
+    limits = [0.005, 0.6 / w_axial, 0.2 * a.tensioner_time_constant,
               0.2 * a.damper_time_constant]
     if fastest_pole > 0:
-        limits.append(1.0 / fastest_pole)
+        limits.append(0.2 / fastest_pole)
     return float(min(limits))
 
 

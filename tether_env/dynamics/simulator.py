@@ -30,6 +30,9 @@ class Events:
     diverged: bool  # state non-finite or capsized; the floater was frozen
 
 
+PARALLEL_WORK = 200_000  # floater-steps x states per call above which threads are used
+
+
 class BatchSimulator:
     """`n` floaters of `model`, each with an excitation table sampled every `table_dt` s."""
 
@@ -90,8 +93,11 @@ class BatchSimulator:
         rec = self._no_rec
         if record_every > 0:
             rec = np.full((self.n, n_steps // record_every, len(L.CHANNELS)), np.nan)
-        kernel.advance(self.y, self.t, *self._args(), self.model.dt, int(n_steps), rec,
-                       int(record_every), self.events)
+        # threads pay off once a call carries enough floater-steps
+        work = self.n * n_steps * self.model.n_state
+        step = kernel.advance if self.n > 1 and work > PARALLEL_WORK else kernel.advance_serial
+        step(self.y, self.t, *self._args(), self.model.dt, int(n_steps), rec,
+             int(record_every), self.events)
         return rec if record_every > 0 else None
 
     def observe(self) -> np.ndarray:
