@@ -178,12 +178,37 @@ def hydrostatic_derivatives(model: FloaterModel) -> dict[str, float]:
             "pitch_per_heave": float((kt_up - kt_dn) / (2 * hh))}
 
 
+MORISON_AMPLITUDE = 0.02  # rad: pitch amplitude of the Morison drag's equivalent damping
+
+
+def morison_damping(model: FloaterModel, amplitude: float = MORISON_AMPLITUDE) -> np.ndarray:
+    """Equivalent linear damping (3, 3) of the hull strips' Morison drag in the pitch mode
+    at pitch amplitude `amplitude` (rad): per strip c = 8/(3 pi) k |v| (Borgman), v the
+    strip's normal velocity amplitude in the mode, acting on the strip's normal motion
+    X + arm theta2 (arm = strip height - L2). Zero without strips."""
+    out = np.zeros((3, 3))
+    if not model.n_strips:
+        return out
+    cfg = model.cfg
+    x_cog = cfg.tether.length * model.pitch_motion_ratio + cfg.cog_height
+    arms = model.strip_heights - cfg.cog_height
+    c = 8 / (3 * np.pi) * model.strip_drag * np.abs(x_cog + arms) * model.pitch_frequency * (
+        amplitude)
+    out[0, 0] = np.sum(c)
+    out[0, 2] = out[2, 0] = np.sum(c * arms)
+    out[2, 2] = np.sum(c * arms**2)
+    return out
+
+
 def linear_model(cfg: FloaterConfig | None = None, tether: str = "elastic",
                  ablation: str = "full", radiation: str = "memory",
-                 model: FloaterModel | None = None, db=None) -> LinearModel:
+                 model: FloaterModel | None = None, db=None,
+                 morison_amplitude: float = MORISON_AMPLITUDE) -> LinearModel:
     """The linearisation of `model` (default: build_model(cfg, tether, ablation, radiation
     = "memory" or "constant")). radiation "bem" keeps the model's linear damping and takes
-    A(w), B(w) from the database instead of the state space."""
+    A(w), B(w) from the database instead of the state space. With Morison hull drag
+    (damping.model: morison) its equivalent linear damping at pitch amplitude
+    `morison_amplitude` (rad) stands in for the drag (`morison_damping`)."""
     if radiation not in RADIATION:
         raise ConfigError(f"unknown radiation {radiation!r}: choose from {', '.join(RADIATION)}")
     if model is None:
@@ -206,7 +231,7 @@ def linear_model(cfg: FloaterConfig | None = None, tether: str = "elastic",
     stiffness[2, 2] = t_eq * l2 + t_eq * l2**2 / l1 + hs["pitch"]
     stiffness[1, 1] = (0.0 if model.tether == "rigid" else k_ax) + hs["heave"]
     mass = np.array(model.mass_matrix, float)
-    damping = np.array(model.damping.matrix, float)
+    damping = np.array(model.damping.matrix, float) + morison_damping(model, morison_amplitude)
     rad = (model.rad_a, model.rad_b, model.rad_c)
     if radiation == "bem":
         if model.radiation == "constant":

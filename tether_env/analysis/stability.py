@@ -9,9 +9,10 @@ floater in a regular wave of frequency w grows:
       a_c(w) = J w^2 sqrt(mu^2 + 4 (delta - 1/4)^2) / (f_z (1 - lambda) L2),
       delta = (w1/w)^2, mu = C_0/(J w), C_0 = 2 zeta J w1, J = I + A55(w1),
 
-  with f_z = |X_heave(w)|, w1 and lambda the coupled pitch mode's frequency and motion
-  ratio (`modes.coupled_modes`, what the simulator integrates) and zeta the configured
-  pitch damping ratio;
+  with f_z = |X_heave(w)|, lambda the coupled pitch mode's motion ratio
+  (`modes.coupled_modes`), w1 and zeta the natural frequency and damping ratio of the pitch
+  mode of the simulator's linearisation (an eigenvalue of the Floquet system below at
+  a = 0; for the SPM buoy 4.822 rad/s and 3.40 %, against the configured 3.5 %);
 - **Floquet**, the monodromy matrix over one wave period of the simulator's own coupled
   (surge, pitch) linearisation about rest (`linear.LinearModel`: mass rigid + A(inf), the
   linear damping, the state-space radiation states that couple to surge and pitch) with the
@@ -28,10 +29,18 @@ floater in a regular wave of frequency w grows:
   order only (the forces are odd in (X, theta) by symmetry).
   The largest |Floquet multiplier| > 1 means growth; a_c is found by a geometric scan of
   the amplitude up to the Miche breaking limit then bisection, and each unstable region is
-  labelled by the frequency of its growing solution: a real negative multiplier (response
-  at w/2) in the pitch or surge mode is the principal pitch / surge tongue, a real positive
-  one (response at w) the second pitch / surge tongue, a complex pair (two frequencies
-  summing to w) a combination tongue.
+  labelled by the frequency content of its growing solution (the dominant eigenvector
+  propagated over one period and Fourier-analysed into modal energies): a real multiplier
+  locks the solution to n w/2 in one mode, n = 1 'principal_pitch' / 'surge', n = 2
+  'second_pitch' / 'second_surge', n >= 3 'pitch_order_n' / 'surge_order_n'; a complex pair
+  (a pitch and a surge frequency summing to a multiple of w) is a 'combination' tongue.
+  Tongues whose minimum lies above the slack amplitude (linear tension reaching zero) are
+  flagged `beyond_slack`: the linear analysis does not hold there.
+
+  What this first-order model leaves out are the second-order effects of the harmonic surge
+  and pitch response itself; for the SPM buoy at a = 3.44 cm they move the tongue up by
+  about 2 % (see `experiments.onset.orbit_floquet`, the exact Floquet analysis about the
+  simulated periodic orbit, which reproduces the time domain's growth rates).
 
 `monodromy` is a general batched fixed-step RK4 Floquet solver for x' = (A0 + A_c cos wt +
 A_s sin wt) x; `mathieu_system` builds the damped Mathieu equation it is tested on.
@@ -50,6 +59,7 @@ from tether_env.errors import ConfigError
 from tether_env.waves.limits import amplitude_limit
 
 LABELS = ("principal_pitch", "second_pitch", "surge", "second_surge", "combination")
+# (plus 'pitch_order_n' and 'surge_order_n' for n >= 3)
 STEP_RATE = 0.2  # RK4 step times the fastest eigenvalue of A(t) (|lambda| h)
 MIN_STEPS = 48  # RK4 steps per period at least
 SCAN_LEVELS = 12  # geometric amplitude levels of the coarse scan
@@ -335,7 +345,7 @@ class FloquetPoint:
     amplitude: float  # m
     multiplier: complex  # dominant Floquet multiplier
     growth_rate: float  # 1/s, ln|multiplier| w / (2 pi)
-    label: str  # see LABELS (for a decaying point: the nearest tongue's kind)
+    label: str  # see LABELS: the kind of the dominant (growing or least-decaying) solution
     response_frequency: tuple  # rad/s, frequencies of the dominant Floquet solution
 
     @property
@@ -491,21 +501,43 @@ def floquet_critical_amplitude(system: FloquetSystem, omega, limit=None,
 # ----------------------------------------------------------------------------- closed form
 
 
-def closed_form_parameters(lin: LinearModel) -> dict:
-    """The constants of physics.md section 4: w1 (rad/s), lambda, J (kg m^2), C_theta
-    (N m s/rad), zeta, L2 (m)."""
+def system_modes(system: FloquetSystem) -> dict:
+    """Natural frequency |s| (rad/s) and damping ratio -Re s/|s| of the pitch and surge
+    modes of the unmodulated system (eigenvalues s of A0 nearest the coupled modes)."""
+    ev = np.linalg.eigvals(system.a0)
+    ev = ev[ev.imag > 0]
+    out = {}
+    for name, ref in (("pitch", system.lin.pitch_frequency),
+                      ("surge", system.lin.surge_frequency)):
+        s = ev[np.argmin(np.abs(np.abs(ev) - ref))]
+        out[name] = {"omega": float(abs(s)), "damping_ratio": float(-s.real / abs(s))}
+    return out
+
+
+def closed_form_parameters(lin: LinearModel, system: FloquetSystem | None = None) -> dict:
+    """The constants of physics.md section 4 for the simulator: w1 (rad/s) and zeta, the
+    natural frequency and damping ratio of the pitch mode of its linearisation (the
+    eigenvalue of the unmodulated Floquet system: A(inf) + state-space radiation + linear
+    damping), lambda its motion ratio, J = I + A55(w1) (kg m^2), C_theta = 2 zeta J w1
+    (N m s/rad), L2 (m). For reference also the coupled-modes frequency (A(w1), the
+    configured T0) and the configured damping ratio."""
     cfg = lin.cfg
-    w1 = lin.pitch_frequency
+    system = system or floquet_system(lin)
+    modes = system_modes(system)
+    w1 = modes["pitch"]["omega"]
+    zeta = modes["pitch"]["damping_ratio"]
     j = cfg.pitch_inertia + float(lin.db.interp_added_mass(w1)[2, 2])
-    zeta = cfg.damping.pitch_ratio
     return {"omega1": w1, "motion_ratio": lin.pitch_motion_ratio, "inertia": j,
-            "damping": 2 * zeta * j * w1, "damping_ratio": zeta, "cog_height": lin.l2}
+            "damping": 2 * zeta * j * w1, "damping_ratio": zeta, "cog_height": lin.l2,
+            "omega1_coupled_modes": lin.pitch_frequency,
+            "configured_damping_ratio": cfg.damping.pitch_ratio}
 
 
-def closed_form_critical_amplitude(lin: LinearModel, omega) -> np.ndarray:
+def closed_form_critical_amplitude(lin: LinearModel, omega,
+                                   system: FloquetSystem | None = None) -> np.ndarray:
     """a_c(w) (m) of the principal pitch tongue, physics.md section 4 (not capped)."""
     w = check_omegas(lin, omega)
-    c = closed_form_parameters(lin)
+    c = closed_form_parameters(lin, system)
     delta = (c["omega1"] / w) ** 2
     mu = c["damping"] / (c["inertia"] * w)
     f_z = np.abs(lin.excitation(w)[:, 1])
@@ -576,9 +608,11 @@ def stability_diagram(lin: LinearModel, omega=None, system: FloquetSystem | None
     system = system or floquet_system(lin)
     fl = floquet_critical_amplitude(system, w)
     slack = slack_amplitude(lin, w)
-    cf = closed_form_critical_amplitude(lin, w)
-    delta = (lin.pitch_frequency / w) ** 2
-    cf = np.where((cf <= fl["limit"]) & (delta < CLOSED_FORM_DELTA_MAX), cf, np.nan)
+    cf = closed_form_critical_amplitude(lin, w, system)
+    delta = (closed_form_parameters(lin, system)["omega1"] / w) ** 2
+    # the closed form's modulation is the tether tension: none in the linear-mooring models
+    valid = (cf <= fl["limit"]) & (delta < CLOSED_FORM_DELTA_MAX) & system.modulated
+    cf = np.where(valid, cf, np.nan)
     cf_labels = np.array(["principal_pitch"] * w.size, dtype=object)
     tongues = (tongues_of(w, fl["critical_amplitude"], fl["label"], "floquet", slack)
                + tongues_of(w, cf, cf_labels, "closed_form", slack))
@@ -592,7 +626,8 @@ def stability_diagram(lin: LinearModel, omega=None, system: FloquetSystem | None
         "breaking_limit": fl["limit"], "slack_amplitude": slack,
         "tongues": tongues,
         "natural_frequencies": {"pitch": lin.pitch_frequency, "surge": lin.surge_frequency},
-        "closed_form_parameters": closed_form_parameters(lin),
+        "closed_form_parameters": closed_form_parameters(lin, system),
+        "linear_modes": system_modes(system),
         "units": UNITS,
     }
 
@@ -612,7 +647,9 @@ def is_stable(lin: LinearModel, omega: float, amplitude: float,
     """Verdicts of both methods at one wave (omega rad/s, amplitude m)."""
     system = system or floquet_system(lin)
     (pt,) = floquet_points(system, [omega], [amplitude])
-    cf = float(closed_form_critical_amplitude(lin, [omega])[0])
+    cf = float(closed_form_critical_amplitude(lin, [omega], system)[0])
+    if not system.modulated:
+        cf = math.inf
     return {"floquet_stable": not pt.unstable, "floquet_multiplier": abs(pt.multiplier),
             "floquet_growth_rate": pt.growth_rate, "floquet_label": pt.label,
             "closed_form_stable": amplitude < cf, "closed_form_critical_amplitude": cf}
