@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from tests.conftest import cli_json
-from tether_env.analysis.modes import closed_form_frequencies, closed_form_modes, coupled_modes
 from tether_env.config.floater import load_floater
+from tether_env.dynamics.modes import closed_form_frequencies, closed_form_modes, coupled_modes
 from tether_env.hydro.database import load_for
 
 

@@ -238,7 +238,7 @@ def linear_model(cfg: FloaterConfig | None = None, tether: str = "elastic",
             raise ConfigError("radiation 'bem' needs a model built with radiation='memory'")
         mass = np.diag([cfg.mass, cfg.mass, cfg.pitch_inertia])
         rad = (np.zeros((0, 0)), np.zeros((0, 3)), np.zeros((3, 0)))
-    from tether_env.analysis.modes import coupled_modes
+    from tether_env.dynamics.modes import coupled_modes
 
     pitch, surge = coupled_modes(cfg, db)
     return LinearModel(

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from tether_env.analysis.modes import closed_form_modes, coupled_modes
 from tether_env.cli.common import add_floater_args, add_json_flag, emit, floater_from_args
+from tether_env.dynamics.modes import closed_form_modes, coupled_modes
 from tether_env.hydro import database
 
 

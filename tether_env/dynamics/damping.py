@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tether_env.analysis.modes import _stiffness_matrix, coupled_modes, mass_matrix
 from tether_env.config.floater import FloaterConfig
+from tether_env.dynamics.modes import _stiffness_matrix, coupled_modes, mass_matrix
 from tether_env.hydro.database import HydroDatabase
 
 
@@ -35,12 +35,14 @@ def _mode_shape(cfg, db, omega):
     return vecs[:, i].real, m
 
 
-def fit_linear_damping(cfg: FloaterConfig, db: HydroDatabase,
-                       include_radiation: bool = True) -> LinearDamping:
-    """Damping matrix giving the configured pitch/surge/heave ratios of critical damping."""
+def fit_linear_damping(cfg: FloaterConfig, db: HydroDatabase, include_radiation: bool = True,
+                       targets: tuple[float, float] | None = None) -> LinearDamping:
+    """Damping matrix giving the configured pitch/surge/heave ratios of critical damping
+    (or `targets` = (pitch, surge) ratios, used by `calibrate` to correct the fit)."""
     pitch, surge = coupled_modes(cfg, db)
     omegas = (pitch.omega, surge.omega)
-    targets = (cfg.damping.pitch_ratio, cfg.damping.surge_ratio)
+    wanted = (cfg.damping.pitch_ratio, cfg.damping.surge_ratio)
+    targets = targets or wanted
     shapes, rad, rows, rhs = [], [], [], []
     for w, zeta in zip(omegas, targets, strict=True):
         phi, m = _mode_shape(cfg, db, w)
@@ -60,7 +62,7 @@ def fit_linear_damping(cfg: FloaterConfig, db: HydroDatabase,
     c33 = 2 * cfg.damping.heave_ratio * np.sqrt(
         cfg.rho * cfg.g * cfg.waterplane_area * (cfg.mass + a33))
     matrix = np.array([[c11, 0.0, c15], [0.0, c33, 0.0], [c15, 0.0, c55]])
-    return LinearDamping(matrix, omegas, targets, tuple(rad))
+    return LinearDamping(matrix, omegas, wanted, tuple(rad))
 
 
 def morison_equivalent_ratio(model, amplitude: float) -> float:
@@ -78,3 +80,44 @@ def morison_equivalent_ratio(model, amplitude: float) -> float:
     phi = np.array([x_cog, 0.0, 1.0])
     modal_mass = float(phi @ model.mass_matrix @ phi)
     return c_modal / (2 * w * modal_mass)
+
+
+def linear_modal_ratios(mass, damping, stiffness, rad_a, rad_b, rad_c) -> dict:
+    """Damped modes of the linearised floater as the time domain integrates it: mass
+    (rigid + A_inf), linear damping, stiffness (3x3 in X, Z, theta) and the radiation state
+    space. Returns {"pitch": (omega rad/s, ratio), "surge": (...)} for the two modes with
+    the most pitch and the most surge (per unit generalised displacement)."""
+    n_r = rad_a.shape[0]
+    minv = np.linalg.inv(mass)
+    a = np.zeros((6 + n_r, 6 + n_r))
+    a[0:3, 3:6] = np.eye(3)
+    a[3:6, 0:3] = -minv @ stiffness
+    a[3:6, 3:6] = -minv @ damping
+    a[3:6, 6:] = -minv @ rad_c
+    a[6:, 3:6] = rad_b
+    a[6:, 6:] = rad_a
+    lam, vec = np.linalg.eig(a)
+    keep = lam.imag > 1e-6
+    lam, vec = lam[keep], vec[:, keep]
+    out = {}
+    for name, dof in (("pitch", 2), ("surge", 0)):
+        share = np.abs(vec[dof]) / np.linalg.norm(np.abs(vec[:3]), axis=0)
+        i = int(np.argmax(share))
+        out[name] = (float(abs(lam[i])), float(-lam[i].real / abs(lam[i])))
+    return out
+
+
+def calibrate(cfg: FloaterConfig, db: HydroDatabase, mass, stiffness, rad_a, rad_b, rad_c,
+              extra: np.ndarray | None = None, iterations: int = 3) -> LinearDamping:
+    """Fit the linear damping, then correct its targets until the time-domain linear model
+    (A_inf and the radiation state space, not A(w) and B(w)) has the configured ratios."""
+    extra = np.zeros((3, 3)) if extra is None else extra
+    wanted = np.array([cfg.damping.pitch_ratio, cfg.damping.surge_ratio])
+    targets = wanted.copy()
+    fit = fit_linear_damping(cfg, db)
+    for _ in range(iterations):
+        got = linear_modal_ratios(mass, fit.matrix + extra, stiffness, rad_a, rad_b, rad_c)
+        achieved = np.array([got["pitch"][1], got["surge"][1]])
+        targets = targets + (wanted - achieved)
+        fit = fit_linear_damping(cfg, db, targets=(float(targets[0]), float(targets[1])))
+    return fit

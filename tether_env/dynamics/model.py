@@ -13,11 +13,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tether_env.analysis.modes import coupled_modes
 from tether_env.config import geometry
 from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics import layout as L
-from tether_env.dynamics.damping import LinearDamping, fit_linear_damping
+from tether_env.dynamics.damping import LinearDamping, calibrate
+from tether_env.dynamics.modes import coupled_modes
 from tether_env.errors import ConfigError
 from tether_env.hydro import database
 
@@ -113,6 +113,18 @@ class FloaterModel:
         """Parameter row for an installation variant of the same hull (e.g. another
         pretension via FloaterConfig.with_pretension); mass and hydrodynamics are shared."""
         return _param_row(cfg, self.mass_matrix, self.damping.matrix, self.dt)
+
+
+def linear_stiffness(cfg: FloaterConfig) -> np.ndarray:
+    """Stiffness (3x3 in X, Z, theta) of the model linearised about rest: the tether at
+    its static tension (physics.md sec. 3) and heave on the waterplane plus the line."""
+    t_eq = cfg.buoyancy - cfg.weight
+    l1, l2 = cfg.tether.length, cfg.cog_height
+    k_heave = cfg.rho * cfg.g * cfg.waterplane_area + cfg.tether.axial_stiffness / l1
+    k_pitch = t_eq * l2 + cfg.buoyancy * cfg.gm0 + t_eq * l2**2 / l1
+    return np.array([[t_eq / l1, 0.0, -t_eq * l2 / l1],
+                     [0.0, k_heave, 0.0],
+                     [-t_eq * l2 / l1, 0.0, k_pitch]])
 
 
 def hull_strips(cfg: FloaterConfig) -> tuple[np.ndarray, np.ndarray]:
@@ -238,15 +250,14 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
             state_space = fit_for_floater(cfg, db)
         mass = rigid + state_space.a_inf
         ra, rb, rc = state_space.a_r, state_space.b_r, state_space.c_r
-        damping = fit_linear_damping(cfg, db, include_radiation=True)
         extra = np.zeros((3, 3))
         fastest = float(np.max(np.abs(np.linalg.eigvals(ra)))) if ra.size else 0.0
     else:
         mass = rigid + db.interp_added_mass(pitch.omega)
         ra, rb, rc = np.zeros((0, 0)), np.zeros((0, 3)), np.zeros((3, 0))
-        damping = fit_linear_damping(cfg, db, include_radiation=True)
         extra = db.interp_damping(pitch.omega)
         fastest = 0.0
+    damping = calibrate(cfg, db, mass, linear_stiffness(cfg), ra, rb, rc, extra)
     matrix = damping.matrix + extra
     strip_z, strip_k = np.zeros(0), np.zeros(0)
     if cfg.damping.model == "morison":
