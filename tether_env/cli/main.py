@@ -9,7 +9,7 @@ import sys
 from tether_env.errors import TetherEnvError
 
 # command name -> module under tether_env.cli; each module has register(subparsers)
-COMMANDS = ("info", "hydro", "decay", "regular", "waves", "stability", "rao", "sweep",
+COMMANDS = ("info", "hydro", "decay", "regular", "waves", "envs", "stability", "rao", "sweep",
             "irregular")
 
 

@@ -1,0 +1,133 @@
+"""Gymnasium shells over `envs.core.FloaterBatch`: a scalar Env and a native VectorEnv."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from tether_env.envs.core import OBS_LIMIT, OBSERVATIONS, EnvSettings, FloaterBatch
+
+
+def _spaces(batch: FloaterBatch):
+    obs = spaces.Box(-OBS_LIMIT, OBS_LIMIT, (len(OBSERVATIONS),), np.float32)
+    act = spaces.Box(-1.0, 1.0, (batch.action_dim,), np.float32)
+    return obs, act
+
+
+def _settings(settings: EnvSettings | None, overrides: dict) -> EnvSettings:
+    base = settings or EnvSettings()
+    return dataclasses.replace(base, **overrides) if overrides else base
+
+
+class TetheredFloaterEnv(gym.Env):
+    """Suppress the sub-harmonic (Mathieu) pitch of a floater held by one tether.
+
+    ## Description
+    A buoy or spar on one pre-tensioned tether in random seas near twice its pitch natural
+    frequency, where the wave-driven tension variation pumps sub-harmonic pitch. The agent
+    commands a semi-active keel-hinge damper, an anchor tensioner, or both. The physics is
+    the validated batched simulator of `tether_env.dynamics`.
+
+    ## Action Space
+    `Box(-1, 1, (k,), float32)`: damper coefficient (-1 -> 0, +1 -> c_max) and/or tensioner
+    stroke (-1 -> -stroke_max, +1 -> +stroke_max; + pays out line), in the order of
+    `control` ("damper", "tensioner", "damper_tensioner").
+
+    ## Observation Space
+    `Box(-10, 10, (11,), float32)`, scaled to O(1): pitch / pitch_scale, pitch rate /
+    (pitch_scale w1), surge and its rate over L2 pitch_scale, heave / (0.1 r_wl), tension /
+    pretension - 1, tether angle / pitch_scale, stroke / stroke_max, damper / c_max, wave
+    elevation at the floater / r_wl and its rate / (r_wl w1).
+
+    ## Rewards
+    Per step -(pitch / pitch_scale)^2 - action_cost |a|^2.
+
+    ## Starting State
+    Rest in the pitch mode shape with a small random pitch (std `initial_pitch`); the sea
+    state (regular or JONSWAP around 2 w1) and the pretension (installation uncertainty,
+    `pretension_range`) are drawn from the episode's generator; waves ramp in over `ramp` s.
+
+    ## Episode End
+    Terminated if the state diverges or the floater capsizes; truncated after
+    `episode_duration` s.
+
+    ## Arguments
+    `settings` (EnvSettings) and/or any EnvSettings field as a keyword, e.g.
+    `gym.make("tether_env:SPMDamper-v0", episode_duration=30.0)`.
+
+    ## Version History
+    - v0: first release.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, settings: EnvSettings | None = None, **overrides):
+        self.settings = _settings(settings, overrides)
+        self._batch = FloaterBatch(self.settings, 1)
+        self.observation_space, self.action_space = _spaces(self._batch)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self._batch.reset(0, self.np_random)
+        return self._batch.observations()[0], self._batch.info(0)
+
+    def step(self, action):
+        a = np.asarray(action, dtype=float).reshape(1, -1)
+        self._batch.act(a)
+        self._batch.advance()
+        obs = self._batch.observations()[0]
+        reward = float(self._batch.rewards(a)[0])
+        terminated = bool(self._batch.terminated()[0])
+        truncated = bool(self._batch.truncated()[0]) and not terminated
+        return obs, reward, terminated, truncated, self._batch.info(0)
+
+
+class TetheredFloaterVectorEnv(VectorEnv):
+    """`num_envs` TetheredFloaterEnv episodes integrated together by the batched kernel.
+
+    Autoreset follows Gymnasium's next-step mode: the step after an episode ends returns
+    the first observation of the next one (reward 0, not done). Sub-environment i is seeded
+    with seed + i.
+    """
+
+    metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+
+    def __init__(self, num_envs: int = 1, settings: EnvSettings | None = None, **overrides):
+        self.settings = _settings(settings, overrides)
+        self.num_envs = int(num_envs)
+        self._batch = FloaterBatch(self.settings, self.num_envs)
+        self.single_observation_space, self.single_action_space = _spaces(self._batch)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._rngs = [np.random.default_rng() for _ in range(self.num_envs)]
+        self._needs_reset = np.zeros(self.num_envs, dtype=bool)
+
+    def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            seeds = seed if isinstance(seed, (list, tuple)) else \
+                [int(seed) + i for i in range(self.num_envs)]
+            self._rngs = [np.random.default_rng(s) for s in seeds]
+        for i in range(self.num_envs):
+            self._batch.reset(i, self._rngs[i])
+        self._needs_reset[:] = False
+        return self._batch.observations(), {}
+
+    def step(self, actions):
+        a = np.asarray(actions, dtype=float).reshape(self.num_envs, -1)
+        self._batch.act(a)
+        self._batch.advance()
+        rewards = self._batch.rewards(a)
+        terminated = self._batch.terminated()
+        truncated = self._batch.truncated() & ~terminated
+        for i in np.flatnonzero(self._needs_reset):
+            self._batch.reset(i, self._rngs[i])
+            rewards[i] = 0.0
+            terminated[i] = truncated[i] = False
+        obs = self._batch.observations()
+        self._needs_reset = terminated | truncated
+        return obs, rewards, terminated, truncated, {}
