@@ -40,7 +40,7 @@ def test_gymnasium_checker_passes_without_warnings(env_id):
 
 
 def test_registered_ids_and_spaces():
-    for env_id, (floater, control) in ENVS.items():
+    for env_id in ENVS:
         assert env_id in gym.registry
     env = gym.make("tether_env:SPMDamperTensioner-v0", **SHORT)
     assert env.action_space.shape == (2,) and env.action_space.dtype == np.float32
@@ -78,8 +78,8 @@ def test_make_in_a_fresh_subprocess():
 
 
 def test_vector_env_matches_scalar_envs():
-    vec = gym.make_vec("tether_env:SPMDamper-v0", num_envs=3, vectorization_mode="vector_entry_point",
-                       **SHORT)
+    vec = gym.make_vec("tether_env:SPMDamper-v0", num_envs=3,
+                       vectorization_mode="vector_entry_point", **SHORT)
     assert isinstance(vec.unwrapped, TetheredFloaterVectorEnv)
     obs_v, _ = vec.reset(seed=10)
     scalars = [TetheredFloaterEnv(floater="spm", control="damper", **SHORT) for _ in range(3)]
