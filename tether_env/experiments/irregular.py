@@ -22,7 +22,6 @@ realisations:
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -33,6 +32,7 @@ from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError, WaveError
+from tether_env.experiments.progress import advance_recorded
 from tether_env.hydro import database
 from tether_env.waves import limits, synthesis
 from tether_env.waves.excitation import elevation_series, excitation_series
@@ -43,7 +43,6 @@ DISCARD = 60.0  # s, transient dropped before the analysis
 BAND = (0.8, 1.2)  # sub-harmonic band, fractions of the pitch natural frequency
 COHERENCE_MIN = 0.95
 WAVE_FLOOR = 0.01  # RAO agreement only where S_eta >= WAVE_FLOOR max S_eta
-CHUNK = 20.0  # s of simulated time per progress-bar update
 UNITS = {"pitch": "rad", "surge": "m", "heave": "m", "tether_angle": "rad", "tension": "N",
          "omega": "rad/s", "wave_spectrum": "m^2 s/rad",
          "response_spectrum": "(channel unit)^2 s/rad",
@@ -95,17 +94,7 @@ def run_irregular(cfg: FloaterConfig, spectrum, duration: float = 1200.0, seeds=
         table = excitation_series(c, db, duration + 4 * TABLE_DT, TABLE_DT, ramp=ramp)
         sim.reset([i], state=model.rest_state(), table=table)
     n_total = max(1, int(round(duration / model.dt)) // every) * every
-    chunk = max(1, int(round(CHUNK / model.dt)) // every) * every
-    parts = []
-    bar = _bar(n_total * model.dt, progress)
-    done = 0
-    while done < n_total:
-        n = min(chunk, n_total - done)
-        parts.append(sim.advance(n, record_every=every))
-        done += n
-        bar.update(n * model.dt)
-    bar.close()
-    series = np.concatenate(parts, axis=1)
+    series = advance_recorded(sim, n_total, every, progress, "irregular run")
     t = np.arange(series.shape[1]) * rec_dt
     eta = np.stack([elevation_series(c, t[-1] + rec_dt / 2, rec_dt, ramp=ramp)[:t.size]
                     for c in comps])
@@ -182,20 +171,3 @@ def analyse_irregular(run: IrregularRun, lin: LinearModel | None = None,
                              else None},
         "units": UNITS,
     }
-
-
-class _NoBar:
-    def update(self, n=1):
-        pass
-
-    def close(self):
-        pass
-
-
-def _bar(total, progress):
-    if not progress:
-        return _NoBar()
-    from tqdm import tqdm
-
-    return tqdm(total=round(total, 3), desc="irregular run", unit="s (simulated)",
-                file=sys.stderr, bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} s [{elapsed}]")

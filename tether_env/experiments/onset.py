@@ -26,7 +26,6 @@ of `analysis.stability` leaves out.
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -38,6 +37,7 @@ from tether_env.dynamics import layout as L
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator
 from tether_env.errors import SimulationError, WaveError
+from tether_env.experiments.progress import progress_bar
 from tether_env.experiments.regular import RECORD_DT, TABLE_DT, excitation_table
 from tether_env.hydro import database
 from tether_env.waves.limits import amplitude_limit, check_regular
@@ -155,30 +155,26 @@ class Onset:
     history: list = field(default_factory=list)  # (amplitude m, rate 1/s) per run
 
 
-def onset_amplitudes(cfg: FloaterConfig, omegas, low, high, steps: int = 8,
-                     duration: float = DURATION, seed: int = 0,
-                     model: FloaterModel | None = None, pretension: float | None = None,
-                     perturbation: float = PERTURBATION, progress: bool = False,
-                     force_scale=(1.0, 1.0, 1.0)) -> list[Onset]:
-    """Onset amplitude (m) at each frequency (rad/s) by bisection between `low` and `high`
-    (m, per frequency or scalar; high is capped at the breaking limit). The bracket ends
-    are run first (one batch); then `steps` bisection steps, each one batch over every
-    frequency whose bracket holds a sign change."""
+def _brackets(cfg, omegas, low, high, what):
+    """Frequencies (rad/s) and amplitude brackets (m), high capped at the breaking limit."""
     w = np.atleast_1d(np.asarray(omegas, float))
     lo = np.broadcast_to(np.asarray(low, float), w.shape).astype(float).copy()
     hi = np.broadcast_to(np.asarray(high, float), w.shape).astype(float).copy()
-    lim = np.array([amplitude_limit(x, cfg.water_depth, cfg.g) for x in w])
-    hi = np.minimum(hi, lim)
+    hi = np.minimum(hi, [amplitude_limit(x, cfg.water_depth, cfg.g) for x in w])
     if np.any(lo <= 0) or np.any(lo >= hi):
-        raise WaveError("onset bisection needs 0 < low < high (m) below the breaking limit")
-    model = model or build_model(cfg)
-    kw = dict(duration=duration, seed=seed, model=model, pretension=pretension,
-              perturbation=perturbation, force_scale=force_scale)
-    bar = _bar(steps + 1, progress)
-    ends = run_growth(cfg, np.concatenate([w, w]), np.concatenate([lo, hi]), **kw)
+        raise WaveError(f"{what} bisection needs 0 < low < high (m) below the breaking limit")
+    return w, lo, hi
+
+
+def bisect_growth(w, lo, hi, steps, rates, progress=False) -> list[Onset]:
+    """Bisect, per frequency w (rad/s), the amplitude (m) in [lo, hi] where the growth rate
+    `rates(ws, amps)` (1/s, one batch per call) changes sign; the bracket ends are run
+    first, then `steps` steps over every frequency still bracketed; the last bracket is
+    interpolated linearly in the rate."""
+    bar = progress_bar(steps + 1, progress, "bisection", "batches")
+    ends = rates(np.concatenate([w, w]), np.concatenate([lo, hi]))
     bar.update(1)
-    r_lo = np.array([g.rate for g in ends[:w.size]])
-    r_hi = np.array([g.rate for g in ends[w.size:]])
+    r_lo, r_hi = ends[:w.size].copy(), ends[w.size:].copy()
     hist = [[(lo[i], r_lo[i]), (hi[i], r_hi[i])] for i in range(w.size)]
     ok = (r_lo <= 0) & (r_hi > 0)
     for _ in range(steps):
@@ -186,13 +182,12 @@ def onset_amplitudes(cfg: FloaterConfig, omegas, low, high, steps: int = 8,
         if idx.size == 0:
             break
         mid = 0.5 * (lo[idx] + hi[idx])
-        res = run_growth(cfg, w[idx], mid, **kw)
-        for j, g in zip(idx, res, strict=True):
-            hist[j].append((g.amplitude, g.rate))
-            if g.rate > 0:
-                hi[j], r_hi[j] = g.amplitude, g.rate
+        for j, a, r in zip(idx, mid, rates(w[idx], mid), strict=True):
+            hist[j].append((a, r))
+            if r > 0:
+                hi[j], r_hi[j] = a, r
             else:
-                lo[j], r_lo[j] = g.amplitude, g.rate
+                lo[j], r_lo[j] = a, r
         bar.update(1)
     bar.close()
     out = []
@@ -206,20 +201,24 @@ def onset_amplitudes(cfg: FloaterConfig, omegas, low, high, steps: int = 8,
     return out
 
 
-class _NoBar:
-    def update(self, n=1):
-        pass
+def onset_amplitudes(cfg: FloaterConfig, omegas, low, high, steps: int = 8,
+                     duration: float = DURATION, seed: int = 0,
+                     model: FloaterModel | None = None, pretension: float | None = None,
+                     perturbation: float = PERTURBATION, progress: bool = False,
+                     force_scale=(1.0, 1.0, 1.0)) -> list[Onset]:
+    """Onset amplitude (m) at each frequency (rad/s) by bisection between `low` and `high`
+    (m, per frequency or scalar; high is capped at the breaking limit). The bracket ends
+    are run first (one batch); then `steps` bisection steps, each one batch over every
+    frequency whose bracket holds a sign change."""
+    w, lo, hi = _brackets(cfg, omegas, low, high, "onset")
+    model = model or build_model(cfg)
+    kw = dict(duration=duration, seed=seed, model=model, pretension=pretension,
+              perturbation=perturbation, force_scale=force_scale)
 
-    def close(self):
-        pass
+    def rates(ws, amps):
+        return np.array([g.rate for g in run_growth(cfg, ws, amps, **kw)])
 
-
-def _bar(total, progress):
-    if not progress:
-        return _NoBar()
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc="onset bisection", unit="batch", file=sys.stderr)
+    return bisect_growth(w, lo, hi, steps, rates, progress)
 
 
 # ------------------------------------------------------------------ Floquet about the orbit
@@ -449,42 +448,11 @@ def orbit_critical_amplitudes(cfg: FloaterConfig, omegas, low, high, steps: int 
     """Critical amplitude (m) of the orbit Floquet analysis at each frequency (rad/s), by
     bisection on |multiplier| - 1 between `low` and `high` (m), one batch of orbits per
     step; the last bracket is interpolated linearly in the growth rate."""
-    w = np.atleast_1d(np.asarray(omegas, float))
-    lo = np.broadcast_to(np.asarray(low, float), w.shape).astype(float).copy()
-    hi = np.broadcast_to(np.asarray(high, float), w.shape).astype(float).copy()
-    lim = np.array([amplitude_limit(x, cfg.water_depth, cfg.g) for x in w])
-    hi = np.minimum(hi, lim)
-    if np.any(lo <= 0) or np.any(lo >= hi):
-        raise WaveError("orbit bisection needs 0 < low < high (m) below the breaking limit")
+    w, lo, hi = _brackets(cfg, omegas, low, high, "orbit")
     model = model or build_model(cfg)
-    bar = _bar(steps + 1, progress)
-    ends = orbit_floquet(cfg, np.concatenate([w, w]), np.concatenate([lo, hi]), model=model,
-                         pretension=pretension)
-    bar.update(1)
-    r_lo = np.array([o.growth_rate for o in ends[:w.size]])
-    r_hi = np.array([o.growth_rate for o in ends[w.size:]])
-    hist = [[(lo[i], r_lo[i]), (hi[i], r_hi[i])] for i in range(w.size)]
-    ok = (r_lo <= 0) & (r_hi > 0)
-    for _ in range(steps):
-        idx = np.flatnonzero(ok)
-        if idx.size == 0:
-            break
-        mid = 0.5 * (lo[idx] + hi[idx])
-        res = orbit_floquet(cfg, w[idx], mid, model=model, pretension=pretension)
-        for j, o in zip(idx, res, strict=True):
-            hist[j].append((o.amplitude, o.growth_rate))
-            if o.growth_rate > 0:
-                hi[j], r_hi[j] = o.amplitude, o.growth_rate
-            else:
-                lo[j], r_lo[j] = o.amplitude, o.growth_rate
-        bar.update(1)
-    bar.close()
-    out = []
-    for i in range(w.size):
-        if not ok[i]:
-            out.append(Onset(float(w[i]), None, (float(lo[i]), float(hi[i])), hist[i]))
-            continue
-        span = r_hi[i] - r_lo[i]
-        a = lo[i] + (hi[i] - lo[i]) * (-r_lo[i] / span) if span > 0 else 0.5 * (lo[i] + hi[i])
-        out.append(Onset(float(w[i]), float(a), (float(lo[i]), float(hi[i])), hist[i]))
-    return out
+
+    def rates(ws, amps):
+        return np.array([o.growth_rate for o in orbit_floquet(cfg, ws, amps, model=model,
+                                                                pretension=pretension)])
+
+    return bisect_growth(w, lo, hi, steps, rates, progress)

@@ -19,6 +19,7 @@ from tether_env.dynamics import layout as L
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError
+from tether_env.experiments.progress import advance_recorded
 from tether_env.hydro import database
 from tether_env.waves.excitation import excitation_series, kinematics_series, time_grid
 from tether_env.waves.limits import check_regular
@@ -88,8 +89,10 @@ def strip_kinematics(model: FloaterModel, comps, duration: float, ramp: float,
 def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float = 10.0,
                 tether: str = "elastic", ablation: str = "full", seed: int = 0,
                 model: FloaterModel | None = None, dt: float | None = None,
-                perturbation: float = PERTURBATION) -> list[RegularResult]:
-    """Run every case of `cases` (RegularCase list) together; return their analyses."""
+                perturbation: float = PERTURBATION, progress: bool = False,
+                label: str = "regular runs") -> list[RegularResult]:
+    """Run every case of `cases` (RegularCase list) together; return their analyses.
+    With `progress`, the batch advances in chunks behind a progress bar on stderr."""
     cases = list(cases)
     for case in cases:
         check_regular(case.amplitude, case.omega, cfg.water_depth)
@@ -106,7 +109,7 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
                   kinematics=strip_kinematics(model, comps, duration, ramp))
     every = max(1, int(round(RECORD_DT / model.dt)))
     n_steps = int(round(duration / model.dt))
-    rec = sim.advance(n_steps, record_every=every)
+    rec = advance_recorded(sim, n_steps, every, progress, label)
     t = np.arange(rec.shape[1]) * every * model.dt
     return [_analyse(case, t, rec[i], sim.events_of(i), model) for i, case in enumerate(cases)]
 

@@ -15,31 +15,23 @@ are plotted against the wave frequency on one axis.
 
 from __future__ import annotations
 
-import sys
-
 import numpy as np
 
 from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics.model import FloaterModel, build_model
-from tether_env.dynamics.simulator import BatchSimulator
 from tether_env.errors import ConfigError, WaveError
 from tether_env.experiments.paper_cases import TABLES
 from tether_env.experiments.regular import (
     PERTURBATION,
-    RECORD_DT,
-    TABLE_DT,
     RegularCase,
     RegularResult,
-    _analyse,
-    excitation_table,
+    run_regular,
 )
-from tether_env.hydro import database
 from tether_env.waves import dispersion
 from tether_env.waves.limits import check_regular
 
 CHANNEL_NORMS = {"pitch": "k a", "surge": "a", "heave": "a", "tether_angle": "k a",
                  "tension": "rho g A_w a"}
-CHUNK = 10.0  # s of simulated time per progress-bar update
 UNITS = {"omega": "rad/s", "amplitude": "m", "pitch": "rad/rad (per wave slope k a)",
          "tether_angle": "rad/rad (per wave slope k a)", "surge": "m/m", "heave": "m/m",
          "tension": "N/N (per rho g A_w a)", "duration": "s"}
@@ -73,35 +65,14 @@ def run_cases(cfg: FloaterConfig, cases, duration: float = 300.0, ramp: float = 
               seed: int = 0, model: FloaterModel | None = None, tether: str = "elastic",
               ablation: str = "full", perturbation: float = PERTURBATION,
               progress: bool = False, label: str = "") -> list[RegularResult]:
-    """`run_regular` of `cases` in one batch, advanced in chunks with a progress bar."""
+    """`run_regular` of `cases` in one batch, with a progress bar."""
     cases = list(cases)
     if not cases:
         raise WaveError("a sweep needs at least one wave case")
-    for case in cases:
-        check_regular(case.amplitude, case.omega, cfg.water_depth, cfg.g)
     model = model or build_model(cfg, tether=tether, ablation=ablation)
-    db = database.load_for(cfg)
-    sim = BatchSimulator(model, len(cases), table_dt=TABLE_DT)
-    rng = np.random.default_rng(seed)
-    for i, case in enumerate(cases):
-        variant = cfg if case.pretension is None else cfg.with_pretension(case.pretension)
-        kick = perturbation * rng.standard_normal()
-        sim.reset([i], state=model.mode_state(kick, variant), params=model.params_for(variant),
-                  table=excitation_table(db, case.omega, case.amplitude, duration, ramp))
-    every = max(1, int(round(RECORD_DT / model.dt)))
-    n_steps = int(round(duration / model.dt))
-    chunk = max(1, int(round(CHUNK / model.dt)) // every) * every
-    parts, done = [], 0
-    bar = _bar(n_steps * model.dt, progress, label or f"sweep {model.ablation}")
-    while done < n_steps:
-        n = min(chunk, n_steps - done)
-        parts.append(sim.advance(n, record_every=every))
-        done += n
-        bar.update(n * model.dt)
-    bar.close()
-    rec = np.concatenate(parts, axis=1)
-    t = np.arange(rec.shape[1]) * every * model.dt
-    return [_analyse(case, t, rec[i], sim.events_of(i), model) for i, case in enumerate(cases)]
+    return run_regular(cfg, cases, duration=duration, ramp=ramp, seed=seed, model=model,
+                       perturbation=perturbation, progress=progress,
+                       label=label or f"sweep {model.ablation}")
 
 
 def run_sweep(cfg: FloaterConfig, cases, ablations=("full",), tether: str = "elastic",
@@ -141,20 +112,3 @@ def linear_normalised(lin, cfg: FloaterConfig, omegas) -> dict:
     scale = {"pitch": k, "tether_angle": k, "surge": np.ones_like(w), "heave": np.ones_like(w),
              "tension": cfg.rho * cfg.g * cfg.waterplane_area * np.ones_like(w)}
     return {"omega": w, **{ch: np.abs(resp[ch]) / s for ch, s in scale.items()}}
-
-
-class _NoBar:
-    def update(self, n=1):
-        pass
-
-    def close(self):
-        pass
-
-
-def _bar(total, progress, desc):
-    if not progress:
-        return _NoBar()
-    from tqdm import tqdm
-
-    return tqdm(total=round(total, 3), desc=desc, unit="s", file=sys.stderr,
-                bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} s simulated [{elapsed}]")
