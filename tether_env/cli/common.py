@@ -75,6 +75,36 @@ def positive(name: str):
     return parse
 
 
+def non_negative(name: str):
+    """argparse type: a finite float >= 0, with a message naming the option."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not (math.isfinite(value) and value >= 0):
+            raise argparse.ArgumentTypeError(f"{name} must be a non-negative number, got {text}")
+        return value
+
+    return parse
+
+
+def count(name: str, least: int = 1):
+    """argparse type: an integer >= least, with a message naming the option."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if value < least:
+            raise argparse.ArgumentTypeError(f"{name} must be at least {least}, got {text}")
+        return value
+
+    return parse
+
+
 def add_model_args(parser) -> None:
     """--model (ablation), --tether, --radiation and --dt of the simulator."""
     parser.add_argument("--model", choices=("full", "nc", "lm", "lmnc"), default="full",

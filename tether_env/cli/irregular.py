@@ -2,46 +2,20 @@
 
 from __future__ import annotations
 
-import argparse
-
 from tether_env.cli.common import (
     add_floater_args,
     add_json_flag,
     add_model_args,
+    count,
     emit,
     floater_from_args,
     model_from_args,
+    non_negative,
     positive,
 )
 from tether_env.cli.stability import add_plot_arg, plot_path
 
 SPECTRA = ("jonswap", "pm", "bretschneider", "issc")
-
-
-def _count(name: str, least: int):
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
-        if value < least:
-            raise argparse.ArgumentTypeError(f"{name} must be at least {least}, got {text}")
-        return value
-
-    return parse
-
-
-def _non_negative(name: str):
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not (value >= 0 and value != float("inf")):
-            raise argparse.ArgumentTypeError(f"{name} must be a non-negative number, got {text}")
-        return value
-
-    return parse
 
 
 def register(sub) -> None:
@@ -60,13 +34,13 @@ def register(sub) -> None:
     p.add_argument("--gamma", type=positive("--gamma"), default=None,
                    help="JONSWAP peak enhancement (default 3.3)")
     p.add_argument("--duration", type=positive("--duration"), default=1200.0, help="s")
-    p.add_argument("--seed", type=_count("--seed", 0), default=0)
-    p.add_argument("--seeds", type=_count("--seeds", 1), default=1, metavar="K",
+    p.add_argument("--seed", type=count("--seed", 0), default=0)
+    p.add_argument("--seeds", type=count("--seeds", 1), default=1, metavar="K",
                    help="realisations (seeds SEED..SEED+K-1) in one batch, spectra pooled")
-    p.add_argument("--components", type=_count("--components", 1), default=800,
+    p.add_argument("--components", type=count("--components", 1), default=800,
                    help="wave components per realisation (default 800: the cross-spectral "
                         "RAO needs a dense line spectrum near sharp resonances)")
-    p.add_argument("--discard", type=_non_negative("--discard"), default=60.0,
+    p.add_argument("--discard", type=non_negative("--discard"), default=60.0,
                    help="initial transient dropped (s)")
     p.add_argument("--segment", type=positive("--segment"), default=None,
                    help="Welch segment length (s); default min(200, record/5)")

@@ -2,38 +2,11 @@
 
 from __future__ import annotations
 
-import argparse
 import sys
 
-from tether_env.cli.common import add_json_flag, emit, positive
+from tether_env.cli.common import add_json_flag, count, emit, non_negative, positive
 from tether_env.errors import WaveError
 from tether_env.waves import sea, spectra
-
-
-def _non_negative(name: str):
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not (value >= 0 and value != float("inf")):
-            raise argparse.ArgumentTypeError(f"{name} must be a non-negative number, got {text}")
-        return value
-
-    return parse
-
-
-def _count(name: str, least: int = 1):
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
-        if value < least:
-            raise argparse.ArgumentTypeError(f"{name} must be at least {least}, got {text}")
-        return value
-
-    return parse
 
 
 def register(sub) -> None:
@@ -47,7 +20,7 @@ def register(sub) -> None:
     p.add_argument("--spectrum", required=True, choices=sea.KINDS,
                    help="jonswap, pm (Pierson-Moskowitz), bretschneider/issc, regular "
                         "(energy-equivalent amplitude Hs/(2 sqrt 2) at 2 pi/Tp), table, record")
-    p.add_argument("--hs", type=_non_negative("--hs"), metavar="H",
+    p.add_argument("--hs", type=non_negative("--hs"), metavar="H",
                    help="significant wave height (m)")
     p.add_argument("--tp", type=positive("--tp"), metavar="T", help="peak period (s)")
     p.add_argument("--t1", type=positive("--t1"), metavar="T1",
@@ -59,11 +32,11 @@ def register(sub) -> None:
     p.add_argument("--file", metavar="PATH", help="spectrum table or elevation record")
     p.add_argument("--duration", type=positive("--duration"), metavar="S",
                    help="record length (s); default 1800 (record: its own length)")
-    p.add_argument("--seed", type=_count("--seed", 0), default=0, metavar="N",
+    p.add_argument("--seed", type=count("--seed", 0), default=0, metavar="N",
                    help="random seed (default 0)")
     p.add_argument("--dt", type=positive("--dt"), metavar="DT",
                    help="sampling interval (s); default Tp/40 (record: its own)")
-    p.add_argument("--components", type=_count("--components"), default=200, metavar="N",
+    p.add_argument("--components", type=count("--components"), default=200, metavar="N",
                    help="number of wave components (default 200)")
     p.add_argument("--rayleigh", action="store_true",
                    help="Rayleigh-distributed amplitudes instead of deterministic ones")
