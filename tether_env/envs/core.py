@@ -160,7 +160,7 @@ class FloaterBatch:
 
     def info(self, i: int) -> dict:
         ev = self.sim.events_of(i)
-        return {"pretension": float(self.pretension[i]),
+        return {"pitch": float(self.sim.y[i, L.Y_TH]), "pretension": float(self.pretension[i]),
                 "sea_state": dataclasses.asdict(self.sea_states[i]) if self.sea_states[i]
                 else None,
                 "min_tension": ev.min_tension, "max_tension": ev.max_tension,

@@ -1,0 +1,33 @@
+"""Baseline damper policies in the SPM environment, in a regular sea inside the tongue."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import tether_env  # noqa: F401
+from agents.baselines import ConstantDamper, Passive, PitchScheduledDamper, rollout
+from tether_env.config.floater import load_floater
+from tether_env.dynamics.model import build_model
+from tether_env.waves.sampling import SeaStateConfig
+
+
+@pytest.fixture(scope="module")
+def tongue_env():
+    """SPM at 2 w1 (the tongue centre), a = 3.44 cm, nominal pretension, 150 s episodes."""
+    w1 = build_model(load_floater("spm")).pitch_frequency
+    sea = SeaStateConfig(kind="regular", omega_ratio=2.0, amplitude=0.0344,
+                         pitch_frequency=w1, depth=0.42)
+    return gym.make("tether_env:SPMDamper-v0", sea=sea, pretension_range=(1.0, 1.0),
+                    episode_duration=150.0)
+
+
+def test_keel_damper_suppresses_the_subharmonic(tongue_env):
+    """The passive floater develops sub-harmonic pitch; the damper at c_max (about 20 % of
+    critical on top of 3.5 %) lifts the Mathieu threshold above this wave, so the pitch is
+    the harmonic response alone."""
+    passive = rollout(tongue_env, Passive(), seed=0)
+    damped = rollout(tongue_env, ConstantDamper(1.0), seed=0)
+    scheduled = rollout(tongue_env, PitchScheduledDamper(), seed=0)
+    assert damped["mean_square_pitch"] < 0.5 * passive["mean_square_pitch"]
+    assert scheduled["return"] > passive["return"]
+    assert np.isfinite([passive["return"], damped["return"], scheduled["return"]]).all()
