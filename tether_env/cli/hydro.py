@@ -90,7 +90,9 @@ def run_memory(args) -> None:
                   "rk4_step_limit": "s", "errors": "fraction of the term's scale"},
     }
     if args.plot:
-        _plot_memory(db, ss, args.plot)
+        from tether_env.experiments.figures import plot_memory
+
+        plot_memory(db, ss, args.plot)
         payload["plot"] = str(args.plot)
     emit(args, payload, _memory_text(payload))
 
@@ -116,46 +118,3 @@ def _memory_text(p: dict) -> str:
     if "plot" in p:
         lines.append(f"plot: {p['plot']}")
     return "\n".join(lines)
-
-
-def _plot_memory(db, ss, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from tether_env.hydro import radiation
-
-    terms = [t for t in ss.terms if t.order]
-    t = np.linspace(0.0, 5.0, 2001)
-    k_bem = radiation.retardation(db, t, ss.omega_cut)
-    k_ss = ss.kernel(t)
-    w = db.omega[db.omega <= ss.omega_cut]
-    wf = np.linspace(w[0], w[-1], 600)
-    a_ss, b_ss = ss.frequency_response(wf)
-    fig, axes = plt.subplots(3, len(terms), figsize=(3.6 * len(terms), 8), squeeze=False)
-    for col, term in enumerate(terms):
-        i, j = term.i, term.j
-        ax = axes[0, col]
-        ax.plot(t, k_bem[:, i, j], label="from BEM B(w)")
-        ax.plot(t, k_ss[:, i, j], "--", label=f"state space (order {term.order})")
-        ax.set(title=term.name, xlabel="t (s)", ylabel="K(t)")
-        ax = axes[1, col]
-        ax.plot(w, db.added_mass[db.omega <= ss.omega_cut, i, j], ".", label="BEM A(w)")
-        ax.plot(wf, ss.a_inf[i, j] + a_ss[:, i, j], label="A(inf) + state space")
-        ax.axhline(ss.a_inf[i, j], color="k", lw=0.5)
-        ax.set(xlabel="w (rad/s)", ylabel="A(w)")
-        ax = axes[2, col]
-        ax.plot(w, db.radiation_damping[db.omega <= ss.omega_cut, i, j], ".", label="BEM")
-        ax.plot(wf, b_ss[:, i, j], label="state space")
-        ax.set(xlabel="w (rad/s)", ylabel="B(w)")
-        for ax in axes[1:, col]:
-            ax.axvspan(*ss.omega_band, color="0.9", zorder=0)
-    axes[0, 0].legend(fontsize=7)
-    axes[1, 0].legend(fontsize=7)
-    fig.suptitle(f"{db.floater}: radiation memory ({ss.n_states} states; "
-                 f"grey: band of the error check)")
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)

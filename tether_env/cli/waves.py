@@ -5,8 +5,8 @@ from __future__ import annotations
 import sys
 
 from tether_env.cli.common import add_json_flag, count, emit, non_negative, positive
-from tether_env.errors import WaveError
-from tether_env.waves import sea, spectra
+from tether_env.experiments.figures import plot_sea
+from tether_env.waves import sea
 
 
 def register(sub) -> None:
@@ -58,7 +58,7 @@ def run(args) -> None:
         sys.stderr.write(f"tether-env: note: the record is {out['record_duration']:g} s long; "
                          f"the replay repeats it\n")
     if args.plot:
-        plot(report, args.plot)
+        plot_sea(report, args.plot)
     depth = "deep water" if out["depth"] is None else f"depth {out['depth']:g} m"
     human = "\n".join([
         f"{out['spectrum']}: {out['duration']:g} s at dt {out['dt']:.4g} s, "
@@ -68,44 +68,3 @@ def run(args) -> None:
         f"  breaking ratio {out['breaking_ratio']:.3f} (1 = Miche limit)",
     ])
     emit(args, out, human)
-
-
-def plot(report, path) -> None:
-    """Target spectrum vs the series' Welch estimate, and the elevation series, to PNG."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    dt = report.payload["dt"]
-    omega, est = spectra.welch_spectrum(report.eta, dt)
-    est = spectra.smooth_spectrum(omega, est)
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 7))
-    target = report.target
-    top = 3.0 * 2 * np.pi / report.payload["tp_spectrum"]
-    if isinstance(target, spectra.RegularWave):
-        ax1.axvline(target.omega, color="C0", label=f"target: regular wave, "
-                                                    f"a = {target.amplitude:.3g} m")
-    elif target is not None:
-        w = np.linspace(1e-3, max(top, omega[1]), 2000)
-        ax1.plot(w, target.density(w), color="C0", label="target spectrum")
-    ax1.plot(omega, est, color="C1", label="estimated from the series (Welch, smoothed)")
-    ax1.set_xlim(0, top)
-    ax1.set_xlabel("circular frequency ω (rad/s)")
-    ax1.set_ylabel("S(ω) (m² s/rad)")
-    ax1.set_title(f"{report.payload['spectrum']}: Hs {report.payload['hs_series']:.3g} m "
-                  f"(target {report.payload['hs_spectrum']:.3g} m)")
-    ax1.legend()
-    ax2.plot(report.t, report.eta, lw=0.5, color="C0", label="η(t) at x = 0")
-    ax2.set_xlabel("time t (s)")
-    ax2.set_ylabel("surface elevation η (m)")
-    ax2.legend(loc="upper right")
-    fig.tight_layout()
-    try:
-        fig.savefig(path, dpi=110)
-    except (OSError, ValueError) as exc:
-        detail = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
-        raise WaveError(f"cannot write the plot {path}: {detail}") from None
-    finally:
-        plt.close(fig)

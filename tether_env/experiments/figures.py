@@ -18,34 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
-from tether_env.errors import TetherEnvError
+from tether_env.experiments.plots import pyplot, save_figure
 
 TONGUE_COLOURS = {"principal_pitch": "tab:red", "second_pitch": "tab:orange",
                   "surge": "tab:blue", "second_surge": "tab:cyan",
                   "combination": "tab:purple"}
 CHANNEL_LABELS = {"pitch": "pitch θ2", "surge": "surge X", "heave": "heave Z",
                   "tether_angle": "tether angle θ1", "tension": "tension T"}
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig, path) -> Path:
-    plt = _pyplot()
-    try:
-        fig.savefig(path, dpi=130)
-    except (OSError, ValueError) as exc:
-        detail = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
-        raise TetherEnvError(f"cannot write the plot {path}: {detail}") from None
-    finally:
-        plt.close(fig)
-    return Path(path)
 
 
 def _colour(label: str) -> str:
@@ -67,7 +46,7 @@ def plot_stability(diagram: dict, path, cases=None, onsets=None, orbits=None,
     onsets: [{omega, amplitude}] time-domain onset amplitudes (m); orbits: [{omega,
     amplitude}] onset of the Floquet analysis about the simulated periodic orbit (m).
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, (ax, zoom) = plt.subplots(2, 1, figsize=(11, 11), layout="constrained",
                                    height_ratios=(1.3, 1))
     _draw_stability(ax, diagram, cases, onsets, orbits)
@@ -89,7 +68,7 @@ def plot_stability(diagram: dict, path, cases=None, onsets=None, orbits=None,
     ax.set_title(title or f"{diagram.get('floater', '')} stability diagram "
                           f"({diagram.get('model', 'full')}, {diagram.get('tether', 'elastic')}"
                           f" tether)")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def _draw_stability(ax, diagram, cases, onsets, orbits=None) -> None:
@@ -174,7 +153,7 @@ def _draw_stability(ax, diagram, cases, onsets, orbits=None) -> None:
 
 def plot_rao(rao: dict, path, natural=None, title: str = "") -> Path:
     """Magnitudes of `linear.rao` output, one panel per channel."""
-    plt = _pyplot()
+    plt = pyplot()
     w = np.asarray(rao["omega"], float)
     units = {"pitch": "rad/m", "surge": "m/m", "heave": "m/m", "tether_angle": "rad/m",
              "tension": "N/m"}
@@ -194,12 +173,12 @@ def plot_rao(rao: dict, path, natural=None, title: str = "") -> Path:
     axes.flat[-1].text(0.05, 0.6, "linear frequency-domain model\n(simulator linearised about "
                                   "rest,\nsame damping as the time domain)", fontsize=10)
     fig.suptitle(title or "RAO")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_sweep(sweeps: dict, path, linear=None, natural=None, title: str = "") -> Path:
     """sweeps: {label: `sweep.normalised` dict}; linear: `sweep.linear_normalised` dict."""
-    plt = _pyplot()
+    plt = pyplot()
     chans = ("pitch", "surge", "heave", "tension", "tether_angle")
     ylabels = {"pitch": "pitch / (k a) (rad/rad)", "surge": "surge / a (m/m)",
                "heave": "heave / a (m/m)", "tension": "tension / (ρ g A_w a) (N/N)",
@@ -228,12 +207,12 @@ def plot_sweep(sweeps: dict, path, linear=None, natural=None, title: str = "") -
     axes.flat[-1].axis("off")
     axes.flat[-1].legend(handles, labs, loc="center", fontsize=9)
     fig.suptitle(title or "regular-wave sweep: RAO and sub-harmonic pseudo-RAO")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_irregular(result: dict, path, title: str = "") -> Path:
     """`irregular.analyse_irregular` output: spectra, cross-spectral RAO and coherence."""
-    plt = _pyplot()
+    plt = pyplot()
     sp = result["spectra"]
     w = np.asarray(sp["omega"], float)
     fig, axes = plt.subplots(3, 2, figsize=(11, 10), constrained_layout=True)
@@ -271,4 +250,76 @@ def plot_irregular(result: dict, path, title: str = "") -> Path:
     fig.suptitle(title or f"{result.get('floater', '')} irregular waves: Hs "
                           f"{result.get('hs', float('nan')):.3g} m, Tp "
                           f"{result.get('tp', float('nan')):.3g} s")
-    return _save(fig, path)
+    return save_figure(fig, path)
+
+
+def plot_sea(report, path) -> Path:
+    """Target spectrum vs the series' Welch estimate, and the elevation series, to PNG."""
+    from tether_env.waves import spectra
+
+    plt = pyplot()
+    dt = report.payload["dt"]
+    omega, est = spectra.welch_spectrum(report.eta, dt)
+    est = spectra.smooth_spectrum(omega, est)
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 7))
+    target = report.target
+    top = 3.0 * 2 * np.pi / report.payload["tp_spectrum"]
+    if isinstance(target, spectra.RegularWave):
+        ax1.axvline(target.omega, color="C0", label=f"target: regular wave, "
+                                                    f"a = {target.amplitude:.3g} m")
+    elif target is not None:
+        w = np.linspace(1e-3, max(top, omega[1]), 2000)
+        ax1.plot(w, target.density(w), color="C0", label="target spectrum")
+    ax1.plot(omega, est, color="C1", label="estimated from the series (Welch, smoothed)")
+    ax1.set_xlim(0, top)
+    ax1.set_xlabel("circular frequency ω (rad/s)")
+    ax1.set_ylabel("S(ω) (m² s/rad)")
+    ax1.set_title(f"{report.payload['spectrum']}: Hs {report.payload['hs_series']:.3g} m "
+                  f"(target {report.payload['hs_spectrum']:.3g} m)")
+    ax1.legend()
+    ax2.plot(report.t, report.eta, lw=0.5, color="C0", label="η(t) at x = 0")
+    ax2.set_xlabel("time t (s)")
+    ax2.set_ylabel("surface elevation η (m)")
+    ax2.legend(loc="upper right")
+    fig.tight_layout()
+    return save_figure(fig, path, dpi=110)
+
+
+def plot_memory(db, ss, path) -> Path:
+    """Radiation memory of a database: K(t), A(w) and B(w) from BEM against the fitted
+    state space, one column per fitted term."""
+    from tether_env.hydro import radiation
+
+    plt = pyplot()
+    terms = [t for t in ss.terms if t.order]
+    t = np.linspace(0.0, 5.0, 2001)
+    k_bem = radiation.retardation(db, t, ss.omega_cut)
+    k_ss = ss.kernel(t)
+    w = db.omega[db.omega <= ss.omega_cut]
+    wf = np.linspace(w[0], w[-1], 600)
+    a_ss, b_ss = ss.frequency_response(wf)
+    fig, axes = plt.subplots(3, len(terms), figsize=(3.6 * len(terms), 8), squeeze=False)
+    for col, term in enumerate(terms):
+        i, j = term.i, term.j
+        ax = axes[0, col]
+        ax.plot(t, k_bem[:, i, j], label="from BEM B(w)")
+        ax.plot(t, k_ss[:, i, j], "--", label=f"state space (order {term.order})")
+        ax.set(title=term.name, xlabel="t (s)", ylabel="K(t)")
+        ax = axes[1, col]
+        ax.plot(w, db.added_mass[db.omega <= ss.omega_cut, i, j], ".", label="BEM A(w)")
+        ax.plot(wf, ss.a_inf[i, j] + a_ss[:, i, j], label="A(inf) + state space")
+        ax.axhline(ss.a_inf[i, j], color="k", lw=0.5)
+        ax.set(xlabel="w (rad/s)", ylabel="A(w)")
+        ax = axes[2, col]
+        ax.plot(w, db.radiation_damping[db.omega <= ss.omega_cut, i, j], ".", label="BEM")
+        ax.plot(wf, b_ss[:, i, j], label="state space")
+        ax.set(xlabel="w (rad/s)", ylabel="B(w)")
+        for ax in axes[1:, col]:
+            ax.axvspan(*ss.omega_band, color="0.9", zorder=0)
+    axes[0, 0].legend(fontsize=7)
+    axes[1, 0].legend(fontsize=7)
+    fig.suptitle(f"{db.floater}: radiation memory ({ss.n_states} states; "
+                 f"grey: band of the error check)")
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    return save_figure(fig, path, dpi=110)

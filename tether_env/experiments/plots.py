@@ -6,14 +6,30 @@ from pathlib import Path
 
 import numpy as np
 
+from tether_env.errors import TetherEnvError
 
-def _pyplot():
+
+def pyplot():
+    """matplotlib.pyplot on the Agg backend (files only, no display)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def save_figure(fig, path: str | Path, dpi: int = 130) -> Path:
+    """Write `fig` as PNG and close it; an unwritable path is a TetherEnvError (exit 2)."""
+    plt = pyplot()
+    try:
+        fig.savefig(path, dpi=dpi)
+    except (OSError, ValueError) as exc:
+        detail = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        raise TetherEnvError(f"cannot write the plot {path}: {detail}") from None
+    finally:
+        plt.close(fig)
+    return Path(path)
 
 
 def amplitude_spectrum(t: np.ndarray, x: np.ndarray):
@@ -26,7 +42,7 @@ def amplitude_spectrum(t: np.ndarray, x: np.ndarray):
 
 def plot_regular(result, path: str | Path, floater: str = "") -> Path:
     """Pitch time series and the spectrum of its steady window, omega and omega/2 marked."""
-    plt = _pyplot()
+    plt = pyplot()
     w = result.case.omega
     t, pitch = result.time, np.degrees(result.series[:, 0])
     i0 = np.searchsorted(t, result.window[0])
@@ -45,14 +61,12 @@ def plot_regular(result, path: str | Path, floater: str = "") -> Path:
     ax2.set(xlim=(0, 2.5 * w), xlabel="circular frequency (rad/s)",
             ylabel="pitch amplitude (deg)", title="amplitude spectrum of the analysis window")
     ax2.legend()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return Path(path)
+    return save_figure(fig, path)
 
 
 def plot_decay(result, path: str | Path, floater: str = "") -> Path:
     """Pitch free decay and its spectrum."""
-    plt = _pyplot()
+    plt = pyplot()
     t, pitch = result.time, np.degrees(result.series[:, 0])
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 6), constrained_layout=True)
     ax1.plot(t, pitch, lw=0.8)
@@ -66,6 +80,4 @@ def plot_decay(result, path: str | Path, floater: str = "") -> Path:
     ax2.set(xlim=(0, 4 * result.decay.frequency), xlabel="circular frequency (rad/s)",
             ylabel="pitch amplitude (deg)")
     ax2.legend()
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return Path(path)
+    return save_figure(fig, path)
