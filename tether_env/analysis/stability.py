@@ -93,38 +93,46 @@ def _stage(mat, phi, k_prev, f, tmp, out):
     np.dot(mat, tmp, out)
 
 
+@njit(cache=True)
+def _rk4_period(a0, ac, as_, m, x, every, samples):
+    """RK4 of x' = (a0 + ac cos tau + as sin tau) x over tau in [0, 2 pi] in m steps, in
+    place; with every > 0, samples[k // every] <- x at every every-th step start."""
+    n, c = x.shape
+    h = 2.0 * math.pi / m
+    ma = np.empty((n, n))
+    mb = np.empty((n, n))
+    mc = np.empty((n, n))
+    k1 = np.empty((n, c))
+    k2 = np.empty((n, c))
+    k3 = np.empty((n, c))
+    k4 = np.empty((n, c))
+    tmp = np.empty((n, c))
+    _set_matrix(ma, a0, ac, as_, 1.0, 0.0)
+    for k in range(m):
+        if every > 0 and k % every == 0:
+            samples[k // every] = x
+        tau = k * h
+        _set_matrix(mb, a0, ac, as_, math.cos(tau + 0.5 * h), math.sin(tau + 0.5 * h))
+        _set_matrix(mc, a0, ac, as_, math.cos(tau + h), math.sin(tau + h))
+        np.dot(ma, x, k1)
+        _stage(mb, x, k1, 0.5 * h, tmp, k2)
+        _stage(mb, x, k2, 0.5 * h, tmp, k3)
+        _stage(mc, x, k3, h, tmp, k4)
+        for i in range(n):
+            for j in range(c):
+                x[i, j] += (h / 6.0) * (k1[i, j] + 2.0 * k2[i, j] + 2.0 * k3[i, j] + k4[i, j])
+        ma[:, :] = mc
+
+
 @njit(cache=True, parallel=True)
 def _monodromy_batch(a0, ac, as_, n_steps, out):
     """RK4 of Phi' = (a0 + ac cos tau + as sin tau) Phi over tau in [0, 2 pi], Phi(0) = I,
     for each batch element b (matrices already scaled to the normalised time tau)."""
     nb, n, _ = a0.shape
+    no_samples = np.empty((0, n, n))
     for b in prange(nb):
-        m = n_steps[b]
-        h = 2.0 * math.pi / m
         phi = np.eye(n)
-        ma = np.empty((n, n))
-        mb = np.empty((n, n))
-        mc = np.empty((n, n))
-        k1 = np.empty((n, n))
-        k2 = np.empty((n, n))
-        k3 = np.empty((n, n))
-        k4 = np.empty((n, n))
-        tmp = np.empty((n, n))
-        _set_matrix(ma, a0[b], ac[b], as_[b], 1.0, 0.0)
-        for k in range(m):
-            tau = k * h
-            _set_matrix(mb, a0[b], ac[b], as_[b], math.cos(tau + 0.5 * h),
-                        math.sin(tau + 0.5 * h))
-            _set_matrix(mc, a0[b], ac[b], as_[b], math.cos(tau + h), math.sin(tau + h))
-            np.dot(ma, phi, k1)
-            _stage(mb, phi, k1, 0.5 * h, tmp, k2)
-            _stage(mb, phi, k2, 0.5 * h, tmp, k3)
-            _stage(mc, phi, k3, h, tmp, k4)
-            for i in range(n):
-                for j in range(n):
-                    phi[i, j] += (h / 6.0) * (k1[i, j] + 2.0 * k2[i, j] + 2.0 * k3[i, j]
-                                              + k4[i, j])
-            ma[:, :] = mc
+        _rk4_period(a0[b], ac[b], as_[b], n_steps[b], phi, 0, no_samples)
         out[b] = phi
 
 
@@ -132,37 +140,9 @@ def _monodromy_batch(a0, ac, as_, n_steps, out):
 def _propagate_batch(a0, ac, as_, n_steps, x0, n_samples, out):
     """RK4 of x' = A(tau) x (columns of x0 (nb, n, c)) over one period; out (nb, n_samples,
     n, c) receives x at tau = 2 pi s/n_samples (n_steps a multiple of n_samples)."""
-    nb, n, c = x0.shape
-    for b in prange(nb):
-        m = n_steps[b]
-        every = m // n_samples
-        h = 2.0 * math.pi / m
+    for b in prange(x0.shape[0]):
         x = x0[b].copy()
-        ma = np.empty((n, n))
-        mb = np.empty((n, n))
-        mc = np.empty((n, n))
-        k1 = np.empty((n, c))
-        k2 = np.empty((n, c))
-        k3 = np.empty((n, c))
-        k4 = np.empty((n, c))
-        tmp = np.empty((n, c))
-        _set_matrix(ma, a0[b], ac[b], as_[b], 1.0, 0.0)
-        for k in range(m):
-            if k % every == 0:
-                out[b, k // every] = x
-            tau = k * h
-            _set_matrix(mb, a0[b], ac[b], as_[b], math.cos(tau + 0.5 * h),
-                        math.sin(tau + 0.5 * h))
-            _set_matrix(mc, a0[b], ac[b], as_[b], math.cos(tau + h), math.sin(tau + h))
-            np.dot(ma, x, k1)
-            _stage(mb, x, k1, 0.5 * h, tmp, k2)
-            _stage(mb, x, k2, 0.5 * h, tmp, k3)
-            _stage(mc, x, k3, h, tmp, k4)
-            for i in range(n):
-                for j in range(c):
-                    x[i, j] += (h / 6.0) * (k1[i, j] + 2.0 * k2[i, j] + 2.0 * k3[i, j]
-                                            + k4[i, j])
-            ma[:, :] = mc
+        _rk4_period(a0[b], ac[b], as_[b], n_steps[b], x, n_steps[b] // n_samples, out[b])
 
 
 def steps_per_period(a0, a_cos, a_sin, omega, rate: float = STEP_RATE,
