@@ -104,6 +104,46 @@ def test_tensioner_rate_limit(spm):
     assert sim.y[0, L.Y_STROKE] <= spm.actuators.tensioner_rate * n * model.dt * (1 + 1e-9)
 
 
+def test_actuator_lags_match_their_ode(spm):
+    """The kernel's exact actuator states at every step against an independent fine
+    integration of s' = clip((s_cmd - s)/tau_s, +-rate) and c' = (c_cmd - c)/tau_c."""
+    from scipy.integrate import solve_ivp
+
+    act = spm.actuators
+    model = build_model(spm, tether="rigid")  # the longest step: 25 ms
+    sim = BatchSimulator(model, 1)
+    s_cmd, c_cmd = 0.9 * act.tensioner_stroke, 0.7 * act.damper_max
+    sim.command(stroke=s_cmd, damper=c_cmd)
+    n = int(1.0 / model.dt)
+    got = []
+    for _ in range(n):
+        sim.advance(1)
+        got.append((sim.y[0, L.Y_STROKE], sim.y[0, L.Y_DAMPER]))
+
+    def lags(t, y):
+        rate = np.clip((s_cmd - y[0]) / act.tensioner_time_constant, -act.tensioner_rate,
+                       act.tensioner_rate)
+        return [rate, (c_cmd - y[1]) / act.damper_time_constant]
+
+    t = model.dt * np.arange(1, n + 1)
+    ref = solve_ivp(lags, (0, t[-1]), [0.0, 0.0], t_eval=t, rtol=1e-10, atol=1e-12,
+                    max_step=1e-3).y.T
+    got = np.array(got)
+    assert np.max(np.abs(got[:, 0] - ref[:, 0])) < 1e-6 * act.tensioner_stroke
+    assert np.max(np.abs(got[:, 1] - ref[:, 1])) < 1e-6 * act.damper_max
+    # the command is far enough for the ram to ride its rate limit first
+    assert s_cmd > act.tensioner_rate * act.tensioner_time_constant
+
+
+def test_dividing_step_fits_the_control_interval(spm):
+    from tether_env.dynamics.model import dividing_step
+
+    model = build_model(spm, tether="elastic")
+    fitted = dividing_step(model, 0.05)
+    steps = 0.05 / fitted.dt
+    assert fitted.dt <= model.dt and abs(steps - round(steps)) < 1e-9
+
+
 def test_keel_damper_only_dissipates(spm):
     """With the damper at c_max the mechanical energy of a free oscillation falls faster,
     and the pitch-mode decay gets more damped."""

@@ -41,10 +41,13 @@ def test_following_hydrostatics_linearise_to_gm0(name):
     assert m / eps == pytest.approx(-cfg.buoyancy * cfg.gm0, rel=1e-4)
     fb, _ = hs.force(-eps, 0.0)
     assert (fb - fb0) / eps == pytest.approx(cfg.rho * cfg.g * cfg.waterplane_area, rel=1e-6)
-    # frozen ("nc") option keeps the still-water values
+    # frozen ("nc") option: the still-water restoring, no heave-pitch coupling
     frozen = Hydrostatics(cfg, following=False)
     fb, m = frozen.force(-0.01, 0.1)
-    assert fb == cfg.buoyancy and m == pytest.approx(-cfg.buoyancy * cfg.gm0 * np.sin(0.1))
+    kzz = cfg.rho * cfg.g * cfg.waterplane_area
+    assert fb == pytest.approx(cfg.buoyancy + 0.01 * kzz)
+    assert m == pytest.approx(-cfg.buoyancy * cfg.gm0 * np.sin(0.1))
+    assert frozen.force(-0.01, 0.0)[0] == pytest.approx(fb)  # pitch leaves buoyancy alone
 
 
 @pytest.mark.bem

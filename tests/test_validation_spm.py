@@ -117,9 +117,9 @@ def test_no_heave_pitch_coupling_keeps_the_verdict(ablations):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "known shortfall: with hydrostatics frozen (nc) the buoyancy no longer follows the "
-    "second-order set-down, the tension loses its hardening, and the saturated sub-harmonic "
-    "at the tongue centre is about twice the full model's (paper: within 30 %)"))
+    "known shortfall: with the restoring frozen at its still-water values (nc) the pitch-"
+    "buoyancy and draft-GZ coupling no longer detunes the saturated sub-harmonic, which at "
+    "the tongue centre is about three times the full model's (paper: within 30 %); docs/model.md"))
 def test_no_heave_pitch_coupling_changes_amplitude_little(ablations):
     full = ablations["full"].channels["pitch"]["subharmonic"]
     nc = ablations["nc"].channels["pitch"]["subharmonic"]

@@ -18,7 +18,7 @@ with
   "bem"      A(w), B(w) interpolated from the hydro database (what the state space fits);
 - K: the exact linearisation of the kernel's forces about rest,
       K_XX = T/L1,  K_X0 = K_0X = -T L2/L1,  K_00 = T L2 + T L2^2/L1 + dM_hs/d0,
-      K_ZZ = k_ax + rho g A_w (follow) or k_ax (frozen hydrostatics: nc, lmnc),
+      K_ZZ = k_ax + rho g A_w (in every ablation: nc keeps the still-water restoring),
   with T = T_eq = F_B0 - m g the exact static tension of the geometry (0.3 % off the
   nominal pretension for the SPM buoy), k_ax = EA/L1 the line's axial stiffness and the
   hydrostatic derivatives taken from the kernel's own hydrostatics (central differences).
@@ -160,7 +160,7 @@ class LinearModel:
 def hydrostatic_derivatives(model: FloaterModel) -> dict[str, float]:
     """Linear hydrostatic coefficients of the kernel's own hydrostatics at rest (central
     differences): heave stiffness rho g A_w (N/m), pitch stiffness F_B0 GM0 (N m/rad) and
-    d(pitch stiffness)/dZ (N m/(rad m)); frozen hydrostatics give 0, F_B0 GM0, 0."""
+    d(pitch stiffness)/dZ (N m/(rad m)); frozen hydrostatics give rho g A_w, F_B0 GM0, 0."""
     p, h = model.params, _FD_STEP
     args = (p, model.section_bounds, model.section_areas, model.section_inertias,
             model.follow)

@@ -32,6 +32,7 @@ from tether_env.dynamics.layout import (
     E_TMAX,
     E_TMIN,
     E_WAS_SLACK,
+    P_AW,
     P_BAUM,
     P_CAX,
     P_CMAX,
@@ -71,7 +72,7 @@ SNAP_WINDOW = 1.0  # s after a slack period in which a tension peak counts as a 
 MAX_PITCH = 1.2  # rad: beyond this the floater has capsized or the model has exploded
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def excitation_at(table, dte, t):
     """Catmull-Rom interpolation of the (n_t, 3) force table sampled every `dte` s at t (s);
     returns (F_x N, F_z N, M_y N m)."""
@@ -99,13 +100,20 @@ def hydrostatics(z, th, p, zb, area, inertia, follow):
     """Buoyancy (N, up) and its moment about the CoG (N m) of the heaved, pitched hull.
 
     following: wall-sided at the waterline, V from the draft along the axis and
-    GZ = sin(th) (KB + BM (1 + tan^2(th)/2) - KG); frozen: F_B0 and -F_B0 GM0 sin(th).
+    GZ = sin(th) (KB + BM (1 + tan^2(th)/2) - KG); frozen (the "nc" ablation: restoring
+    at its still-water values, no heave-pitch coupling): F_B0 - rho g A_w z and
+    -F_B0 GM0 sin(th).
     """
+    return _buoyancy(z, math.sin(th), math.cos(th), p, zb, area, inertia, follow)
+
+
+@njit(cache=True, _nrt=False)
+def _buoyancy(z, sn, cs, p, zb, area, inertia, follow):
+    """`hydrostatics` from the sine and cosine of the pitch (shared with the tether)."""
     if not follow:
-        return p[P_FB0], -p[P_FB0] * p[P_GM0] * math.sin(th)
-    c = math.cos(th)
-    keel = -p[P_DRAFT] + z + p[P_KG] * (1.0 - c)
-    d = min(max(-keel / c, 1e-9), p[P_HEIGHT])
+        return p[P_FB0] - p[P_RHOG] * p[P_AW] * z, -p[P_FB0] * p[P_GM0] * sn
+    keel = -p[P_DRAFT] + z + p[P_KG] * (1.0 - cs)
+    d = min(max(-keel / cs, 1e-9), p[P_HEIGHT])
     vol = 0.0
     mom = 0.0
     iw = inertia[inertia.shape[0] - 1]
@@ -116,13 +124,13 @@ def hydrostatics(z, th, p, zb, area, inertia, follow):
         mom += v * (zb[i] + 0.5 * wet)
         if zb[i] <= d < zb[i + 1]:
             iw = inertia[i]
-    tn = math.tan(th)
-    gz = math.sin(th) * (mom / vol + iw / vol * (1.0 + 0.5 * tn * tn) - p[P_KG])
+    tn = sn / cs
+    gz = sn * (mom / vol + iw / vol * (1.0 + 0.5 * tn * tn) - p[P_KG])
     fb = p[P_RHOG] * vol
     return fb, -fb * gz
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def hull_drag(x, z, th, vx, vz, vth, t, kin, dte, strip_z, strip_k, l2):
     """Morison drag of the hull strips normal to the axis, relative to the water.
 
@@ -151,7 +159,7 @@ def hull_drag(x, z, th, vx, vz, vth, t, kin, dte, strip_z, strip_k, l2):
     return fx, fz, m
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _actuators(y, cmd_s, cmd_c, p, dy):
     """Ram stroke (first-order lag, rate and stroke limited) and damper valve lag.
 
@@ -170,7 +178,7 @@ def _actuators(y, cmd_s, cmd_c, p, dy):
     return sd, sdd
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _segment_force(x0, z0, vx0, vz0, x1, z1, vx1, vz1, p):
     """Tension (N) and unit vector (lower -> upper node) of one line segment; no
     compression, damping on the rate of elongation."""
@@ -185,7 +193,7 @@ def _segment_force(x0, z0, vx0, vz0, x1, z1, vx1, vz1, p):
     return tension, ux, uz
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def line_rhs(y, base, n_free, p, ax, az, avx, avz, kx, kz, kvx, kvz, fdx, fdz, dy):
     """Lumped-mass line from the anchor (ax, az) to the keel pin (kx, kz), m and m/s.
 
@@ -234,18 +242,19 @@ def line_rhs(y, base, n_free, p, ax, az, avx, avz, kx, kz, kvx, kvz, fdx, fdz, d
     return -t_prev * ux_prev, -t_prev * uz_prev, t_anchor
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux):
-    """dy/dt of one floater; aux <- (tension at the anchor N, tether angle rad).
+    """dy/dt of one floater; aux <- (tension at the anchor N, tether angle rad). A length-1
+    aux takes the tension only (the RK4 stages that need no angle skip its atan2).
 
-    shared = (section bounds, areas, inertias, strip heights, strip drag constants, A_r row
-    pointers, indices, values, B_r, C_r) of the design; flags = (tether model, following
+    shared = (section bounds, areas, inertias, strip heights, strip drag constants, A_r
+    columns, A_r values, B_r, C_r) of the design; flags = (tether model, following
     hydrostatics, linear mooring).
 
-    The radiation matrix A_r comes in compressed-row form (a_ptr, a_idx, a_val): it is
-    block diagonal, so this is several times cheaper than a dense product.
+    A_r is block diagonal with blocks of at most 2x2, so it comes as the (column, value)
+    of the two entries of each row (`model._row_pairs`): no inner loop.
     """
-    zb, area, inertia, strip_z, strip_k, a_ptr, a_idx, a_val, br, cr = shared
+    zb, area, inertia, strip_z, strip_k, a_col, a_val, br, cr = shared
     tether, follow, linear_mooring = flags
     x, z, th = y[0], y[1], y[2]
     vx, vz, vth = y[3], y[4], y[5]
@@ -259,17 +268,17 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux):
     e0 += d0
     e1 += d1
     e2 += d2
-    fb, mhs = hydrostatics(z, th, p, zb, area, inertia, follow)
+    sn, cs = math.sin(th), math.cos(th)
+    fb, mhs = _buoyancy(z, sn, cs, p, zb, area, inertia, follow)
     q0 = e0 - (p[P_DAMP] * vx + p[P_DAMP + 1] * vz + p[P_DAMP + 2] * vth)
     q1 = e1 + fb - p[P_WEIGHT] - (p[P_DAMP + 3] * vx + p[P_DAMP + 4] * vz
                                     + p[P_DAMP + 5] * vth)
     q2 = e2 + mhs - (p[P_DAMP + 6] * vx + p[P_DAMP + 7] * vz + p[P_DAMP + 8] * vth)
     nr = br.shape[0]
     for i in range(nr):
-        acc = br[i, 0] * vx + br[i, 1] * vz + br[i, 2] * vth
-        for k in range(a_ptr[i], a_ptr[i + 1]):
-            acc += a_val[k] * y[Y_RAD + a_idx[k]]
-        dy[Y_RAD + i] = acc
+        dy[Y_RAD + i] = (br[i, 0] * vx + br[i, 1] * vz + br[i, 2] * vth
+                         + a_val[i, 0] * y[Y_RAD + a_col[i, 0]]
+                         + a_val[i, 1] * y[Y_RAD + a_col[i, 1]])
         xi = y[Y_RAD + i]
         q0 -= cr[0, i] * xi
         q1 -= cr[1, i] * xi
@@ -292,17 +301,19 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux):
         dy[3] = m0 * q0 + m1 * q1 + m2 * q2
         dy[4] = m3 * q0 + m4 * q1 + m5 * q2
         dy[5] = m6 * q0 + m7 * q1 + m8 * q2
-        aux[0], aux[1] = tension, th1
+        aux[0] = tension
+        if aux.shape[0] > 1:
+            aux[1] = th1
         return
 
-    sn, cs = math.sin(th), math.cos(th)
     px = x - l2 * sn
     pz = l1 + l2 + z - l2 * cs
     vpx = vx - l2 * cs * vth
     vpz = vz + l2 * sn * vth
     r2 = px * px + pz * pz
     r = math.sqrt(r2)
-    th1 = math.atan2(px, pz)
+    if aux.shape[0] > 1:
+        aux[1] = math.atan2(px, pz)
     th1d = (vpx * pz - px * vpz) / r2
     if tether == TETHER_LUMPED:
         base = Y_RAD + nr
@@ -329,7 +340,7 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux):
         dy[3] = m0 * q0 + m1 * q1 + m2 * q2
         dy[4] = m3 * q0 + m4 * q1 + m5 * q2
         dy[5] = m6 * q0 + m7 * q1 + m8 * q2
-        aux[0], aux[1] = tension, th1
+        aux[0] = tension
         return
 
     # keel-hinge rotary damper: moment on the floater, reaction through the massless tether
@@ -359,7 +370,7 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux):
         dy[3] = a0 + lam * g0
         dy[4] = a1 + lam * g1
         dy[5] = a2 + lam * g2
-        aux[0], aux[1] = -lam * r, th1
+        aux[0] = -lam * r
         return
 
     stretch = r - (p[P_L0] + s)
@@ -375,10 +386,10 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux):
     dy[3] = m0 * q0 + m1 * q1 + m2 * q2
     dy[4] = m3 * q0 + m4 * q1 + m5 * q2
     dy[5] = m6 * q0 + m7 * q1 + m8 * q2
-    aux[0], aux[1] = tension, th1
+    aux[0] = tension
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _update_events(ev, tension, dt, rigid):
     """Slack periods, snap loads, tension extremes of one floater after one step."""
     ev[E_TMIN] = min(ev[E_TMIN], tension)
@@ -401,10 +412,40 @@ def _update_events(ev, tension, dt, rigid):
     ev[E_CLOCK] += dt
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
+def _lag(s0, target, tau, rate, t):
+    """Exact value at time t (s) of the lag s' = clip((target - s) / tau, -rate, rate) that
+    starts at s0 with a constant target: on the rate limit first, then exponential."""
+    e = target - s0
+    sign = 1.0 if e >= 0.0 else -1.0
+    if abs(e) > rate * tau:
+        ramp = (abs(e) - rate * tau) / rate  # s on the rate limit
+        if t <= ramp:
+            return s0 + sign * rate * t
+        t -= ramp
+        e = sign * rate * tau
+    return target - e * math.exp(-t / tau)
+
+
+@njit(cache=True, _nrt=False)
+def _actuators_at(y, cmd_s, cmd_c, p, t, out):
+    """Actuator states (stroke m, damper N m s/rad) t s after y, exactly: the commands are
+    constant over a step and the actuators do not feel the floater, so RK4 need not
+    resolve their lags (which would otherwise bound the step)."""
+    target = min(max(cmd_s, -p[P_STROKE]), p[P_STROKE])
+    out[0] = _lag(y[Y_STROKE], target, p[P_TAU_S], p[P_RATE], t)
+    out[1] = _lag(y[Y_DAMPER], min(max(cmd_c, 0.0), p[P_CMAX]), p[P_TAU_C], math.inf, t)
+
+
+@njit(cache=True, _nrt=False)
 def _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
-                 rec, rec_every, events):
-    """RK4 steps of floater `e` (see `advance`)."""
+                 rec, rec_every, events, work):
+    """RK4 steps of floater `e` (see `advance`); the actuator lags are exact.
+
+    work: (8, ny) scratch. This function and everything it calls are compiled without
+    numba's reference counting (`_nrt=False`: they allocate nothing), whose atomic
+    increments on every array passed or unpacked were over half of the step's cost.
+    """
     ny = y_all.shape[1]
     n_rec = rec.shape[1]
     rigid = flags[0] == TETHER_RIGID
@@ -414,41 +455,46 @@ def _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, 
     kin = kins[e]
     ev = events[e]
     cs_, cc_ = cmd[e, 0], cmd[e, 1]
-    k1 = np.empty(ny)
-    k2 = np.empty(ny)
-    k3 = np.empty(ny)
-    k4 = np.empty(ny)
-    tmp = np.empty(ny)
-    aux = np.empty(2)
-    aux_dummy = np.empty(2)
+    k1, k2, k3, k4, tmp = work[0], work[1], work[2], work[3], work[4]
+    aux = work[5, 0:2]  # tension and tether angle, for the recorded steps
+    aux1 = work[6, 0:1]  # tension only
+    half = work[7, 0:2]
+    end = work[7, 2:4]
     t = t_all[e]
     for k in range(n_steps):
         if ev[E_NONFINITE] > 0.0:
             break
-        rhs(y, t, table, kin, dte, cs_, cc_, p, shared, flags, k1, aux)
-        if rec_every > 0 and k % rec_every == 0:
+        record = rec_every > 0 and k % rec_every == 0 and k // rec_every < n_rec
+        stage_aux = aux if record else aux1
+        rhs(y, t, table, kin, dte, cs_, cc_, p, shared, flags, k1, stage_aux)
+        if record:
             slot = k // rec_every
-            if slot < n_rec:
-                rec[e, slot, C_PITCH] = y[2]
-                rec[e, slot, C_SURGE] = y[0]
-                rec[e, slot, C_HEAVE] = y[1]
-                rec[e, slot, C_ANGLE] = aux[1]
-                rec[e, slot, C_TENSION] = aux[0]
-        _update_events(ev, aux[0], dt, rigid)
+            rec[e, slot, C_PITCH] = y[2]
+            rec[e, slot, C_SURGE] = y[0]
+            rec[e, slot, C_HEAVE] = y[1]
+            rec[e, slot, C_ANGLE] = aux[1]
+            rec[e, slot, C_TENSION] = aux[0]
+        _update_events(ev, stage_aux[0], dt, rigid)
+        _actuators_at(y, cs_, cc_, p, 0.5 * dt, half)
+        _actuators_at(y, cs_, cc_, p, dt, end)
         for i in range(ny):
             tmp[i] = y[i] + 0.5 * dt * k1[i]
-        rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k2, aux_dummy)
+        tmp[Y_STROKE], tmp[Y_DAMPER] = half[0], half[1]
+        rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k2, aux1)
         for i in range(ny):
             tmp[i] = y[i] + 0.5 * dt * k2[i]
-        rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k3, aux_dummy)
+        tmp[Y_STROKE], tmp[Y_DAMPER] = half[0], half[1]
+        rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k3, aux1)
         for i in range(ny):
             tmp[i] = y[i] + dt * k3[i]
-        rhs(tmp, t + dt, table, kin, dte, cs_, cc_, p, shared, flags, k4, aux_dummy)
+        tmp[Y_STROKE], tmp[Y_DAMPER] = end[0], end[1]
+        rhs(tmp, t + dt, table, kin, dte, cs_, cc_, p, shared, flags, k4, aux1)
         ok = True
         for i in range(ny):
             y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
             if not math.isfinite(y[i]):
                 ok = False
+        y[Y_STROKE], y[Y_DAMPER] = end[0], end[1]
         t += dt
         if not ok or abs(y[2]) > MAX_PITCH:
             ev[E_NONFINITE] = 1.0
@@ -466,17 +512,19 @@ def advance(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_st
     A floater whose state turns non-finite or capsizes is flagged in events and frozen.
     """
     for e in prange(y_all.shape[0]):
+        work = np.empty((8, max(y_all.shape[1], 4)))
         _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
-                     n_steps, rec, rec_every, events)
+                     n_steps, rec, rec_every, events, work)
 
 
 @njit(cache=True)
 def advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
                    rec, rec_every, events):
     """`advance` on one thread: no thread-pool start-up, for small batches and short calls."""
+    work = np.empty((8, max(y_all.shape[1], 4)))
     for e in range(y_all.shape[0]):
         _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
-                     n_steps, rec, rec_every, events)
+                     n_steps, rec, rec_every, events, work)
 
 
 @njit(cache=True)

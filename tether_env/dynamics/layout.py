@@ -36,7 +36,8 @@ P_NODE_M = 40  # kg, node mass (in air)
 P_NODE_MA = 41  # kg, node added mass normal to the line
 P_NODE_W = 42  # N, node weight less buoyancy
 P_NODE_DRAG = 43  # kg/m, 1/2 rho C_dn d l0 (normal Morison drag)
-N_PARAM = 44
+P_AW = 44  # m^2, still-water waterplane area (frozen hydrostatics' heave restoring)
+N_PARAM = 45
 
 # --- state vector y ------------------------------------------------------------------------
 Y_X, Y_Z, Y_TH = 0, 1, 2  # m, m, rad: CoG surge, heave (from rest), pitch

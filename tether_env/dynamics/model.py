@@ -47,9 +47,8 @@ class FloaterModel:
     rad_a: np.ndarray  # (n_r, n_r) 1/s
     rad_b: np.ndarray  # (n_r, 3)
     rad_c: np.ndarray  # (3, n_r)
-    rad_ptr: np.ndarray  # (n_r + 1,) int64: A_r in compressed rows (block diagonal)
-    rad_idx: np.ndarray  # (nnz,) int64 column indices
-    rad_val: np.ndarray  # (nnz,) values, 1/s
+    rad_cols: np.ndarray  # (n_r, 2) int64: the columns of the <= 2 entries of each A_r row
+    rad_vals: np.ndarray  # (n_r, 2) their values, 1/s (0 where a row has one entry)
     strip_heights: np.ndarray  # (n_strips,) m above the keel (Morison hull drag; 0 strips if off)
     strip_drag: np.ndarray  # (n_strips,) kg/m, 1/2 rho C_D D h of each strip
     mass_matrix: np.ndarray  # (3, 3) rigid body + A(inf) (or A(omega_ref))
@@ -198,37 +197,64 @@ def _param_row(cfg: FloaterConfig, mass: np.ndarray, damp: np.ndarray, dt: float
     p[L.P_RHOG] = cfg.rho * cfg.g
     p[L.P_FB0] = cfg.buoyancy
     p[L.P_GM0] = cfg.gm0
+    p[L.P_AW] = cfg.waterplane_area
     a = cfg.actuators
     p[L.P_STROKE] = a.tensioner_stroke
     p[L.P_RATE] = a.tensioner_rate
     p[L.P_TAU_S] = a.tensioner_time_constant
     p[L.P_CMAX] = a.damper_max
     p[L.P_TAU_C] = a.damper_time_constant
-    p[L.P_BAUM] = 0.1 / dt
+    p[L.P_BAUM] = 0.2 / dt
     p[L.P_HEIGHT] = cfg.height
     _line_params(p, cfg)
     return p
 
 
-def _compressed_rows(a: np.ndarray):
-    """(row pointers, column indices, values) of the non-zero entries of `a`."""
-    rows, cols = np.nonzero(a)
-    ptr = np.searchsorted(rows, np.arange(a.shape[0] + 1)).astype(np.int64)
-    return ptr, cols.astype(np.int64), np.ascontiguousarray(a[rows, cols], float)
+def _row_pairs(a: np.ndarray):
+    """(columns, values), each (n, 2), of the non-zero entries of the block-diagonal `a`
+    (1x1 and 2x2 blocks: real and complex-pair poles); a row with one entry repeats its
+    column with value 0."""
+    n = a.shape[0]
+    cols = np.zeros((n, 2), np.int64)
+    vals = np.zeros((n, 2))
+    for i in range(n):
+        nz = np.flatnonzero(a[i])
+        if nz.size > 2:
+            raise ValueError(f"radiation A_r row {i} has {nz.size} entries; the kernel takes "
+                             "block-diagonal realisations with blocks of at most 2x2")
+        nz = nz if nz.size else np.array([i])
+        cols[i] = nz[0], nz[-1]
+        vals[i, :nz.size] = a[i, nz]
+    return cols, vals
 
 
-def default_dt(cfg: FloaterConfig, mass: np.ndarray, fastest_pole: float = 0.0) -> float:
-    """Step (s): the tether's axial (heave-bounce) mode at <= 0.6 rad per step (far inside
-    RK4's stability limit of 2.8; the mode is parasitic to the wave response), radiation
-    poles and actuator lags at <= 0.2, capped at 5 ms (0.06 rad per step at 12.6 rad/s)."""
-    k = cfg.tether.axial_stiffness / cfg.tether.length
-    w_axial = np.sqrt(k / mass[1, 1])
-    a = cfg.actuators
-    limits = [0.005, 0.6 / w_axial, 0.2 * a.tensioner_time_constant,
-              0.2 * a.damper_time_constant]
+def default_dt(cfg: FloaterConfig, mass: np.ndarray, fastest_pole: float = 0.0,
+               axial: bool = True) -> float:
+    """Step (s) of RK4 for the massless tethers.
+
+    The tether's axial (heave-bounce) mode, when there is one (`axial`: elastic tether or
+    linear mooring), at <= 1.25 rad per step: inside RK4's stability limit of 2.8, and the
+    mode is parasitic to the wave response (its tension harmonic moves by < 0.2 %). The
+    radiation poles at <= 0.5 rad per step. Capped at 25 ms: 0.31 rad per step at 12.6
+    rad/s, the highest wave frequency of the test tables. The actuator lags do not bound
+    it: the kernel integrates them exactly.
+    """
+    limits = [0.025]
+    if axial:
+        k = cfg.tether.axial_stiffness / cfg.tether.length
+        limits.append(1.25 / np.sqrt(k / mass[1, 1]))
     if fastest_pole > 0:
-        limits.append(0.2 / fastest_pole)
+        limits.append(0.5 / fastest_pole)
     return float(min(limits))
+
+
+def dividing_step(model: FloaterModel, interval: float) -> FloaterModel:
+    """`model` with its step shortened to the largest one that divides `interval` s (an
+    environment's control interval) into whole steps."""
+    steps = max(1, int(np.ceil(interval / model.dt - 1e-9)))
+    dt = interval / steps
+    return dataclasses.replace(model, dt=dt, params=_param_row(model.cfg, model.mass_matrix,
+                                                               model.damping.matrix, dt))
 
 
 def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "full",
@@ -265,7 +291,8 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
         strip_z, strip_k = hull_strips(cfg)
         matrix = np.diag([0.0, damping.matrix[1, 1], 0.0]) + extra
     damping = dataclasses.replace(damping, matrix=matrix)
-    dt = dt or default_dt(cfg, mass, fastest)
+    axial = tether != "rigid" or ABLATIONS[ablation][1]
+    dt = dt or default_dt(cfg, mass, fastest, axial)
     if tether == "lumped":
         dt = min(dt, lumped_dt(cfg))
     bounds = geometry.section_bounds(cfg.sections)
@@ -278,7 +305,7 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
         rad_a=np.ascontiguousarray(ra, float), rad_b=np.ascontiguousarray(rb, float),
         rad_c=np.ascontiguousarray(rc, float), mass_matrix=mass,
         strip_heights=strip_z, strip_drag=strip_k,
-        **dict(zip(("rad_ptr", "rad_idx", "rad_val"), _compressed_rows(np.asarray(ra, float)),
+        **dict(zip(("rad_cols", "rad_vals"), _row_pairs(np.asarray(ra, float)),
                    strict=True)), damping=damping,
         pitch_frequency=pitch.omega, pitch_motion_ratio=pitch.motion_ratio,
     )

@@ -82,7 +82,7 @@ class BatchSimulator:
     def _args(self):
         m = self.model
         shared = (m.section_bounds, m.section_areas, m.section_inertias, m.strip_heights,
-                  m.strip_drag, m.rad_ptr, m.rad_idx, m.rad_val, m.rad_b, m.rad_c)
+                  m.strip_drag, m.rad_cols, m.rad_vals, m.rad_b, m.rad_c)
         flags = (m.tether_code, m.follow, m.linear_mooring)
         return (self.params, self.tables, self.kinematics, self.table_dt, self.cmd, shared,
                 flags)

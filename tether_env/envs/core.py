@@ -15,7 +15,7 @@ import numpy as np
 
 from tether_env.config.floater import load_floater
 from tether_env.dynamics import layout as L
-from tether_env.dynamics.model import build_model
+from tether_env.dynamics.model import build_model, dividing_step
 from tether_env.dynamics.simulator import BatchSimulator
 from tether_env.errors import ConfigError
 from tether_env.hydro import database
@@ -71,11 +71,13 @@ class FloaterBatch:
         self.settings = settings
         self.cfg = load_floater(settings.floater)
         self.db = database.load_for(self.cfg)
-        self.model = build_model(self.cfg, tether=settings.tether, ablation=settings.ablation)
+        self.model = dividing_step(build_model(self.cfg, tether=settings.tether,
+                                               ablation=settings.ablation),
+                                   settings.control_dt)
         self.sim = BatchSimulator(self.model, n, table_dt=TABLE_DT)
         self.n = n
         self.sea = settings.sea or default_sea(self.cfg, self.model.pitch_frequency)
-        self.substeps = max(1, int(round(settings.control_dt / self.model.dt)))
+        self.substeps = int(round(settings.control_dt / self.model.dt))
         self.max_steps = int(round(settings.episode_duration / settings.control_dt))
         self.steps = np.zeros(n, dtype=np.int64)
         n_t = int(np.ceil((settings.episode_duration + 1.0) / TABLE_DT)) + 1

@@ -3,8 +3,8 @@
 Two options (physics.md section 5):
 - following: total buoyancy of the instantaneous (heaved, pitched) hull, wall-sided at the
   waterline: V = V(d_axis), GZ = sin(theta) (KB + BM (1 + tan^2(theta)/2) - KG);
-- frozen ("nc" ablation): buoyancy F_B0 and restoring moment F_B0 GM0 sin(theta) fixed at
-  their still-water values.
+- frozen ("nc" ablation): the restoring at its still-water values, no heave-pitch coupling:
+  buoyancy F_B0 - rho g A_w Z and moment -F_B0 GM0 sin(theta).
 Heave Z is the CoG's vertical displacement from rest (m), theta the pitch (rad).
 """
 
@@ -35,7 +35,8 @@ class Hydrostatics:
         """Vertical buoyancy (N, up) and pitch moment about the CoG (N m)."""
         c = self.cfg
         if not self.following:
-            fb = np.full_like(np.asarray(theta, float), c.buoyancy)
+            fb = c.buoyancy - c.rho * c.g * c.waterplane_area * np.asarray(Z, float)
+            fb = np.broadcast_to(fb, np.shape(theta)).astype(float)
             return fb, -c.buoyancy * c.gm0 * np.sin(theta)
         d = np.clip(self.axis_draft(Z, theta), 1e-9, c.height)
         vol = geometry.submerged_volume(c.sections, d)
