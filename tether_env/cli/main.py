@@ -10,7 +10,7 @@ from tether_env.errors import TetherEnvError
 
 # command name -> module under tether_env.cli; each module has register(subparsers)
 COMMANDS = ("info", "hydro", "decay", "regular", "waves", "envs", "stability", "rao", "sweep",
-            "irregular")
+            "irregular", "bench")
 
 
 class _Parser(argparse.ArgumentParser):

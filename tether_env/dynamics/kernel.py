@@ -179,17 +179,18 @@ def _actuators(y, cmd_s, cmd_c, p, dy):
 
 
 @njit(cache=True, _nrt=False)
-def _segment_force(x0, z0, vx0, vz0, x1, z1, vx1, vz1, p):
-    """Tension (N) and unit vector (lower -> upper node) of one line segment; no
-    compression, damping on the rate of elongation."""
+def _segment_force(x0, z0, vx0, vz0, x1, z1, vx1, vz1, p, k_seg):
+    """Tension (N) and unit vector (lower -> upper node) of one line segment of axial
+    stiffness k_seg (N/m); no compression, damping on the rate of elongation."""
     dx, dz = x1 - x0, z1 - z0
     length = math.sqrt(dx * dx + dz * dz)
-    ux, uz = dx / length, dz / length
+    inv = 1.0 / length
+    ux, uz = dx * inv, dz * inv
     stretch = length - p[P_SEG_L0]
     tension = 0.0
     if stretch > 0.0:
         rate = ux * (vx1 - vx0) + uz * (vz1 - vz0)
-        tension = max(p[P_EA] * stretch / p[P_SEG_L0] + p[P_SEG_C] * rate, 0.0)
+        tension = max(k_seg * stretch + p[P_SEG_C] * rate, 0.0)
     return tension, ux, uz
 
 
@@ -208,9 +209,11 @@ def line_rhs(y, base, n_free, p, ax, az, avx, avz, kx, kz, kvx, kvz, fdx, fdz, d
         x1, z1, vx1, vz1 = y[base], y[base + 1], y[base + 2], y[base + 3]
     else:
         x1, z1, vx1, vz1 = kx, kz, kvx, kvz
-    t_prev, ux_prev, uz_prev = _segment_force(ax, az, avx, avz, x1, z1, vx1, vz1, p)
+    k_seg = p[P_EA] / p[P_SEG_L0]
+    t_prev, ux_prev, uz_prev = _segment_force(ax, az, avx, avz, x1, z1, vx1, vz1, p, k_seg)
     t_anchor = t_prev
-    m, ma = p[P_NODE_M], p[P_NODE_MA]
+    inv_m = 1.0 / p[P_NODE_M]  # along the line
+    inv_mn = 1.0 / (p[P_NODE_M] + p[P_NODE_MA])  # normal to it
     for i in range(n_free):
         k = base + 4 * i
         x0, z0, vx0, vz0 = y[k], y[k + 1], y[k + 2], y[k + 3]
@@ -218,12 +221,12 @@ def line_rhs(y, base, n_free, p, ax, az, avx, avz, kx, kz, kvx, kvz, fdx, fdz, d
             x1, z1, vx1, vz1 = y[k + 4], y[k + 5], y[k + 6], y[k + 7]
         else:
             x1, z1, vx1, vz1 = kx, kz, kvx, kvz
-        t_next, ux, uz = _segment_force(x0, z0, vx0, vz0, x1, z1, vx1, vz1, p)
+        t_next, ux, uz = _segment_force(x0, z0, vx0, vz0, x1, z1, vx1, vz1, p, k_seg)
         fx = t_next * ux - t_prev * ux_prev
         fz = t_next * uz - t_prev * uz_prev - p[P_NODE_W]
         qx, qz = ux + ux_prev, uz + uz_prev
-        qn = math.sqrt(qx * qx + qz * qz)
-        qx, qz = qx / qn, qz / qn
+        qn = 1.0 / math.sqrt(qx * qx + qz * qz)
+        qx, qz = qx * qn, qz * qn
         vt = vx0 * qx + vz0 * qz
         vnx, vnz = vx0 - vt * qx, vz0 - vt * qz
         vn = math.sqrt(vnx * vnx + vnz * vnz)
@@ -236,8 +239,8 @@ def line_rhs(y, base, n_free, p, ax, az, avx, avz, kx, kz, kvx, kvz, fdx, fdz, d
         ft = fx * qx + fz * qz
         dy[k] = vx0
         dy[k + 1] = vz0
-        dy[k + 2] = (fx - ft * qx) / (m + ma) + ft * qx / m
-        dy[k + 3] = (fz - ft * qz) / (m + ma) + ft * qz / m
+        dy[k + 2] = (fx - ft * qx) * inv_mn + ft * qx * inv_m
+        dy[k + 3] = (fz - ft * qz) * inv_mn + ft * qz * inv_m
         t_prev, ux_prev, uz_prev = t_next, ux, uz
     return -t_prev * ux_prev, -t_prev * uz_prev, t_anchor
 

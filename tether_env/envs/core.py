@@ -85,6 +85,7 @@ class FloaterBatch:
         self.pretension = np.full(n, self.cfg.tether.pretension)
         self.sea_states: list = [None] * n
         self.actuators = CONTROLS[settings.control]
+        self.radius = float(np.sqrt(self.cfg.waterplane_area / np.pi))  # m, at the waterline
 
     @property
     def action_dim(self) -> int:
@@ -131,7 +132,7 @@ class FloaterBatch:
         s, c, y = self.settings, self.cfg, self.sim.y
         ch = self.sim.observe()
         w1 = self.model.pitch_frequency
-        r = np.sqrt(c.waterplane_area / np.pi)
+        r = self.radius
         x_scale = c.cog_height * s.pitch_scale
         j = np.clip(np.rint(self.sim.t / TABLE_DT).astype(int), 1, self.elevation.shape[1] - 1)
         rows = np.arange(self.n)
