@@ -1,2 +1,3 @@
-"""Controllers for the tether_env environments: baseline policies now, PPO training and the
-benchmark runner next (see design.md)."""
+"""Controllers for the tether_env environments: baseline policies (`baselines`), PPO training
+(`train`, stable-baselines3, the `[train]` extra), the benchmark runner (`benchmark`,
+`metrics`), the report (`report`) and the `tether-agents` command (`cli`)."""

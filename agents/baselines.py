@@ -1,7 +1,8 @@
 """Baseline policies for the damper-controlled environments.
 
 A policy maps one observation (the env's scaled vector, `tether_env.envs.core.OBSERVATIONS`)
-to one action in [-1, 1]. For the keel damper, -1 is c = 0 and +1 is c = c_max.
+to one action in [-1, 1], or a batch (n, obs_dim) of observations to (n, action_dim)
+actions. For the keel damper, -1 is c = 0 and +1 is c = c_max.
 """
 
 from __future__ import annotations
@@ -15,6 +16,15 @@ from tether_env.envs.core import OBSERVATIONS
 PITCH = OBSERVATIONS.index("pitch")
 
 
+def _shaped(action: np.ndarray, obs: np.ndarray) -> np.ndarray:
+    """`action` (n, k) for a batch of observations, (k,) for a single one."""
+    return action if np.ndim(obs) == 2 else action[0]
+
+
+def _rows(obs: np.ndarray) -> int:
+    return np.shape(obs)[0] if np.ndim(obs) == 2 else 1
+
+
 @dataclass(frozen=True)
 class Passive:
     """Damper off (c = 0): the uncontrolled floater."""
@@ -22,7 +32,7 @@ class Passive:
     action_dim: int = 1
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return -np.ones(self.action_dim, np.float32)
+        return _shaped(-np.ones((_rows(obs), self.action_dim), np.float32), obs)
 
 
 @dataclass(frozen=True)
@@ -32,7 +42,7 @@ class ConstantDamper:
     fraction: float = 1.0
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        return np.array([2.0 * self.fraction - 1.0], np.float32)
+        return _shaped(np.full((_rows(obs), 1), 2.0 * self.fraction - 1.0, np.float32), obs)
 
 
 @dataclass(frozen=True)
@@ -43,8 +53,9 @@ class PitchScheduledDamper:
     threshold: float = 0.5
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
-        frac = min(1.0, abs(float(obs[PITCH])) / self.threshold)
-        return np.array([2.0 * frac - 1.0], np.float32)
+        pitch = np.asarray(obs, np.float64).reshape(_rows(obs), -1)[:, PITCH]
+        frac = np.minimum(1.0, np.abs(pitch) / self.threshold)
+        return _shaped((2.0 * frac - 1.0).astype(np.float32)[:, None], obs)
 
 
 def rollout(env, policy, seed: int) -> dict:

@@ -23,13 +23,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
-import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
+
+from tether_env.provenance import provenance
 
 CONFIG = "spm"
 OMEGA = 9.6  # rad/s
@@ -47,15 +46,6 @@ UNITS = {
     "dt": "s", "wall": "s", "simulated": "s", "one_step_call_latency": "s (median)",
     "omega": "rad/s", "amplitude": "m",
 }
-
-
-def git_revision() -> str:
-    try:
-        out = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).resolve().parent,
-                             capture_output=True, text=True, timeout=10)
-        return out.stdout.strip() or "unknown"
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
 
 
 def kernel_throughput(cfg, db, model, n: int, budget: float) -> dict:
@@ -147,8 +137,6 @@ def lumped_line_speed(cfg, duration: float) -> dict:
 
 
 def run(quick: bool, log) -> dict:
-    import numba
-
     from tether_env.config.floater import load_floater
     from tether_env.dynamics.model import build_model
     from tether_env.hydro import database
@@ -159,15 +147,12 @@ def run(quick: bool, log) -> dict:
     cfg = load_floater(CONFIG)
     db = database.load_for(cfg)
     out = {
-        "config": CONFIG, "git_revision": git_revision(), "quick": quick,
-        "machine": {"cpu_count": os.cpu_count(), "numba_threads": numba.get_num_threads(),
-                    "platform": platform.platform(), "python": platform.python_version(),
-                    "numba": numba.__version__,
-                    "load_average_1min_at_start": os.getloadavg()[0]},
+        "config": CONFIG, **provenance(), "quick": quick,
         "wave": {"omega": OMEGA, "amplitude": AMPLITUDE, "ramp": RAMP},
         "line_motion": {"omega": OMEGA, "amp_x": AMP_X, "amp_z": AMP_Z, "ramp": RAMP},
         "kernel": {}, "solve_ivp": {}, "units": UNITS, "targets": TARGETS,
     }
+    out["machine"]["load_average_1min_at_start"] = os.getloadavg()[0]
     models = {}
     for tether in TETHERS:
         try:

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from tether_env.config.floater import FloaterConfig, load_floater
+from tether_env.errors import TetherEnvError
 
 
 def to_jsonable(obj: Any) -> Any:
@@ -132,3 +133,25 @@ def events_payload(events) -> dict:
             "slack_time": events.slack_time, "slack_events": events.slack_events,
             "snap_load": events.snap_load, "first_slack": events.first_slack,
             "diverged": events.diverged}
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with the project's bad-input rule: one line on stderr, exit status 2."""
+
+    def error(self, message):
+        sys.stderr.write(f"{self.prog.split()[0]}: error: {message}\n")
+        raise SystemExit(2)
+
+
+def dispatch(parser: argparse.ArgumentParser, argv=None) -> int:
+    """Parse argv and run the chosen command: 0, or 2 with a one-line message for a
+    TetherEnvError (bad input, unreadable file); a closed stdout pipe is not an error."""
+    try:
+        args = parser.parse_args(argv)
+        args.func(args)
+    except TetherEnvError as exc:
+        sys.stderr.write(f"{parser.prog}: error: {exc}\n")
+        return 2
+    except BrokenPipeError:
+        return 0
+    return 0

@@ -10,7 +10,7 @@ import yaml
 
 from tether_env.config import geometry
 from tether_env.config.geometry import Section
-from tether_env.config.schema import build
+from tether_env.config.schema import build, resolve_yaml
 from tether_env.constants import GRAVITY, RHO_WATER
 from tether_env.errors import ConfigError
 
@@ -207,28 +207,9 @@ def validate(cfg: FloaterConfig) -> None:
             f"= {depth:.4f} m (the tether is vertical at rest)")
 
 
-def builtin_names() -> list[str]:
-    """Names of the shipped floaters."""
-    return sorted(p.stem for p in BUILTIN_DIR.glob("*.yaml"))
-
-
-def resolve_path(name_or_path: str) -> Path:
-    """Map a built-in name or a YAML path to a file, or raise ConfigError."""
-    p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or p.exists():
-        if not p.is_file():
-            raise ConfigError(f"floater file not found: {name_or_path}")
-        return p
-    builtin = BUILTIN_DIR / f"{name_or_path}.yaml"
-    if builtin.is_file():
-        return builtin
-    raise ConfigError(f"unknown floater '{name_or_path}': not a built-in "
-                      f"({', '.join(builtin_names())}) nor a YAML file")
-
-
 def load_floater(name_or_path: str | Path) -> FloaterConfig:
     """Load and validate a floater from a built-in name (`spm`, `tlspar`) or a YAML path."""
-    path = resolve_path(str(name_or_path))
+    path = resolve_yaml(str(name_or_path), BUILTIN_DIR, "floater")
     try:
         data = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import typing
+from pathlib import Path
 from typing import Any
 
 from tether_env.errors import ConfigError
@@ -86,3 +87,23 @@ def _convert(tp: Any, value: Any, path: str, source: str) -> Any:
             raise ConfigError(f"{source}: '{path}' must be a string, got {_kind(value)} {value!r}")
         return value
     raise TypeError(f"unsupported config field type {_type_name(tp)} at {path}")  # a bug, not input
+
+
+def builtin_names(directory: Path) -> list[str]:
+    """Names (file stems) of the YAML configs shipped in `directory`."""
+    return sorted(p.stem for p in Path(directory).glob("*.yaml"))
+
+
+def resolve_yaml(name_or_path: str, directory: Path, what: str) -> Path:
+    """A built-in config name (a YAML in `directory`) or a YAML path, as a file; ConfigError
+    naming `what` ("floater", "agent config") otherwise."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml") or p.exists():
+        if not p.is_file():
+            raise ConfigError(f"{what} file not found: {name_or_path}")
+        return p
+    builtin = Path(directory) / f"{name_or_path}.yaml"
+    if builtin.is_file():
+        return builtin
+    raise ConfigError(f"unknown {what} '{name_or_path}': not a built-in "
+                      f"({', '.join(builtin_names(directory))}) nor a YAML file")

@@ -45,7 +45,7 @@ class EnvSettings:
     sea: SeaStateConfig | None = None  # None: regular and irregular seas around 2 w1
     n_components: int = 100  # irregular-sea components
     pitch_scale: float = 0.1  # rad, pitch giving a unit cost
-    action_cost: float = 0.01  # weight of the squared normalised action in the reward
+    action_cost: float = 0.01  # weight of the squared actuator effort (fractions of limits)
     initial_pitch: float = 0.005  # rad, std of the initial pitch-mode perturbation
 
 
@@ -148,11 +148,20 @@ class FloaterBatch:
             eta / r, eta_rate / (r * w1)])
         return np.clip(np.nan_to_num(obs), -OBS_LIMIT, OBS_LIMIT).astype(np.float32)
 
+    def effort(self, actions: np.ndarray) -> np.ndarray:
+        """(n, action_dim) actuator use as fractions of the limits: the damper coefficient
+        c / c_max in [0, 1] (off costs nothing), the ram stroke s / s_max in [-1, 1]."""
+        a = np.clip(np.asarray(actions, float).reshape(self.n, self.action_dim), -1, 1)
+        u = a.copy()
+        for k, name in enumerate(self.actuators):
+            if name == "damper":
+                u[:, k] = 0.5 * (a[:, k] + 1.0)
+        return u
+
     def rewards(self, actions: np.ndarray) -> np.ndarray:
-        """-(pitch / pitch_scale)^2 - action_cost |a|^2 per member."""
-        a = np.asarray(actions, float).reshape(self.n, self.action_dim)
+        """-(pitch / pitch_scale)^2 - action_cost |effort|^2 per member."""
         pitch = self.sim.y[:, L.Y_TH] / self.settings.pitch_scale
-        return -(pitch**2) - self.settings.action_cost * np.sum(a**2, axis=1)
+        return -(pitch**2) - self.settings.action_cost * np.sum(self.effort(actions)**2, axis=1)
 
     def terminated(self) -> np.ndarray:
         """Physical failure: the state diverged or the floater capsized."""

@@ -45,7 +45,9 @@ class TetheredFloaterEnv(gym.Env):
     elevation at the floater / r_wl and its rate / (r_wl w1).
 
     ## Rewards
-    Per step -(pitch / pitch_scale)^2 - action_cost |a|^2.
+    Per step -(pitch / pitch_scale)^2 - action_cost |u|^2, u the actuator effort as
+    fractions of the limits: c / c_max in [0, 1] for the damper (off is free), s / s_max in
+    [-1, 1] for the tensioner.
 
     ## Starting State
     Rest in the pitch mode shape with a small random pitch (std `initial_pitch`); the sea
@@ -116,6 +118,27 @@ class TetheredFloaterVectorEnv(VectorEnv):
             self._batch.reset(i, self._rngs[i])
         self._needs_reset[:] = False
         return self._batch.observations(), {}
+
+    @property
+    def pitch_frequency(self) -> float:
+        """w1 (rad/s): the pitch natural frequency of the nominal floater."""
+        return float(self._batch.model.pitch_frequency)
+
+    def reset_member(self, i: int, seed: int | None = None) -> tuple[np.ndarray, dict]:
+        """Start member i's next episode now (for same-step autoreset adapters such as SB3's).
+
+        `seed` re-seeds the member's generator; None continues it. Returns the member's
+        first observation and its info; the next `step` does not reset it again.
+        """
+        if seed is not None:
+            self._rngs[i] = np.random.default_rng(seed)
+        self._batch.reset(i, self._rngs[i])
+        self._needs_reset[i] = False
+        return self._batch.observations()[i], self._batch.info(i)
+
+    def member_info(self, i: int) -> dict:
+        """Member i's info dict (what the scalar env returns for that member)."""
+        return self._batch.info(i)
 
     def step(self, actions):
         a = np.asarray(actions, dtype=float).reshape(self.num_envs, -1)

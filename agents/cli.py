@@ -1,0 +1,181 @@
+"""`tether-agents`: train PPO, benchmark it against the baselines, write the report.
+
+CONFIG is a built-in agent config (see agents/configs/) or a YAML path. Progress goes to
+stderr; `--json` prints one strict JSON object on stdout; bad input exits 2 with one line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from tether_env.cli.common import Parser, count, dispatch, emit
+from tether_env.errors import TetherEnvError
+
+PROG = "tether-agents"
+
+
+def _progress(message: str) -> None:
+    sys.stderr.write(message + "\n")
+    sys.stderr.flush()
+
+
+def _config(args):
+    from agents.config import load_config
+
+    cfg = load_config(args.config)
+    if getattr(args, "timesteps", None) is not None:
+        cfg = cfg.with_timesteps(args.timesteps)
+    if getattr(args, "episodes", None) is not None:
+        cfg = cfg.with_episodes(args.episodes)
+    return cfg
+
+
+def _require_sb3() -> None:
+    try:
+        import stable_baselines3  # noqa: F401
+    except ImportError:
+        raise TetherEnvError("stable-baselines3 is not installed: pip install -e "
+                             "'.[train]'") from None
+
+
+def _train_payload(result) -> dict:
+    from agents.train import UNITS
+
+    return {"model": str(result.model_path),
+            "vecnormalize": str(result.vecnormalize_path) if result.vecnormalize_path else None,
+            "log": str(result.log_path), "timesteps": result.timesteps,
+            "wall_time": result.wall_time, "episodes": result.episodes,
+            "final_mean_return": result.final_mean_return,
+            "units": {**UNITS, "wall_time": "s", "final_mean_return": "reward per episode"}}
+
+
+def _model_path(args, out: Path) -> Path | None:
+    """--model, else OUT/model.zip if training left one there, else None (baselines only)."""
+    from agents.train import MODEL
+
+    if args.model is not None:
+        path = Path(args.model)
+        if not path.is_file():
+            raise TetherEnvError(f"--model: no such file {args.model}")
+        return path
+    if (out / MODEL).is_file():
+        _progress(f"benchmark: using the trained model {out / MODEL}")
+        return out / MODEL
+    _progress("benchmark: no --model and no trained model in the output directory: "
+              "baselines only")
+    return None
+
+
+def _bench_payload(payload: dict, out: Path) -> dict:
+    from agents.benchmark import RESULTS, table
+
+    return {"results": table(payload), "file": str(out / RESULTS), "seeds": payload["seeds"],
+            "git_revision": payload["git_revision"], "units": payload["units"]}
+
+
+def _human_table(rows: list[dict]) -> str:
+    head = f"{'policy':16s} {'return':>18s} {'RMS pitch rad':>14s} {'sub-harm rad':>13s} " \
+           f"{'effort c/cmax':>13s} {'max T N':>9s} {'term':>5s}"
+    lines = [head]
+    for r in rows:
+        lines.append(f"{r['policy']:16s} {r['return']:9.2f} ± {r['return_std']:6.2f} "
+                     f"{r['rms_pitch']:14.4g} {r['subharmonic_pitch']:13.4g} "
+                     f"{r['damper_effort']:13.3f} {r['max_tension']:9.4g} "
+                     f"{r['terminated']:5d}")
+    return "\n".join(lines)
+
+
+def cmd_train(args) -> None:
+    from agents.train import train
+
+    cfg = _config(args)
+    _require_sb3()
+    result = train(cfg, args.out, progress=_progress)
+    emit(args, _train_payload(result),
+         f"model {result.model_path}; {result.timesteps} steps in {result.wall_time:.0f} s")
+
+
+def cmd_benchmark(args) -> None:
+    from agents.benchmark import run_benchmark
+
+    cfg = _config(args)
+    out = Path(args.out)
+    model = _model_path(args, out)
+    if model is not None:
+        _require_sb3()
+    payload = run_benchmark(cfg, out, model_path=model, progress=_progress)
+    emit(args, _bench_payload(payload, out), _human_table(_bench_payload(payload, out)["results"]))
+
+
+def cmd_report(args) -> None:
+    from agents.report import write_report
+
+    result = write_report(args.dir)
+    emit(args, result, f"wrote {result['report']}")
+
+
+def cmd_run(args) -> None:
+    from agents.benchmark import run_benchmark
+    from agents.report import write_report
+    from agents.train import train
+
+    cfg = _config(args)
+    _require_sb3()
+    out = Path(args.out)
+    trained = train(cfg, out, progress=_progress)
+    payload = run_benchmark(cfg, out, model_path=trained.model_path, progress=_progress)
+    report = write_report(out)
+    bench = _bench_payload(payload, out)
+    emit(args, {"train": _train_payload(trained), "results": bench["results"],
+                "report": report["report"], "figures": report["figures"],
+                "git_revision": payload["git_revision"], "units": bench["units"]},
+         _human_table(bench["results"]) + f"\nreport: {report['report']}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = Parser(prog=PROG, description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
+
+    def common(p, out=True):
+        p.add_argument("config", metavar="CONFIG",
+                       help="built-in agent config (spm_damper) or a YAML path")
+        if out:
+            p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+        p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+
+    p = sub.add_parser("train", help="train PPO; model, checkpoints and log into DIR")
+    common(p)
+    p.add_argument("--timesteps", type=count("--timesteps"), metavar="N",
+                   help="override total_timesteps")
+    p.set_defaults(func=cmd_train)
+
+    p = sub.add_parser("benchmark", help="evaluate the baselines (and PPO) on seeded episodes")
+    common(p)
+    p.add_argument("--model", metavar="PATH", help="PPO model .zip (default DIR/model.zip)")
+    p.add_argument("--episodes", type=count("--episodes"), metavar="N",
+                   help="override benchmark.episodes")
+    p.set_defaults(func=cmd_benchmark)
+
+    p = sub.add_parser("report", help="write DIR/report.md and its PNG figures")
+    p.add_argument("dir", metavar="DIR", help="directory holding benchmark.json")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("run", help="train, benchmark and report: the main job")
+    common(p)
+    p.add_argument("--timesteps", type=count("--timesteps"), metavar="N",
+                   help="override total_timesteps")
+    p.add_argument("--episodes", type=count("--episodes"), metavar="N",
+                   help="override benchmark.episodes")
+    p.set_defaults(func=cmd_run)
+    return parser
+
+
+def main(argv=None) -> int:
+    return dispatch(build_parser(), argv)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
