@@ -441,6 +441,38 @@ def _actuators_at(y, cmd_s, cmd_c, p, t, out):
 
 
 @njit(cache=True, _nrt=False)
+def _project_rigid(y, p, cmd_s):
+    """Put the rigid tether's keel pin back on its circle, |pin| = L1 + stroke, and its
+    velocity on the circle's tangent: one mass-weighted (M^-1) projection of (X, Z, theta)
+    and of their rates, so the constraint cannot drift with the step."""
+    m = p[P_MINV:P_MINV + 9]
+    l1, l2 = p[P_L1], p[P_L2]
+    s = y[Y_STROKE]
+    target = min(max(cmd_s, -p[P_STROKE]), p[P_STROKE])
+    sd = min(max((target - s) / p[P_TAU_S], -p[P_RATE]), p[P_RATE])
+    length = l1 + s
+    for it in range(2):
+        sn, cs = math.sin(y[2]), math.cos(y[2])
+        px = y[0] - l2 * sn
+        pz = l1 + l2 + y[1] - l2 * cs
+        g0, g1, g2 = px, pz, -l2 * cs * px + l2 * sn * pz
+        w0 = m[0] * g0 + m[1] * g1 + m[2] * g2
+        w1 = m[3] * g0 + m[4] * g1 + m[5] * g2
+        w2 = m[6] * g0 + m[7] * g1 + m[8] * g2
+        gmg = g0 * w0 + g1 * w1 + g2 * w2
+        if it == 0:
+            f = 0.5 * (px * px + pz * pz - length * length) / gmg
+            y[0] -= f * w0
+            y[1] -= f * w1
+            y[2] -= f * w2
+        else:
+            f = (g0 * y[3] + g1 * y[4] + g2 * y[5] - length * sd) / gmg
+            y[3] -= f * w0
+            y[4] -= f * w1
+            y[5] -= f * w2
+
+
+@njit(cache=True, _nrt=False)
 def _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
                  rec, rec_every, events, work):
     """RK4 steps of floater `e` (see `advance`); the actuator lags are exact.
@@ -498,6 +530,8 @@ def _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, 
             if not math.isfinite(y[i]):
                 ok = False
         y[Y_STROKE], y[Y_DAMPER] = end[0], end[1]
+        if rigid and not flags[2]:
+            _project_rigid(y, p, cs_)
         t += dt
         if not ok or abs(y[2]) > MAX_PITCH:
             ev[E_NONFINITE] = 1.0

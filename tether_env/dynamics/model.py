@@ -235,16 +235,16 @@ def default_dt(cfg: FloaterConfig, mass: np.ndarray, fastest_pole: float = 0.0,
     The tether's axial (heave-bounce) mode, when there is one (`axial`: elastic tether or
     linear mooring), at <= 1.25 rad per step: inside RK4's stability limit of 2.8, and the
     mode is parasitic to the wave response (its tension harmonic moves by < 0.2 %). The
-    radiation poles at <= 0.5 rad per step. Capped at 25 ms: 0.31 rad per step at 12.6
+    radiation poles at <= 0.75 rad per step. Capped at 40 ms: 0.5 rad per step at 12.6
     rad/s, the highest wave frequency of the test tables. The actuator lags do not bound
     it: the kernel integrates them exactly.
     """
-    limits = [0.025]
+    limits = [0.04]
     if axial:
         k = cfg.tether.axial_stiffness / cfg.tether.length
         limits.append(1.25 / np.sqrt(k / mass[1, 1]))
     if fastest_pole > 0:
-        limits.append(0.5 / fastest_pole)
+        limits.append(0.75 / fastest_pole)
     return float(min(limits))
 
 
