@@ -49,7 +49,7 @@ UNITS = {
 
 
 def kernel_throughput(cfg, db, model, n: int, budget: float) -> dict:
-    """Floater-seconds per wall-second of `model` for a batch of n in one long advance call
+    """Floater-seconds per wall-second of `model` for a batch of n in long advance calls
     (~budget s of wall), and the latency of a one-step call (what an env.step pays)."""
     from tether_env.dynamics.simulator import BatchSimulator
     from tether_env.experiments.regular import TABLE_DT, excitation_table
@@ -79,10 +79,20 @@ def kernel_throughput(cfg, db, model, n: int, budget: float) -> dict:
             break
         pilot *= 4
     per_step = wall / pilot
-    steps = int(min(max(budget / max(per_step, 1e-9), 10), max(cap - used, 10)))
-    t0 = time.perf_counter()
-    sim.advance(steps)
-    wall = time.perf_counter() - t0
+    target = int(max(budget / max(per_step, 1e-9), 10))
+    # timed chunks over the table; between chunks the clocks go back to the table's start
+    # (the states carry on), so a short table still gives a long, steady measurement
+    steps, wall = 0, 0.0
+    while steps < target:
+        chunk = min(target - steps, max(cap - used, 10))
+        t0 = time.perf_counter()
+        sim.advance(chunk)
+        wall += time.perf_counter() - t0
+        steps += chunk
+        used += chunk
+        if used >= cap:
+            sim.t[:] = RAMP
+            used = int(RAMP / model.dt)
     diverged = int(np.sum(sim.events[:, 4] > 0))  # layout.E_NONFINITE
     return {"floater_seconds_per_wall_second": n * steps * model.dt / wall, "dt": model.dt,
             "steps": steps, "simulated": steps * model.dt, "wall": wall,
@@ -141,8 +151,8 @@ def run(quick: bool, log) -> dict:
     from tether_env.dynamics.model import build_model
     from tether_env.hydro import database
 
-    budget = 0.3 if quick else 2.0
-    ref_time = 5.0 if quick else 20.0
+    budget = 0.3 if quick else 4.0
+    ref_time = 5.0 if quick else 60.0
     line_time = 1.0 if quick else 20.0
     cfg = load_floater(CONFIG)
     db = database.load_for(cfg)

@@ -416,28 +416,30 @@ def _update_events(ev, tension, dt, rigid):
 
 
 @njit(cache=True, _nrt=False)
-def _lag(s0, target, tau, rate, t):
+def _lag(s0, target, tau, rate, t, decay):
     """Exact value at time t (s) of the lag s' = clip((target - s) / tau, -rate, rate) that
-    starts at s0 with a constant target: on the rate limit first, then exponential."""
+    starts at s0 with a constant target: on the rate limit first, then exponential.
+    decay = exp(-t / tau), precomputed by the caller."""
     e = target - s0
-    sign = 1.0 if e >= 0.0 else -1.0
     if abs(e) > rate * tau:
+        sign = 1.0 if e >= 0.0 else -1.0
         ramp = (abs(e) - rate * tau) / rate  # s on the rate limit
         if t <= ramp:
             return s0 + sign * rate * t
-        t -= ramp
-        e = sign * rate * tau
-    return target - e * math.exp(-t / tau)
+        return target - sign * rate * tau * math.exp(-(t - ramp) / tau)
+    return target - e * decay
 
 
 @njit(cache=True, _nrt=False)
-def _actuators_at(y, cmd_s, cmd_c, p, t, out):
+def _actuators_at(y, cmd_s, cmd_c, p, t, decay_s, decay_c, out):
     """Actuator states (stroke m, damper N m s/rad) t s after y, exactly: the commands are
     constant over a step and the actuators do not feel the floater, so RK4 need not
-    resolve their lags (which would otherwise bound the step)."""
+    resolve their lags (which would otherwise bound the step). decay_s, decay_c:
+    exp(-t / tau) of the ram and of the damper valve."""
     target = min(max(cmd_s, -p[P_STROKE]), p[P_STROKE])
-    out[0] = _lag(y[Y_STROKE], target, p[P_TAU_S], p[P_RATE], t)
-    out[1] = _lag(y[Y_DAMPER], min(max(cmd_c, 0.0), p[P_CMAX]), p[P_TAU_C], math.inf, t)
+    out[0] = _lag(y[Y_STROKE], target, p[P_TAU_S], p[P_RATE], t, decay_s)
+    out[1] = _lag(y[Y_DAMPER], min(max(cmd_c, 0.0), p[P_CMAX]), p[P_TAU_C], math.inf, t,
+                  decay_c)
 
 
 @njit(cache=True, _nrt=False)
@@ -495,6 +497,7 @@ def _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, 
     aux1 = work[6, 0:1]  # tension only
     half = work[7, 0:2]
     end = work[7, 2:4]
+    half_s, half_c = math.exp(-0.5 * dt / p[P_TAU_S]), math.exp(-0.5 * dt / p[P_TAU_C])
     t = t_all[e]
     for k in range(n_steps):
         if ev[E_NONFINITE] > 0.0:
@@ -510,8 +513,8 @@ def _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, 
             rec[e, slot, C_ANGLE] = aux[1]
             rec[e, slot, C_TENSION] = aux[0]
         _update_events(ev, stage_aux[0], dt, rigid)
-        _actuators_at(y, cs_, cc_, p, 0.5 * dt, half)
-        _actuators_at(y, cs_, cc_, p, dt, end)
+        _actuators_at(y, cs_, cc_, p, 0.5 * dt, half_s, half_c, half)
+        _actuators_at(y, cs_, cc_, p, dt, half_s * half_s, half_c * half_c, end)
         for i in range(ny):
             tmp[i] = y[i] + 0.5 * dt * k1[i]
         tmp[Y_STROKE], tmp[Y_DAMPER] = half[0], half[1]
