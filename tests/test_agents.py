@@ -41,10 +41,12 @@ def trained(tiny_yaml, tmp_path_factory):
 
 
 # --- config -------------------------------------------------------------------------------
-def test_builtin_config_loads_and_names_a_registered_env():
-    cfg = load_config("spm_damper")
-    assert cfg.env_id == "tether_env:SPMDamper-v0"
-    assert cfg.source.endswith("spm_damper.yaml")
+@pytest.mark.parametrize("name, env_id", [("spm_damper", "tether_env:SPMDamper-v0"),
+                                           ("tlspar_damper", "tether_env:TLSPARDamper-v0")])
+def test_builtin_config_loads_and_names_a_registered_env(name, env_id):
+    cfg = load_config(name)
+    assert cfg.env_id == env_id
+    assert cfg.source.endswith(f"{name}.yaml")
     assert len(cfg.eval_seeds) == cfg.benchmark.episodes == len(set(cfg.eval_seeds))
     assert (cfg.ppo.n_steps * cfg.n_envs) % cfg.ppo.batch_size == 0
 
@@ -70,7 +72,7 @@ def test_bad_config_names_the_key_and_the_file(tmp_path, change, names):
 
 
 def test_unknown_config_name():
-    with pytest.raises(ConfigError, match="spm_damper"):
+    with pytest.raises(ConfigError, match="spm_damper, tlspar_damper"):
         load_config("no_such_config")
 
 
