@@ -112,8 +112,9 @@ def _buoyancy(z, sn, cs, p, zb, area, inertia, follow):
     """`hydrostatics` from the sine and cosine of the pitch (shared with the tether)."""
     if not follow:
         return p[P_FB0] - p[P_RHOG] * p[P_AW] * z, -p[P_FB0] * p[P_GM0] * sn
+    sec = 1.0 / cs
     keel = -p[P_DRAFT] + z + p[P_KG] * (1.0 - cs)
-    d = min(max(-keel / cs, 1e-9), p[P_HEIGHT])
+    d = min(max(-keel * sec, 1e-9), p[P_HEIGHT])
     vol = 0.0
     mom = 0.0
     iw = inertia[inertia.shape[0] - 1]
@@ -124,8 +125,8 @@ def _buoyancy(z, sn, cs, p, zb, area, inertia, follow):
         mom += v * (zb[i] + 0.5 * wet)
         if zb[i] <= d < zb[i + 1]:
             iw = inertia[i]
-    tn = sn / cs
-    gz = sn * (mom / vol + iw / vol * (1.0 + 0.5 * tn * tn) - p[P_KG])
+    tn = sn * sec
+    gz = sn * ((mom + iw * (1.0 + 0.5 * tn * tn)) / vol - p[P_KG])
     fb = p[P_RHOG] * vol
     return fb, -fb * gz
 
@@ -315,9 +316,11 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux):
     vpz = vz + l2 * sn * vth
     r2 = px * px + pz * pz
     r = math.sqrt(r2)
+    inv_r = 1.0 / r
+    inv_r2 = inv_r * inv_r
     if aux.shape[0] > 1:
         aux[1] = math.atan2(px, pz)
-    th1d = (vpx * pz - px * vpz) / r2
+    th1d = (vpx * pz - px * vpz) * inv_r2
     if tether == TETHER_LUMPED:
         base = Y_RAD + nr
         n_free = (y.shape[0] - base) // 4
@@ -348,8 +351,8 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux):
 
     # keel-hinge rotary damper: moment on the floater, reaction through the massless tether
     w_rel = vth - th1d
-    fdx = c_d * w_rel * pz / r2
-    fdz = -c_d * w_rel * px / r2
+    fdx = c_d * w_rel * pz * inv_r2
+    fdz = -c_d * w_rel * px * inv_r2
     q0 += fdx
     q1 += fdz
     q2 += -l2 * cs * fdx + l2 * sn * fdz - c_d * w_rel
@@ -379,10 +382,10 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux):
     stretch = r - (p[P_L0] + s)
     tension = 0.0
     if stretch > 0.0:
-        rd = (px * vpx + pz * vpz) / r
+        rd = (px * vpx + pz * vpz) * inv_r
         tension = max(p[P_K] * stretch + p[P_CAX] * (rd - sd), 0.0)
-    fx = -tension * px / r
-    fz = -tension * pz / r
+    fx = -tension * px * inv_r
+    fz = -tension * pz * inv_r
     q0 += fx
     q1 += fz
     q2 += -l2 * cs * fx + l2 * sn * fz
