@@ -125,13 +125,19 @@ def run_benchmark(config: AgentConfig, out_dir: str | Path, model_path: str | Pa
     probe.close()
     path = out / RESULTS
     write_json(path, payload)
+    keep = config.benchmark.representative
     for name, policy in policies:
         if progress is not None:
             progress(f"benchmark: {name} on {len(seeds)} episodes")
         t0 = time.perf_counter()
         try:
-            episodes, series = run_episodes(policy, settings, seeds, config.benchmark.band,
-                                            keep=config.benchmark.representative)
+            band = config.benchmark.band
+            episodes, series = run_episodes(policy, settings, seeds, band,
+                                            keep=keep if keep >= 0 else None)
+            if keep < 0:  # automatic: where the first policy's sub-harmonic is largest
+                keep = int(np.argmax([e["subharmonic_pitch"] for e in episodes]))
+                _, series = run_episodes(policy, settings, [seeds[keep]], band, keep=0)
+            payload["representative"] = keep
         except BaseException as exc:
             payload["failed"] = {"policy": name, "error": f"{type(exc).__name__}: {exc}"}
             write_json(path, payload)

@@ -47,7 +47,9 @@ class BenchmarkSettings:
 
     first_seed: int = 1_000_000  # episode k uses reset(seed=first_seed + k)
     episodes: int = 32
-    representative: int = 0  # index of the episode whose time series the report plots
+    # index of the episode whose time series the report plots; -1: the episode where the
+    # first policy (Passive) shows the most sub-harmonic pitch
+    representative: int = -1
     band: float = 0.25  # half-width of the sub-harmonic band around w1, fraction of w1
 
 
@@ -153,8 +155,8 @@ def validate(cfg: AgentConfig) -> None:
     _require(len(p.net_arch) >= 1 and min(p.net_arch) >= 1, s, "ppo.net_arch",
              "must list at least one positive layer width")
     _require(b.episodes >= 1, s, "benchmark.episodes", "must be at least 1")
-    _require(0 <= b.representative < b.episodes, s, "benchmark.representative",
-             f"must index one of the {b.episodes} episodes")
+    _require(-1 <= b.representative < b.episodes, s, "benchmark.representative",
+             f"must index one of the {b.episodes} episodes, or be -1 (automatic)")
     _require(0 < b.band < 0.5, s, "benchmark.band", "must lie in (0, 0.5)")
     _require(b.first_seed >= 0, s, "benchmark.first_seed", "must be non-negative")
     env_spec(cfg)

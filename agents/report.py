@@ -87,7 +87,9 @@ def plot_episode(payload: dict, path: Path) -> Path:
         ax1.plot(s["time"], s["pitch"], lw=0.7, label=name)
         ax2.plot(s["time"], s["damper_command"], lw=0.7, label=name)
     seed = by_name[shown[0]]["series"]["seed"]
-    ax1.set(ylabel="pitch θ2 (rad)", title=f"representative episode (seed {seed})")
+    how = ", the most passive sub-harmonic" if payload["config"]["benchmark"][
+        "representative"] < 0 else ""
+    ax1.set(ylabel="pitch θ2 (rad)", title=f"representative episode (seed {seed}{how})")
     ax2.set(xlabel="time t (s)", ylabel="damper command c (N m s/rad)")
     ax1.legend(loc="upper left")
     ax2.legend(loc="upper left")

@@ -155,6 +155,22 @@ def test_benchmark_all_policies_same_episodes_finite_metrics(trained, tiny_yaml)
     assert on_disk["units"]["rms_pitch"] == "rad"
 
 
+def test_automatic_representative_is_the_passive_worst_episode(tmp_path):
+    data = {**TINY, "benchmark": {"first_seed": 500, "episodes": 3, "representative": -1}}
+    cfg = load_config(_write(tmp_path / "auto.yaml", data))
+    payload = run_benchmark(cfg, tmp_path, policies=[("passive", Passive()),
+                                                     ("constant_1.0", ConstantDamper(1.0))])
+    passive = payload["results"][0]
+    sub = [e["subharmonic_pitch"] for e in passive["episodes"]]
+    k = payload["representative"]
+    assert sub[k] == max(sub)
+    for r in payload["results"]:  # every policy's series is that episode, whole
+        assert r["series"]["seed"] == 500 + k and len(r["series"]["pitch"]) == 40
+    rerun = passive["series"]["pitch"]
+    assert np.sqrt(np.mean(np.square(rerun))) == pytest.approx(
+        passive["episodes"][k]["rms_pitch"], rel=1e-12)
+
+
 def test_results_of_finished_policies_survive_a_failing_policy(tiny_yaml, tmp_path):
     class Broken:
         def __call__(self, obs):

@@ -26,6 +26,6 @@ ppo:
 benchmark:
   first_seed: 1000000      # episode k: reset(seed=first_seed + k), disjoint from training
   episodes: 64
-  representative: 38       # the report's time series: the episode whose passive sub-harmonic
-                           # grew most in a passive run (chosen on Passive alone)
+  representative: -1       # the report's time series: the episode where Passive shows the
+                           # most sub-harmonic pitch (chosen on Passive alone)
   band: 0.25
