@@ -1,4 +1,5 @@
-"""Analytic stacked-cylinder hydrostatics against closed forms and Capytaine's own."""
+"""Stacked-cylinder hydrostatics (config geometry and the kernel's instantaneous
+buoyancy) against closed forms and Capytaine's own."""
 
 import math
 
@@ -7,7 +8,8 @@ import pytest
 
 from tether_env.config import geometry
 from tether_env.config.floater import load_floater
-from tether_env.hydro.hydrostatics import Hydrostatics
+from tether_env.dynamics import kernel
+from tether_env.dynamics.model import build_model
 
 
 def test_cylinder_closed_forms():
@@ -30,24 +32,32 @@ def test_stepped_spar_centre_of_buoyancy():
     assert cfg.waterplane_area == pytest.approx(a2)
 
 
+def _kernel_hydrostatics(cfg, ablation):
+    """(Z m, theta rad) -> (F_z N, M_y N m) of the kernel, as the simulator evaluates it."""
+    model = build_model(cfg, ablation=ablation, radiation="constant")
+    args = (model.params, model.section_bounds, model.section_areas, model.section_inertias,
+            model.follow)
+    return lambda z, th: kernel.hydrostatics(z, th, *args)
+
+
 @pytest.mark.parametrize("name", ["spm", "tlspar"])
 def test_following_hydrostatics_linearise_to_gm0(name):
     cfg = load_floater(name)
-    hs = Hydrostatics(cfg)
+    force = _kernel_hydrostatics(cfg, "full")
     eps = 1e-5
-    fb0, m0 = hs.force(0.0, 0.0)
+    fb0, m0 = force(0.0, 0.0)
     assert fb0 == pytest.approx(cfg.buoyancy) and m0 == 0
-    _, m = hs.force(0.0, eps)
+    _, m = force(0.0, eps)
     assert m / eps == pytest.approx(-cfg.buoyancy * cfg.gm0, rel=1e-4)
-    fb, _ = hs.force(-eps, 0.0)
+    fb, _ = force(-eps, 0.0)
     assert (fb - fb0) / eps == pytest.approx(cfg.rho * cfg.g * cfg.waterplane_area, rel=1e-6)
     # frozen ("nc") option: the still-water restoring, no heave-pitch coupling
-    frozen = Hydrostatics(cfg, following=False)
-    fb, m = frozen.force(-0.01, 0.1)
+    frozen = _kernel_hydrostatics(cfg, "nc")
+    fb, m = frozen(-0.01, 0.1)
     kzz = cfg.rho * cfg.g * cfg.waterplane_area
     assert fb == pytest.approx(cfg.buoyancy + 0.01 * kzz)
     assert m == pytest.approx(-cfg.buoyancy * cfg.gm0 * np.sin(0.1))
-    assert frozen.force(-0.01, 0.0)[0] == pytest.approx(fb)  # pitch leaves buoyancy alone
+    assert frozen(-0.01, 0.0)[0] == pytest.approx(fb)  # pitch leaves buoyancy alone
 
 
 @pytest.mark.bem
