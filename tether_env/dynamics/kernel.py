@@ -161,21 +161,35 @@ def hull_drag(x, z, th, vx, vz, vth, t, kin, dte, strip_z, strip_k, l2):
 
 
 @njit(cache=True, _nrt=False)
+def _stroke_target(cmd_s, p):
+    """The ram's stroke command (m) within its stroke limit."""
+    return min(max(cmd_s, -p[P_STROKE]), p[P_STROKE])
+
+
+@njit(cache=True, _nrt=False)
+def _damper_target(cmd_c, p):
+    """The damper's coefficient command (N m s/rad) within [0, c_max]."""
+    return min(max(cmd_c, 0.0), p[P_CMAX])
+
+
+@njit(cache=True, _nrt=False)
+def _stroke_rate(s, target, p):
+    """(stroke rate m/s, stroke acceleration m/s^2) of the rate-limited ram lag at s."""
+    sd = (target - s) / p[P_TAU_S]
+    if abs(sd) > p[P_RATE]:
+        return math.copysign(p[P_RATE], sd), 0.0
+    return sd, -sd / p[P_TAU_S]
+
+
+@njit(cache=True, _nrt=False)
 def _actuators(y, cmd_s, cmd_c, p, dy):
     """Ram stroke (first-order lag, rate and stroke limited) and damper valve lag.
 
     Returns (stroke rate m/s, stroke acceleration m/s^2) for the rigid constraint.
     """
-    s = y[Y_STROKE]
-    target = min(max(cmd_s, -p[P_STROKE]), p[P_STROKE])
-    sd = (target - s) / p[P_TAU_S]
-    sdd = -sd / p[P_TAU_S]
-    if abs(sd) > p[P_RATE]:
-        sd = math.copysign(p[P_RATE], sd)
-        sdd = 0.0
+    sd, sdd = _stroke_rate(y[Y_STROKE], _stroke_target(cmd_s, p), p)
     dy[Y_STROKE] = sd
-    c_target = min(max(cmd_c, 0.0), p[P_CMAX])
-    dy[Y_DAMPER] = (c_target - y[Y_DAMPER]) / p[P_TAU_C]
+    dy[Y_DAMPER] = (_damper_target(cmd_c, p) - y[Y_DAMPER]) / p[P_TAU_C]
     return sd, sdd
 
 
@@ -439,10 +453,8 @@ def _actuators_at(y, cmd_s, cmd_c, p, t, decay_s, decay_c, out):
     constant over a step and the actuators do not feel the floater, so RK4 need not
     resolve their lags (which would otherwise bound the step). decay_s, decay_c:
     exp(-t / tau) of the ram and of the damper valve."""
-    target = min(max(cmd_s, -p[P_STROKE]), p[P_STROKE])
-    out[0] = _lag(y[Y_STROKE], target, p[P_TAU_S], p[P_RATE], t, decay_s)
-    out[1] = _lag(y[Y_DAMPER], min(max(cmd_c, 0.0), p[P_CMAX]), p[P_TAU_C], math.inf, t,
-                  decay_c)
+    out[0] = _lag(y[Y_STROKE], _stroke_target(cmd_s, p), p[P_TAU_S], p[P_RATE], t, decay_s)
+    out[1] = _lag(y[Y_DAMPER], _damper_target(cmd_c, p), p[P_TAU_C], math.inf, t, decay_c)
 
 
 @njit(cache=True, _nrt=False)
@@ -453,8 +465,7 @@ def _project_rigid(y, p, cmd_s):
     m = p[P_MINV:P_MINV + 9]
     l1, l2 = p[P_L1], p[P_L2]
     s = y[Y_STROKE]
-    target = min(max(cmd_s, -p[P_STROKE]), p[P_STROKE])
-    sd = min(max((target - s) / p[P_TAU_S], -p[P_RATE]), p[P_RATE])
+    sd = _stroke_rate(s, _stroke_target(cmd_s, p), p)[0]
     length = l1 + s
     for it in range(2):
         sn, cs = math.sin(y[2]), math.cos(y[2])
