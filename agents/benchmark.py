@@ -50,7 +50,8 @@ def default_policies(model_path: str | Path | None = None) -> list[tuple[str, Po
 def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: float,
                  keep: int | None = None) -> tuple[list[dict], dict | None]:
     """All `seeds` episodes of `policy` at once; per-episode metrics and, for episode index
-    `keep`, its time series (time s, pitch rad, damper command and state N m s/rad)."""
+    `keep` (-1: the episode with the most sub-harmonic pitch), its time series (time s,
+    pitch rad, damper command and state N m s/rad, and its index)."""
     venv = TetheredFloaterVectorEnv(len(seeds), settings=settings)
     c_max = load_floater(settings.floater).actuators.damper_max
     damper_dims = [k for k, name in enumerate(CONTROLS[settings.control]) if name == "damper"]
@@ -95,10 +96,12 @@ def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: 
         episodes.append(row)
     series = None
     if keep is not None:
+        if keep < 0:
+            keep = int(np.argmax([e["subharmonic_pitch"] for e in episodes]))
         m = length[keep]
         command = 0.5 * (actions[keep, :m, damper_dims[0]] + 1) * c_max if damper_dims else \
             np.zeros(m)
-        series = {"seed": int(seeds[keep]),
+        series = {"seed": int(seeds[keep]), "index": keep,
                   "time": (np.arange(1, m + 1) * settings.control_dt).tolist(),
                   "pitch": pitch[keep, :m].tolist(), "damper_command": command.tolist(),
                   "damper": damper[keep, :m].tolist()}
@@ -131,13 +134,9 @@ def run_benchmark(config: AgentConfig, out_dir: str | Path, model_path: str | Pa
             progress(f"benchmark: {name} on {len(seeds)} episodes")
         t0 = time.perf_counter()
         try:
-            band = config.benchmark.band
-            episodes, series = run_episodes(policy, settings, seeds, band,
-                                            keep=keep if keep >= 0 else None)
-            if keep < 0:  # automatic: where the first policy's sub-harmonic is largest
-                keep = int(np.argmax([e["subharmonic_pitch"] for e in episodes]))
-                _, series = run_episodes(policy, settings, [seeds[keep]], band, keep=0)
-            payload["representative"] = keep
+            episodes, series = run_episodes(policy, settings, seeds, config.benchmark.band,
+                                            keep=keep)
+            keep = payload["representative"] = series["index"]  # -1 resolved on the first
         except BaseException as exc:
             payload["failed"] = {"policy": name, "error": f"{type(exc).__name__}: {exc}"}
             write_json(path, payload)
