@@ -45,57 +45,46 @@ def env_spec(env_id: str):
     return gym.spec(env_id)
 
 
-def _control_dt(env) -> float | None:
-    settings = getattr(env.unwrapped, "settings", None)
-    return getattr(settings, "control_dt", None)
-
-
-def time_scalar(env_id: str, seconds: float, seed: int = 0, **kwargs) -> Throughput:
-    """Steps per second of `gym.make(env_id)` under random actions."""
-    env = gym.make(env_id, **kwargs)
+def _timed(env, env_id: str, kind: str, num_envs: int, seconds: float, seed: int,
+           step) -> Throughput:
+    """Seed and reset `env`, warm up, then call `step(env)` for `seconds` of wall time."""
     env.action_space.seed(seed)
     env.reset(seed=seed)
     for _ in range(WARMUP_STEPS):
-        _, _, term, trunc, _ = env.step(env.action_space.sample())
-        if term or trunc:
-            env.reset()
+        step(env)
     steps, t0 = 0, time.perf_counter()
     while True:
-        _, _, term, trunc, _ = env.step(env.action_space.sample())
-        if term or trunc:
-            env.reset()
+        step(env)
         steps += 1
         wall = time.perf_counter() - t0
         if wall >= seconds:
             break
-    dt = _control_dt(env)
+    dt = getattr(getattr(env.unwrapped, "settings", None), "control_dt", None)
     env.close()
-    rate = steps / wall
-    return Throughput(env_id, "scalar", 1, steps, wall, rate, rate * dt if dt else None)
+    rate = num_envs * steps / wall
+    return Throughput(env_id, kind, num_envs, steps, wall, rate, rate * dt if dt else None)
+
+
+def _scalar_step(env) -> None:
+    _, _, term, trunc, _ = env.step(env.action_space.sample())
+    if term or trunc:
+        env.reset()
+
+
+def time_scalar(env_id: str, seconds: float, seed: int = 0, **kwargs) -> Throughput:
+    """Steps per second of `gym.make(env_id)` under random actions."""
+    return _timed(gym.make(env_id, **kwargs), env_id, "scalar", 1, seconds, seed,
+                  _scalar_step)
 
 
 def time_vector(env_id: str, num_envs: int, seconds: float, seed: int = 0,
                 **kwargs) -> Throughput:
     """Sub-environment steps per second of `gym.make_vec(env_id, num_envs)`: the native
     vector env where the id has one, else Gymnasium's synchronous vectorisation."""
-    spec = env_spec(env_id)
-    mode = "vector_entry_point" if spec.vector_entry_point else "sync"
+    mode = "vector_entry_point" if env_spec(env_id).vector_entry_point else "sync"
     env = gym.make_vec(env_id, num_envs, vectorization_mode=mode, **kwargs)
-    env.action_space.seed(seed)
-    env.reset(seed=seed)
-    for _ in range(WARMUP_STEPS):
-        env.step(env.action_space.sample())
-    steps, t0 = 0, time.perf_counter()
-    while True:
-        env.step(env.action_space.sample())
-        steps += 1
-        wall = time.perf_counter() - t0
-        if wall >= seconds:
-            break
-    dt = getattr(getattr(env, "settings", None), "control_dt", None)
-    env.close()
-    rate = num_envs * steps / wall
-    return Throughput(env_id, "vector", num_envs, steps, wall, rate, rate * dt if dt else None)
+    return _timed(env, env_id, "vector", num_envs, seconds, seed,
+                  lambda e: e.step(e.action_space.sample()))
 
 
 def measure(env_ids, num_envs, seconds: float, seed: int = 0, log=None) -> dict:
