@@ -61,34 +61,29 @@ def floater_from_args(args) -> FloaterConfig:
     return cfg
 
 
-def positive(name: str):
-    """argparse type: a positive float, with a message naming the option."""
+def _number(name: str, accept, needs: str):
+    """argparse type: a finite float passing `accept`, with a message naming the option."""
 
     def parse(text: str) -> float:
         try:
             value = float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not (math.isfinite(value) and value > 0):
-            raise argparse.ArgumentTypeError(f"{name} must be positive, got {text}")
+        if not (math.isfinite(value) and accept(value)):
+            raise argparse.ArgumentTypeError(f"{name} must be {needs}, got {text}")
         return value
 
     return parse
+
+
+def positive(name: str):
+    """argparse type: a positive float, with a message naming the option."""
+    return _number(name, lambda v: v > 0, "positive")
 
 
 def non_negative(name: str):
     """argparse type: a finite float >= 0, with a message naming the option."""
-
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
-        if not (math.isfinite(value) and value >= 0):
-            raise argparse.ArgumentTypeError(f"{name} must be a non-negative number, got {text}")
-        return value
-
-    return parse
+    return _number(name, lambda v: v >= 0, "a non-negative number")
 
 
 def count(name: str, least: int = 1):
