@@ -298,17 +298,8 @@ class TabulatedSpectrum:
     def from_netcdf(cls, path, variable: str | None = None) -> TabulatedSpectrum:
         """Read a NetCDF spectrum (e.g. written by wavespectra): `variable` (default `efth`,
         else the only data variable) goes through `from_dataarray`."""
-        import xarray as xr
-
         path = Path(path)
-        if not path.is_file():
-            raise WaveError(f"{path}: no such spectrum file")
-        try:
-            with xr.open_dataset(path) as handle:
-                ds = handle.load()
-        except Exception as exc:  # noqa: BLE001 - any reader failure is a malformed file
-            raise WaveError(f"{path}: not a readable NetCDF spectrum "
-                            f"({type(exc).__name__})") from None
+        ds = read_netcdf(path, "spectrum")
         names = list(ds.data_vars)
         name = variable or ("efth" if "efth" in names else (names[0] if len(names) == 1
                                                               else None))
@@ -325,6 +316,20 @@ class TabulatedSpectrum:
         if Path(path).suffix.lower() in (".nc", ".nc4", ".netcdf", ".cdf"):
             return cls.from_netcdf(path)
         return cls.from_csv(path)
+
+
+def read_netcdf(path: Path, what: str):
+    """The whole xarray Dataset in `path`, loaded and closed; WaveError naming `what`
+    ("spectrum", "record") if the file is missing or unreadable."""
+    import xarray as xr
+
+    if not path.is_file():
+        raise WaveError(f"{path}: no such {what} file")
+    try:
+        with xr.open_dataset(path) as handle:
+            return handle.load()
+    except Exception as exc:  # noqa: BLE001 - any reader failure is a malformed file
+        raise WaveError(f"{path}: not a readable NetCDF {what} ({type(exc).__name__})") from None
 
 
 def read_csv_columns(path) -> dict[str, np.ndarray]:

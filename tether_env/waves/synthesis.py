@@ -40,7 +40,7 @@ from scipy import integrate
 from tether_env.constants import GRAVITY
 from tether_env.errors import WaveError
 from tether_env.waves import dispersion
-from tether_env.waves.spectra import RegularWave, read_csv_columns
+from tether_env.waves.spectra import RegularWave, read_csv_columns, read_netcdf
 
 DEFAULT_RAMP = 10.0  # s, half-cosine ramp of the wave at the start of a run
 DEFAULT_COMPONENTS = 200
@@ -262,15 +262,7 @@ def read_record(path):
 
 
 def _read_record_netcdf(path: Path):
-    import xarray as xr
-
-    if not path.is_file():
-        raise WaveError(f"{path}: no such record file")
-    try:
-        with xr.open_dataset(path) as handle:
-            ds = handle.load()
-    except Exception as exc:  # noqa: BLE001 - any reader failure is a malformed file
-        raise WaveError(f"{path}: not a readable NetCDF record ({type(exc).__name__})") from None
+    ds = read_netcdf(path, "record")
     if "eta" not in ds or "time" not in ds["eta"].coords or ds["eta"].ndim != 1:
         raise WaveError(f"{path}: a record NetCDF needs a 1-D variable 'eta' (m) on a "
                         f"coordinate 'time' (s)")
