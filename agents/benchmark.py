@@ -18,11 +18,11 @@ import numpy as np
 
 from agents.baselines import ConstantDamper, Passive, PitchScheduledDamper
 from agents.config import AgentConfig, env_settings
-from agents.files import make_dir, write_json
 from agents.metrics import UNITS, episode_metrics, summarise
 from tether_env.config.floater import load_floater
 from tether_env.envs.core import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.envs.floater_env import TetheredFloaterVectorEnv
+from tether_env.files import make_dir, write_json
 from tether_env.provenance import provenance
 
 RESULTS = "benchmark.json"

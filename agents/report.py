@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 
 from agents.benchmark import RESULTS, table
-from agents.files import read_json
 from agents.metrics import UNITS
 from agents.train import LOG, SUMMARY
 from tether_env.errors import TetherEnvError
 from tether_env.experiments.plots import pyplot, save_figure
+from tether_env.files import read_json
 
 REPORT = "report.md"
 BARS = (("return", "episode return", "return (reward per episode)"),  # key, title, y label

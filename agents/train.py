@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from agents.config import AgentConfig, env_settings
-from agents.files import make_dir, write_json
+from tether_env.files import make_dir, write_json
 from tether_env.provenance import provenance
 
 MODEL = "model.zip"

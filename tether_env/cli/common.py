@@ -6,30 +6,10 @@ import argparse
 import json
 import math
 import sys
-from typing import Any
-
-import numpy as np
 
 from tether_env.config.floater import FloaterConfig, load_floater
 from tether_env.errors import TetherEnvError
-
-
-def to_jsonable(obj: Any) -> Any:
-    """Recursively convert numpy scalars/arrays to Python; NaN and infinities become None."""
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        value = float(obj)
-        return value if math.isfinite(value) else None
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, (np.bool_,)):
-        return bool(obj)
-    return obj
+from tether_env.jsonable import to_jsonable
 
 
 def emit(args, payload: dict, human: str) -> None:
@@ -143,7 +123,8 @@ class Parser(argparse.ArgumentParser):
 
 def dispatch(parser: argparse.ArgumentParser, argv=None) -> int:
     """Parse argv and run the chosen command: 0, or 2 with a one-line message for a
-    TetherEnvError (bad input, unreadable file); a closed stdout pipe is not an error."""
+    TetherEnvError (bad input, unreadable file), 130 with one line for Ctrl-C; a closed
+    stdout pipe is not an error."""
     try:
         args = parser.parse_args(argv)
         args.func(args)
@@ -152,4 +133,7 @@ def dispatch(parser: argparse.ArgumentParser, argv=None) -> int:
         return 2
     except BrokenPipeError:
         return 0
+    except KeyboardInterrupt:
+        sys.stderr.write(f"{parser.prog}: interrupted\n")
+        return 130
     return 0
