@@ -27,8 +27,10 @@ from tether_env.dynamics.layout import (
     C_SURGE,
     C_TENSION,
     E_CLOCK,
+    E_DAMPER_ENERGY,
     E_FIRST_SLACK,
     E_NONFINITE,
+    E_RAM_WORK,
     E_SINCE_SLACK,
     E_SLACK_EVENTS,
     E_SLACK_TIME,
@@ -358,12 +360,15 @@ def _rhs_lumped(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, hydro, dy, aux, 
     aux[0] = _lumped_finish(p, lane, 0, dy)
     if aux.shape[0] > 1:
         aux[1] = angle
+    if aux.shape[0] > 2:
+        aux[2] = lane[LN_WREL, 0] * lane[LN_WREL, 0]
 
 
 @njit(cache=True, _nrt=False)
 def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux, work):
-    """dy/dt of one floater; aux <- (tension at the anchor N, tether angle rad). A length-1
-    aux takes the tension only (the RK4 stages that need no angle skip its atan2).
+    """dy/dt of one floater; aux <- (tension at the anchor N, tether angle rad, squared
+    rotation rate across the keel damper rad^2/s^2). A length-1 aux takes the tension only
+    (the RK4 stages that need no angle skip its atan2), a length-3 one all three.
 
     shared = (section bounds, areas, inertias, strip heights, strip drag constants, A_r
     columns, A_r values, B_r, C_r) of the design; flags = (tether model, hydrostatics
@@ -397,6 +402,8 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux, work):
         aux[0] = tension
         if aux.shape[0] > 1:
             aux[1] = th1
+        if aux.shape[0] > 2:
+            aux[2] = w_rel * w_rel
         return
 
     px, pz, vpx, vpz = _pin(y, p, sn, cs)
@@ -409,6 +416,8 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux, work):
     th1d = (vpx * pz - px * vpz) * inv_r2
     # keel-hinge rotary damper: moment on the floater, reaction through the massless tether
     w_rel = vth - th1d
+    if aux.shape[0] > 2:
+        aux[2] = w_rel * w_rel
     fdx = c_d * w_rel * pz * inv_r2
     fdz = -c_d * w_rel * px * inv_r2
     q0 += fdx
@@ -478,6 +487,17 @@ def _update_events(ev, tension, dt, rigid):
             ev[E_SNAP_MAX] = max(ev[E_SNAP_MAX], tension)
         ev[E_SINCE_SLACK] += dt
     ev[E_CLOCK] += dt
+
+
+@njit(cache=True, _nrt=False)
+def _add_energy(ev, p, cmd_c, c0, c1, w2, tension, ds, dt):
+    """Actuator energies of one step of dt s: the damper dissipates c w^2 dt with c its
+    exact mean over the step (its valve lag from c0 to c1, N m s/rad) and w^2 the squared
+    relative rotation rate at the step's start; the ram does max(0, -T ds) on the line
+    (ds its exact stroke change, m; pulling in against the tension T, N, is positive)."""
+    c_mean = _damper_target(cmd_c, p) + (c0 - c1) * p[P_TAU_C] / dt
+    ev[E_DAMPER_ENERGY] += max(c_mean, 0.0) * w2 * dt
+    ev[E_RAM_WORK] += max(-tension * ds, 0.0)
 
 
 @njit(cache=True, _nrt=False)
@@ -566,7 +586,7 @@ def _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, 
     ev = events[e]
     cs_, cc_ = cmd[e, 0], cmd[e, 1]
     k1, k2, k3, k4, tmp = work[0], work[1], work[2], work[3], work[4]
-    aux = work[5, 0:2]  # tension and tether angle, for the recorded steps
+    aux = work[5, 0:3]  # tension, tether angle, damper rate^2: the first stage
     aux1 = work[6, 0:1]  # tension only
     half = work[7, 0:2]
     end = work[7, 2:4]
@@ -577,13 +597,14 @@ def _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, 
         if ev[E_NONFINITE] > 0.0:
             break
         record = rec_every > 0 and k % rec_every == 0 and k // rec_every < n_rec
-        stage_aux = aux if record else aux1
-        rhs(y, t, table, kin, dte, cs_, cc_, p, shared, flags, k1, stage_aux, scratch)
+        rhs(y, t, table, kin, dte, cs_, cc_, p, shared, flags, k1, aux, scratch)
         if record:
             _record(rec, e, k // rec_every, y, aux[0], aux[1])
-        _update_events(ev, stage_aux[0], dt, rigid)
+        _update_events(ev, aux[0], dt, rigid)
         _actuators_at(y, cs_, cc_, p, 0.5 * dt, half_s, half_c, half)
         _actuators_at(y, cs_, cc_, p, dt, half_s * half_s, half_c * half_c, end)
+        _add_energy(ev, p, cc_, y[Y_DAMPER], end[1], aux[2], aux[0], end[0] - y[Y_STROKE],
+                    dt)
         for i in range(ny):
             tmp[i] = y[i] + 0.5 * dt * k1[i]
         tmp[Y_STROKE], tmp[Y_DAMPER] = half[0], half[1]
@@ -677,6 +698,9 @@ def _advance_block(e0, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flag
             ds, dc = decay_s[e], decay_c[e]
             _actuators_at(ys[:, e], cmd[f, 0], cmd[f, 1], p, 0.5 * dt, ds, dc, half[:, e])
             _actuators_at(ys[:, e], cmd[f, 0], cmd[f, 1], p, dt, ds * ds, dc * dc, end[:, e])
+            w_rel = lane[LN_WREL, e]
+            _add_energy(events[f], p, cmd[f, 1], ys[Y_DAMPER, e], end[1, e], w_rel * w_rel,
+                        lane[LN_TA, e], end[0, e] - ys[Y_STROKE, e], dt)
         for i in range(ny):
             for e in range(w):
                 tmp[i, e] = ys[i, e] + 0.5 * dt * k1[i, e]

@@ -68,7 +68,9 @@ E_SINCE_SLACK = 6  # s, time since the last slack period ended (internal)
 E_WAS_SLACK = 7  # 1 while slack (internal)
 E_FIRST_SLACK = 8  # s since reset when the tension first went slack / negative (-1: never)
 E_CLOCK = 9  # s since reset (internal)
-N_EVENTS = 10
+E_DAMPER_ENERGY = 10  # J, dissipated by the keel damper: c (relative rotation rate)^2 dt
+E_RAM_WORK = 11  # J, positive work of the ram on the line: max(0, -T ds) per step
+N_EVENTS = 12
 
 # --- lumped line: rows of the per-lane block scratch (one column per floater of a block) -----
 LN_AX, LN_AZ, LN_AVX, LN_AVZ = 0, 1, 2, 3  # anchor position (m) and velocity (m/s)

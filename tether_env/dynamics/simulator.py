@@ -28,6 +28,8 @@ class Events:
     first_slack: float | None  # s after reset when the tension first went slack (rigid:
     # negative), None if never
     diverged: bool  # state non-finite or capsized; the floater was frozen
+    damper_energy: float = 0.0  # J dissipated by the keel damper
+    ram_work: float = 0.0  # J, positive mechanical work of the tensioner's ram on the line
 
 
 PARALLEL_WORK = 200_000  # floater-steps x states per call above which threads are used
@@ -113,7 +115,9 @@ class BatchSimulator:
                       slack_events=int(ev[L.E_SLACK_EVENTS]), snap_load=float(ev[L.E_SNAP_MAX]),
                       first_slack=float(ev[L.E_FIRST_SLACK]) if ev[L.E_FIRST_SLACK] >= 0
                       else None,
-                      diverged=bool(ev[L.E_NONFINITE] > 0))
+                      diverged=bool(ev[L.E_NONFINITE] > 0),
+                      damper_energy=float(ev[L.E_DAMPER_ENERGY]),
+                      ram_work=float(ev[L.E_RAM_WORK]))
 
 
 def _store(buffer: np.ndarray, idx, series, width: int) -> np.ndarray:
