@@ -1,179 +1,247 @@
-"""The batch behind both environment shells: episodes, observations, rewards, actions.
+"""The batch behind both environment shells: episodes, actions, observations, rewards, ends.
 
 No physics here: the floater is a `dynamics.BatchSimulator`, the sea a sampled
-`waves.SeaState` turned into an excitation table. This module decides what an episode is
-(random sea state and installation pretension, small random initial pitch), what the agent
-sees and commands, and what it is rewarded for.
+`waves.SeaState` turned into forcing tables by `dynamics.forcing`. This module decides what
+an episode is (`tasks`: the sea, the installation's pretension, the initial pitch), what
+the agent commands and sees (`sensing`), what it is rewarded for, when an episode ends and
+what is reported about it (`metrics`).
 """
 
 from __future__ import annotations
 
-import dataclasses
-from dataclasses import dataclass
+import math
 
 import numpy as np
 
 from tether_env.config.floater import load_floater
 from tether_env.dynamics import layout as L
+from tether_env.dynamics.forcing import wave_forcing
 from tether_env.dynamics.model import build_model, dividing_step
 from tether_env.dynamics.simulator import BatchSimulator
-from tether_env.errors import ConfigError
+from tether_env.envs.metrics import TERMINATIONS, EpisodeTracker
+from tether_env.envs.sensing import Sensors
+from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
+from tether_env.envs.tasks import EpisodeOptions, SeaSampler, episode_options, sea_sampler
 from tether_env.hydro import database
-from tether_env.waves.excitation import elevation_series, excitation_series
 from tether_env.waves.sampling import Choice, SeaStateConfig
+from tether_env.waves.synthesis import ramp_factor, uniform_harmonic_sum
 
-CONTROLS = {"damper": ("damper",), "tensioner": ("tensioner",),
-            "damper_tensioner": ("damper", "tensioner")}
-TABLE_DT = 0.005  # s, excitation and elevation tables
-OBSERVATIONS = ("pitch", "pitch_rate", "surge", "surge_rate", "heave", "tension",
-                "tether_angle", "stroke", "damper", "elevation", "elevation_rate")
-OBS_LIMIT = 10.0  # observations are scaled to O(1) and clipped to +-OBS_LIMIT
-
-
-@dataclass(frozen=True)
-class EnvSettings:
-    """What an environment is made of. Units SI; fractions are of the floater's nominals."""
-
-    floater: str = "spm"  # built-in name or floater YAML path
-    control: str = "damper"  # damper | tensioner | damper_tensioner
-    tether: str = "elastic"  # rigid | elastic | lumped
-    ablation: str = "full"
-    control_dt: float = 0.05  # s between actions
-    episode_duration: float = 60.0  # s (truncation)
-    ramp: float = 5.0  # s, wave ramp-in at the start of an episode
-    pretension_range: tuple[float, float] = (0.85, 1.15)  # fraction of the nominal T0
-    sea: SeaStateConfig | None = None  # None: regular and irregular seas around 2 w1
-    n_components: int = 100  # irregular-sea components
-    pitch_scale: float = 0.1  # rad, pitch giving a unit cost
-    action_cost: float = 0.01  # weight of the squared actuator effort (fractions of limits)
-    initial_pitch: float = 0.005  # rad, std of the initial pitch-mode perturbation
+TABLE_DT = 0.005  # s, excitation tables
+RATE_DT = 0.005  # s, backward difference of the elevation rate channel
+BREAKING_FACTOR = 10.0  # default breaking load, times the nominal pretension
+CAPSIZE, BREAKING, DIVERGED = (TERMINATIONS.index(k) for k in ("capsize", "breaking",
+                                                               "diverged"))
+TIME_LIMIT = TERMINATIONS.index("time_limit")
 
 
-def default_sea(cfg, pitch_frequency: float) -> SeaStateConfig:
+def default_sea(cfg, pitch_frequency: float) -> SeaSampler:
     """Seas that excite the Mathieu tongue: regular waves at 1.85-2.15 w1 and JONSWAP seas
-    peaking there, amplitudes scaled by the waterline radius (m)."""
+    peaking there, heights scaled by the waterline radius r (m)."""
     r = np.sqrt(cfg.waterplane_area / np.pi)
     tp = (2 * np.pi / (2.15 * pitch_frequency), 2 * np.pi / (1.85 * pitch_frequency))
-    return SeaStateConfig(kind=Choice(("regular", "irregular")), spectrum="jonswap",
-                          hs=(0.2 * r, 0.9 * r), tp=tp, gamma=(1.0, 5.0),
-                          omega_ratio=(1.85, 2.15), amplitude=(0.1 * r, 0.7 * r),
-                          pitch_frequency=pitch_frequency, depth=cfg.water_depth,
-                          on_breaking="resample")
+    config = SeaStateConfig(kind=Choice(("regular", "irregular")), spectrum="jonswap",
+                            hs=(0.2 * r, 0.9 * r), tp=tp, gamma=(1.0, 5.0),
+                            omega_ratio=(1.85, 2.15), amplitude=(0.1 * r, 0.7 * r),
+                            pitch_frequency=pitch_frequency, depth=cfg.water_depth,
+                            on_breaking="resample")
+    return SeaSampler((config,), (1.0,))
 
 
 class FloaterBatch:
     """`n` episodes of one environment design, stepped together."""
 
     def __init__(self, settings: EnvSettings, n: int):
-        if settings.control not in CONTROLS:
-            raise ConfigError(f"unknown control {settings.control!r}: choose from "
-                              f"{', '.join(CONTROLS)}")
-        self.settings = settings
-        self.cfg = load_floater(settings.floater)
+        s = self.settings = settings
+        self.cfg = load_floater(s.floater)
         self.db = database.load_for(self.cfg)
-        self.model = dividing_step(build_model(self.cfg, tether=settings.tether,
-                                               ablation=settings.ablation),
-                                   settings.control_dt)
-        self.sim = BatchSimulator(self.model, n, table_dt=TABLE_DT)
+        self.model = dividing_step(build_model(self.cfg, tether=s.tether, ablation=s.ablation,
+                                               hydrostatics=s.hydrostatics), s.control_dt)
         self.n = n
-        self.sea = settings.sea or default_sea(self.cfg, self.model.pitch_frequency)
-        self.substeps = int(round(settings.control_dt / self.model.dt))
-        self.max_steps = int(round(settings.episode_duration / settings.control_dt))
+        self.sim = BatchSimulator(self.model, n, table_dt=TABLE_DT)
+        self.w1 = float(self.model.pitch_frequency)
+        self.band = (float(self.db.omega[0]), float(self.db.omega[-1]))
+        self.sea = (sea_sampler(s.sea, self.w1, self.cfg.water_depth, self.band)
+                    if s.sea is not None else default_sea(self.cfg, self.w1))
+        self.substeps = int(round(s.control_dt / self.model.dt))
+        self.horizon = s.max_steps  # control steps; the shells may shorten it
+        self.actuators = CONTROLS[s.control]
+        self.sensors = Sensors(s, self.cfg, self.w1, n)
+        self.tracker = EpisodeTracker(n, self.w1, s.control_dt, self.horizon)
+        self.breaking_load = s.breaking_load or BREAKING_FACTOR * self.cfg.tether.pretension
         self.steps = np.zeros(n, dtype=np.int64)
-        n_t = int(np.ceil((settings.episode_duration + 1.0) / TABLE_DT)) + 1
-        self.elevation = np.zeros((n, n_t))
         self.pretension = np.full(n, self.cfg.tether.pretension)
+        self.termination = np.zeros(n, dtype=np.int64)
         self.sea_states: list = [None] * n
-        self.actuators = CONTROLS[settings.control]
-        self.radius = float(np.sqrt(self.cfg.waterplane_area / np.pi))  # m, at the waterline
+        self.components: list = [None] * n
+        self._eta = np.zeros((n, 2, self.horizon + 2))  # elevation at control steps, and
+        # RATE_DT earlier
+        act = self.cfg.actuators
+        self._command_scale = np.array([act.damper_max if a == "damper" else
+                                        act.tensioner_stroke for a in self.actuators])
+        worst = (s.max_pitch / s.pitch_scale) ** 2 + s.action_cost * len(self.actuators)
+        self.worst_step = worst  # the largest cost one step can have
 
     @property
     def action_dim(self) -> int:
         return len(self.actuators)
 
+    def options(self, options, where: str = "options") -> EpisodeOptions:
+        """Checked reset options of one member (tasks.episode_options)."""
+        return episode_options(options, self.w1, self.cfg.water_depth, self.band,
+                               self.settings.max_pitch, where)
+
+    def set_horizon(self, max_steps: int | None) -> None:
+        """Truncate episodes after the shorter of episode_duration and `max_steps` control
+        steps (None or -1: episode_duration alone)."""
+        limit = self.settings.max_steps
+        if max_steps is not None and max_steps != -1:
+            if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) \
+                    or max_steps < 1:
+                raise ValueError(f"max_episode_steps must be a positive integer or -1, got "
+                                 f"{max_steps!r}")
+            limit = min(limit, int(max_steps))
+        self.horizon = limit
+
     # --- episodes -----------------------------------------------------------------------
-    def reset(self, i: int, rng: np.random.Generator) -> None:
-        """New episode for member i: sea state, pretension and initial pitch from `rng`."""
+    def reset(self, i: int, rng: np.random.Generator, opts: EpisodeOptions) -> None:
+        """New episode for member i: what `opts` leaves open is drawn from `rng`."""
         s = self.settings
-        sea = self.sea.sample(rng)
+        sea = (opts.sea or self.sea).sample(rng)
         comps = sea.components(rng, s.n_components) if sea.kind == "irregular" else \
             sea.components(rng)
-        frac = rng.uniform(*s.pretension_range)
-        variant = self.cfg.with_pretension(frac * self.cfg.tether.pretension)
-        kick = s.initial_pitch * rng.standard_normal()
-        duration = s.episode_duration + 1.0
-        self.sim.reset([i], state=self.model.mode_state(kick, variant),
-                       params=self.model.params_for(variant),
-                       table=excitation_series(comps, self.db, duration, TABLE_DT, s.ramp))
-        eta = elevation_series(comps, duration, TABLE_DT, s.ramp)
-        self.elevation[i] = eta[:self.elevation.shape[1]]
+        nominal = self.cfg.tether.pretension
+        if opts.pretension is not None:
+            pretension = opts.pretension
+        elif opts.pretension_fraction is not None:
+            pretension = opts.pretension_fraction * nominal
+        elif s.pretension is not None:
+            pretension = s.pretension
+        else:
+            pretension = rng.uniform(*s.pretension_range) * nominal
+        variant = self.cfg.with_pretension(pretension)
+        pitch = opts.initial_pitch if opts.initial_pitch is not None else \
+            s.initial_pitch * rng.standard_normal()
+        duration = self.horizon * s.control_dt
+        forcing = wave_forcing(self.model, self.db, comps, duration, s.ramp, TABLE_DT,
+                               elevation=False)
+        self.sim.reset([i], state=self.model.mode_state(pitch, variant),
+                       params=self.model.params_for(variant), table=forcing.excitation,
+                       kinematics=forcing.kinematics)
+        n_eta = self.horizon + 2
+        if self._eta.shape[2] < n_eta:
+            self._eta = np.zeros((self.n, 2, n_eta))
+        self._eta[i, :, :n_eta] = _elevations(comps, n_eta, s.control_dt, s.ramp)
         self.steps[i] = 0
+        self.termination[i] = 0
         self.pretension[i] = variant.tether.pretension
         self.sea_states[i] = sea
+        self.components[i] = comps
+        self.tracker.start(i, sea.omega if sea.kind == "regular" else 2 * math.pi / sea.tp)
 
     # --- stepping -------------------------------------------------------------------------
-    def act(self, actions: np.ndarray) -> None:
-        """Map actions in [-1, 1] (n, action_dim) to actuator commands."""
-        a = np.clip(np.asarray(actions, float).reshape(self.n, self.action_dim), -1, 1)
-        act = self.cfg.actuators
+    def check_actions(self, actions, shape: tuple) -> np.ndarray:
+        """Actions as float (n, action_dim); ValueError if not finite or of another shape."""
+        try:
+            a = np.asarray(actions, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"action must be a numeric array of shape {shape}, got "
+                             f"{type(actions).__name__}") from None
+        if a.shape != shape and a.size == self.n * self.action_dim and \
+                a.shape in ((self.n * self.action_dim,), (self.n, self.action_dim)):
+            a = a.reshape(self.n, self.action_dim)
+        if a.shape not in (shape, (self.n, self.action_dim)):
+            raise ValueError(f"action must have shape {shape} (actuators: "
+                             f"{', '.join(self.actuators)}), got shape {a.shape}")
+        a = a.reshape(self.n, self.action_dim)
+        if not np.isfinite(a).all():
+            raise ValueError(f"action must be finite, got {actions!r}")
+        return a
+
+    def step(self, a: np.ndarray) -> tuple:
+        """Advance every member one control step with checked actions a (n, k).
+
+        Returns (rewards (n,), reward terms {name: (n,)}, terminated (n,), truncated (n,)).
+        """
+        clipped = np.any(np.abs(a) > 1.0, axis=1)
+        u = np.clip(a, -1.0, 1.0)
+        effort = u.copy()
         for k, name in enumerate(self.actuators):
             if name == "damper":
-                self.sim.command(damper=0.5 * (a[:, k] + 1) * act.damper_max)
+                effort[:, k] = 0.5 * (u[:, k] + 1.0)
+                self.sim.command(damper=effort[:, k] * self._command_scale[k])
             else:
-                self.sim.command(stroke=a[:, k] * act.tensioner_stroke)
-
-    def advance(self) -> None:
+                self.sim.command(stroke=u[:, k] * self._command_scale[k])
         self.sim.advance(self.substeps)
         self.steps += 1
+        terminated = self._failures()
+        truncated = (self.steps >= self.horizon) & ~terminated
+        self.termination[truncated] = TIME_LIMIT
+        s = self.settings
+        pitch = np.nan_to_num(self.sim.y[:, L.Y_TH], nan=s.max_pitch)
+        pitch = np.clip(pitch, -s.max_pitch, s.max_pitch)
+        terms = {"pitch": -(pitch / s.pitch_scale) ** 2,
+                 "effort": -s.action_cost * np.sum(effort**2, axis=1),
+                 "terminal": np.where(terminated, -self.worst_step
+                                      * np.maximum(self.horizon - self.steps, 0), 0.0)}
+        rewards = terms["pitch"] + terms["effort"] + terms["terminal"]
+        self.tracker.add(pitch, rewards, clipped)
+        return rewards, terms, terminated, truncated
 
-    # --- what the agent sees and gets ------------------------------------------------------
-    def observations(self) -> np.ndarray:
-        """(n, len(OBSERVATIONS)) float32, scaled to O(1) and clipped."""
-        s, c, y = self.settings, self.cfg, self.sim.y
+    def _failures(self) -> np.ndarray:
+        """Members whose episode fails now; their reason goes into `termination`."""
+        y, ev = self.sim.y, self.sim.events
+        flagged = ev[:, L.E_NONFINITE] > 0
+        finite = np.isfinite(y).all(axis=1)
+        capsized = (np.abs(np.nan_to_num(y[:, L.Y_TH])) > self.settings.max_pitch) | \
+            (flagged & finite)
+        broken = ev[:, L.E_TMAX] > self.breaking_load
+        reason = np.where(~finite, DIVERGED, np.where(broken, BREAKING,
+                                                      np.where(capsized, CAPSIZE, 0)))
+        failed = (reason > 0) & (self.termination == 0)
+        self.termination[failed] = reason[failed]
+        return failed
+
+    # --- what the agent sees ----------------------------------------------------------------
+    def raw_channels(self) -> np.ndarray:
+        """(n, 11) channels of OBSERVATIONS in their physical units."""
+        y = self.sim.y
         ch = self.sim.observe()
-        w1 = self.model.pitch_frequency
-        r = self.radius
-        x_scale = c.cog_height * s.pitch_scale
-        j = np.clip(np.rint(self.sim.t / TABLE_DT).astype(int), 1, self.elevation.shape[1] - 1)
+        k = np.minimum(self.steps, self._eta.shape[2] - 1)
         rows = np.arange(self.n)
-        eta = self.elevation[rows, j]
-        eta_rate = (eta - self.elevation[rows, j - 1]) / TABLE_DT
-        obs = np.column_stack([
-            y[:, L.Y_TH] / s.pitch_scale, y[:, L.Y_VTH] / (s.pitch_scale * w1),
-            y[:, L.Y_X] / x_scale, y[:, L.Y_VX] / (x_scale * w1),
-            y[:, L.Y_Z] / (0.1 * r), ch[:, L.C_TENSION] / self.pretension - 1.0,
-            ch[:, L.C_ANGLE] / s.pitch_scale,
-            y[:, L.Y_STROKE] / c.actuators.tensioner_stroke,
-            y[:, L.Y_DAMPER] / c.actuators.damper_max,
-            eta / r, eta_rate / (r * w1)])
-        return np.clip(np.nan_to_num(obs), -OBS_LIMIT, OBS_LIMIT).astype(np.float32)
+        eta, before = self._eta[rows, 0, k], self._eta[rows, 1, k]
+        return np.column_stack([
+            y[:, L.Y_TH], y[:, L.Y_VTH], y[:, L.Y_X], y[:, L.Y_VX], y[:, L.Y_Z],
+            ch[:, L.C_TENSION], ch[:, L.C_ANGLE], y[:, L.Y_STROKE], y[:, L.Y_DAMPER],
+            eta, (eta - before) / RATE_DT])
 
-    def effort(self, actions: np.ndarray) -> np.ndarray:
-        """(n, action_dim) actuator use as fractions of the limits: the damper coefficient
-        c / c_max in [0, 1] (off costs nothing), the ram stroke s / s_max in [-1, 1]."""
-        a = np.clip(np.asarray(actions, float).reshape(self.n, self.action_dim), -1, 1)
-        u = a.copy()
-        for k, name in enumerate(self.actuators):
-            if name == "damper":
-                u[:, k] = 0.5 * (a[:, k] + 1.0)
-        return u
+    def metrics(self, idx) -> dict:
+        """episode_metrics of members idx, dict of arrays."""
+        return self.tracker.metrics(idx, self.sim.events, self.sim.t, self.termination)
 
-    def rewards(self, actions: np.ndarray) -> np.ndarray:
-        """-(pitch / pitch_scale)^2 - action_cost |effort|^2 per member."""
-        pitch = self.sim.y[:, L.Y_TH] / self.settings.pitch_scale
-        return -(pitch**2) - self.settings.action_cost * np.sum(self.effort(actions)**2, axis=1)
+    def describe(self, i: int) -> dict:
+        """Member i's episode: its sea and installation (strict-JSON-able)."""
+        sea = self.sea_states[i]
+        return {"sea": None if sea is None else _sea_dict(sea),
+                "pretension": float(self.pretension[i]), "time": float(self.sim.t[i])}
 
-    def terminated(self) -> np.ndarray:
-        """Physical failure: the state diverged or the floater capsized."""
-        return self.sim.events[:, L.E_NONFINITE] > 0
 
-    def truncated(self) -> np.ndarray:
-        return self.steps >= self.max_steps
+def _elevations(comps, n: int, dt: float, ramp: float) -> np.ndarray:
+    """(2, n) ramped elevation (m) at the control times k dt and RATE_DT s before them."""
+    out = np.empty((2, n))
+    for row, t0 in enumerate((0.0, -RATE_DT)):
+        eta = uniform_harmonic_sum(comps.omega, comps.phase, comps.amplitude.astype(complex),
+                                   t0, dt, n)[:, 0]
+        out[row] = eta * ramp_factor(t0 + np.arange(n) * dt, ramp)
+    return out
 
-    def info(self, i: int) -> dict:
-        ev = self.sim.events_of(i)
-        return {"pitch": float(self.sim.y[i, L.Y_TH]), "pretension": float(self.pretension[i]),
-                "sea_state": dataclasses.asdict(self.sea_states[i]) if self.sea_states[i]
-                else None,
-                "min_tension": ev.min_tension, "max_tension": ev.max_tension,
-                "slack_time": ev.slack_time, "time": float(self.sim.t[i])}
+
+def _sea_dict(sea) -> dict:
+    if sea.kind == "regular":
+        return {"kind": "regular", "omega": sea.omega, "amplitude": sea.amplitude}
+    out = {"kind": sea.spectrum, "hs": sea.hs, "tp": sea.tp}
+    if sea.spectrum == "jonswap":
+        out["gamma"] = sea.gamma
+    return out
+
+
+__all__ = ["FloaterBatch", "EnvSettings", "OBSERVATIONS", "CONTROLS", "default_sea"]

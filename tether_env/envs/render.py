@@ -123,3 +123,53 @@ def _rect(x, y, w, h, color):
     from matplotlib.patches import Rectangle
 
     return Rectangle((x, y), w, h, color=color, lw=0, zorder=0)
+
+
+def renderer_for(batch) -> FrameRenderer:
+    """A renderer framing `batch`'s floater: the whole water column and the hull's top."""
+    cfg = batch.cfg
+    depth = cfg.water_depth
+    top = max(cfg.height - cfg.draft, 0.0) + 0.35 * depth
+    return FrameRenderer(depth=depth, span=0.6 * (depth + top), top=top)
+
+
+def scene_of(batch, i: int) -> Scene:
+    """The Scene of member i of an `envs.core.FloaterBatch` now."""
+    from tether_env.dynamics import layout as L
+    from tether_env.waves.excitation import surface_profile
+
+    cfg, model, sim = batch.cfg, batch.model, batch.sim
+    y, p = sim.y[i], sim.params[i]
+    x, z, th = (float(v) for v in np.nan_to_num(y[[L.Y_X, L.Y_Z, L.Y_TH]]))
+    l1, l2 = p[L.P_L1], p[L.P_L2]
+    cog = (x, l1 + l2 + z)
+    keel = (x - l2 * np.sin(th), l1 + l2 + z - l2 * np.cos(th))
+    anchor = (0.0, float(y[L.Y_STROKE])) if model.tether == "lumped" else (0.0, 0.0)
+    nodes = [anchor]
+    if model.tether == "lumped":
+        base = L.Y_RAD + model.rad_b.shape[0]
+        nodes += [tuple(y[k:k + 2]) for k in range(base, model.n_state, 4)]
+    nodes.append(keel)
+    renderer_span = 0.6 * (cfg.water_depth + max(cfg.height - cfg.draft, 0.0)
+                           + 0.35 * cfg.water_depth)
+    xs = np.linspace(-renderer_span, renderer_span, 160)
+    t = float(sim.t[i])
+    comps = batch.components[i]
+    eta = surface_profile(comps, xs, t, batch.settings.ramp) if comps is not None else 0 * xs
+    tension = float(sim.observe()[i, L.C_TENSION])
+    act = cfg.actuators
+    damper = float(y[L.Y_DAMPER]) / act.damper_max if "damper" in batch.actuators else None
+    stroke = float(y[L.Y_STROKE]) / act.tensioner_stroke if "tensioner" in batch.actuators \
+        else None
+    sea = batch.describe(i)["sea"] or {}
+    if sea.get("kind") == "regular":
+        sea_text = f"regular  w {sea['omega']:.3g} rad/s  a {100 * sea['amplitude']:.3g} cm"
+    elif sea:
+        sea_text = f"{sea['kind']}  Hs {100 * sea['hs']:.3g} cm  Tp {sea['tp']:.3g} s"
+    else:
+        sea_text = "calm"
+    caption = (f"{cfg.name}  t {t:7.2f} s  pitch {np.degrees(th):+6.2f} deg\n{sea_text}\n"
+               f"pretension {batch.pretension[i]:.3g} N")
+    return Scene(xs, cfg.water_depth + eta, hull_outline(cfg.sections, cfg.cog_height, cog, th),
+                 np.array(nodes, float), tension, float(batch.pretension[i]), damper, stroke,
+                 caption)

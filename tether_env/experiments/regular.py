@@ -16,12 +16,13 @@ import numpy as np
 from tether_env.analysis.harmonics import harmonics, steady_window
 from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics import layout as L
+from tether_env.dynamics.forcing import wave_forcing
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError
 from tether_env.experiments.progress import advance_recorded
 from tether_env.hydro import database
-from tether_env.waves.excitation import excitation_series, kinematics_series, time_grid
+from tether_env.waves.excitation import excitation_series
 from tether_env.waves.limits import check_regular
 from tether_env.waves.synthesis import regular_components
 
@@ -72,20 +73,6 @@ def excitation_table(db, omega: float, amplitude: float, duration: float, ramp: 
     return excitation_series(comps, db, duration + 4 * dt, dt, ramp=ramp)
 
 
-def strip_kinematics(model: FloaterModel, comps, duration: float, ramp: float,
-                     dt: float = TABLE_DT) -> np.ndarray | None:
-    """(n_t, 2 n_strips) water velocity (u, w) at the hull strips' mean depths, every dt s,
-    for Morison drag; None when the model has no strips."""
-    if not model.n_strips:
-        return None
-    z = model.strip_heights - model.cfg.draft
-    t = time_grid(duration + 4 * dt, dt)
-    u, w, _, _ = kinematics_series(comps, z, t, ramp=ramp)
-    out = np.empty((len(t), 2 * model.n_strips))
-    out[:, 0::2], out[:, 1::2] = u, w
-    return out
-
-
 def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float = 10.0,
                 tether: str = "elastic", ablation: str = "full", seed: int = 0,
                 model: FloaterModel | None = None, dt: float | None = None,
@@ -104,9 +91,9 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
         variant = cfg if case.pretension is None else cfg.with_pretension(case.pretension)
         kick = perturbation * rng.standard_normal()
         comps = regular_components(case.amplitude, case.omega, db.water_depth, db.g)
+        forcing = wave_forcing(model, db, comps, duration, ramp, TABLE_DT, elevation=False)
         sim.reset([i], state=model.mode_state(kick, variant), params=model.params_for(variant),
-                  table=excitation_table(db, case.omega, case.amplitude, duration, ramp),
-                  kinematics=strip_kinematics(model, comps, duration, ramp))
+                  table=forcing.excitation, kinematics=forcing.kinematics)
     every = max(1, int(round(RECORD_DT / model.dt)))
     n_steps = int(round(duration / model.dt))
     rec = advance_recorded(sim, n_steps, every, progress, label)

@@ -134,3 +134,12 @@ def kinematics_series(components: WaveComponents, z_points, t, x: float = 0.0,
     out = harmonic_sum(components.omega, components.phase_at(x), coeffs, t)
     out *= ramp_factor(t, ramp)[:, None]
     return tuple(out[:, q * nz:(q + 1) * nz] for q in range(4))
+
+
+def surface_profile(components: WaveComponents, x, t: float,
+                    ramp: float = DEFAULT_RAMP) -> np.ndarray:
+    """Ramped elevation r(t) eta(x, t) (m) along the points x (m) at one time t (s)."""
+    x = np.asarray(x, dtype=float)
+    phase = components.omega * t + components.phase
+    terms = components.amplitude * np.cos(phase[None, :] - np.outer(x, components.wavenumber))
+    return terms.sum(axis=1) * float(ramp_factor(t, ramp))

@@ -1,0 +1,44 @@
+"""The wave forcing of one floater as the simulator reads it: tables sampled every dt s.
+
+One function for every caller (regular runs, irregular runs, the environments), so that
+the same sea gives the same excitation, the same water velocity at the Morison drag strips
+and the same ramp wherever it is simulated.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tether_env.dynamics.model import FloaterModel
+from tether_env.waves.excitation import elevation_series, excitation_series, kinematics_series
+from tether_env.waves.synthesis import WaveComponents
+
+
+@dataclass(frozen=True)
+class Forcing:
+    """Tables on the grid t_k = k dt (s): wave force (n_t, 3) N, N, N m at the CoG; water
+    velocity (u, w) at the drag strips' mean depths (n_t, 2 n_strips) m/s, or None without
+    strips; elevation at the floater (n_t,) m. All include the ramp."""
+
+    excitation: np.ndarray
+    kinematics: np.ndarray | None
+    elevation: np.ndarray
+
+
+def wave_forcing(model: FloaterModel, db, components: WaveComponents, duration: float,
+                 ramp: float, dt: float, elevation: bool = True) -> Forcing:
+    """Tables covering `duration` s (plus a few samples for the last step's stages) of the
+    sea `components` on `model` with hydro database `db`; ramp in s."""
+    span = duration + 4 * dt
+    force = excitation_series(components, db, span, dt, ramp=ramp)
+    kin = None
+    if model.n_strips:
+        z = model.strip_heights - model.cfg.draft
+        t = np.arange(force.shape[0]) * dt
+        u, w, _, _ = kinematics_series(components, z, t, ramp=ramp)
+        kin = np.empty((len(t), 2 * model.n_strips))
+        kin[:, 0::2], kin[:, 1::2] = u, w
+    eta = elevation_series(components, span, dt, ramp) if elevation else np.zeros(0)
+    return Forcing(force, kin, eta)
