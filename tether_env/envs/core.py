@@ -15,6 +15,7 @@ import numpy as np
 
 from tether_env.config.floater import load_floater
 from tether_env.dynamics import layout as L
+from tether_env.dynamics.kernel import MAX_PITCH
 from tether_env.dynamics.model import build_model, dividing_step
 from tether_env.dynamics.simulator import BatchSimulator
 from tether_env.errors import ConfigError
@@ -28,6 +29,33 @@ TABLE_DT = 0.005  # s, excitation and elevation tables
 OBSERVATIONS = ("pitch", "pitch_rate", "surge", "surge_rate", "heave", "tension",
                 "tether_angle", "stroke", "damper", "elevation", "elevation_rate")
 OBS_LIMIT = 10.0  # observations are scaled to O(1) and clipped to +-OBS_LIMIT
+ACTION_LIMIT = 1.0  # actions live in [-ACTION_LIMIT, ACTION_LIMIT]; beyond, they are clipped
+
+
+def check_actions(actions, shape: tuple[int, ...]) -> np.ndarray:
+    """`actions` as a float64 array of exactly `shape` (the action space's), or a ValueError
+    saying what was expected: that shape, real numbers (bool, int or float), all finite.
+
+    As Gymnasium's `Box.contains`, the shape must match exactly (a bare scalar is not an
+    action of a `Box` of shape (1,)); unlike it, any real dtype is accepted (float64 too).
+    """
+    try:
+        a = np.asarray(actions)
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"action must be an array of real numbers of shape {shape}; "
+                         f"got {type(actions).__name__} ({exc})") from None
+    if a.dtype.kind not in "biuf":
+        raise ValueError(f"action must be an array of real numbers of shape {shape}; got "
+                         f"{type(actions).__name__} of dtype {a.dtype}")
+    if a.shape != shape:
+        raise ValueError(f"action must have shape {shape} (the action space's), got shape "
+                         f"{a.shape}")
+    a = a.astype(np.float64, copy=False)
+    if not np.isfinite(a).all():
+        bad = int(np.size(a) - np.count_nonzero(np.isfinite(a)))
+        raise ValueError(f"action must be finite: {bad} of its {a.size} values are NaN or "
+                         f"infinite (shape {shape})")
+    return a
 
 
 @dataclass(frozen=True)
@@ -86,6 +114,7 @@ class FloaterBatch:
         self.sea_states: list = [None] * n
         self.actuators = CONTROLS[settings.control]
         self.radius = float(np.sqrt(self.cfg.waterplane_area / np.pi))  # m, at the waterline
+        self.clipped_actions = np.zeros(n, dtype=np.int64)  # per episode, steps clipped
 
     @property
     def action_dim(self) -> int:
@@ -108,19 +137,27 @@ class FloaterBatch:
         eta = elevation_series(comps, duration, TABLE_DT, s.ramp)
         self.elevation[i] = eta[:self.elevation.shape[1]]
         self.steps[i] = 0
+        self.clipped_actions[i] = 0
         self.pretension[i] = variant.tether.pretension
         self.sea_states[i] = sea
 
     # --- stepping -------------------------------------------------------------------------
-    def act(self, actions: np.ndarray) -> None:
-        """Map actions in [-1, 1] (n, action_dim) to actuator commands."""
-        a = np.clip(np.asarray(actions, float).reshape(self.n, self.action_dim), -1, 1)
+    def act(self, actions: np.ndarray) -> np.ndarray:
+        """Command the actuators with checked (n, action_dim) actions (`check_actions`).
+
+        Values outside [-1, 1] are clipped to it; each member's `clipped_actions` counts
+        the steps of its episode with at least one clipped value. Returns the clipped
+        actions (what the actuators and the reward see)."""
+        out = (actions < -ACTION_LIMIT) | (actions > ACTION_LIMIT)
+        self.clipped_actions += out.any(axis=1)
+        a = np.clip(actions, -ACTION_LIMIT, ACTION_LIMIT)
         act = self.cfg.actuators
         for k, name in enumerate(self.actuators):
             if name == "damper":
                 self.sim.command(damper=0.5 * (a[:, k] + 1) * act.damper_max)
             else:
                 self.sim.command(stroke=a[:, k] * act.tensioner_stroke)
+        return a
 
     def advance(self) -> None:
         self.sim.advance(self.substeps)
@@ -150,8 +187,9 @@ class FloaterBatch:
 
     def effort(self, actions: np.ndarray) -> np.ndarray:
         """(n, action_dim) actuator use as fractions of the limits: the damper coefficient
-        c / c_max in [0, 1] (off costs nothing), the ram stroke s / s_max in [-1, 1]."""
-        a = np.clip(np.asarray(actions, float).reshape(self.n, self.action_dim), -1, 1)
+        c / c_max in [0, 1] (off costs nothing), the ram stroke s / s_max in [-1, 1], of
+        checked (n, action_dim) actions."""
+        a = np.clip(actions, -ACTION_LIMIT, ACTION_LIMIT)
         u = a.copy()
         for k, name in enumerate(self.actuators):
             if name == "damper":
@@ -159,8 +197,10 @@ class FloaterBatch:
         return u
 
     def rewards(self, actions: np.ndarray) -> np.ndarray:
-        """-(pitch / pitch_scale)^2 - action_cost |effort|^2 per member."""
-        pitch = self.sim.y[:, L.Y_TH] / self.settings.pitch_scale
+        """-(pitch / pitch_scale)^2 - action_cost |effort|^2 per member; a member whose state
+        turned non-finite (terminated) is charged the capsize pitch MAX_PITCH instead."""
+        pitch = self.sim.y[:, L.Y_TH]
+        pitch = np.where(np.isfinite(pitch), pitch, MAX_PITCH) / self.settings.pitch_scale
         return -(pitch**2) - self.settings.action_cost * np.sum(self.effort(actions)**2, axis=1)
 
     def terminated(self) -> np.ndarray:
@@ -176,4 +216,5 @@ class FloaterBatch:
                 "sea_state": dataclasses.asdict(self.sea_states[i]) if self.sea_states[i]
                 else None,
                 "min_tension": ev.min_tension, "max_tension": ev.max_tension,
-                "slack_time": ev.slack_time, "time": float(self.sim.t[i])}
+                "slack_time": ev.slack_time, "time": float(self.sim.t[i]),
+                "clipped_actions": int(self.clipped_actions[i])}

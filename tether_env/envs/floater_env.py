@@ -10,7 +10,13 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from tether_env.envs.core import OBS_LIMIT, OBSERVATIONS, EnvSettings, FloaterBatch
+from tether_env.envs.core import (
+    OBS_LIMIT,
+    OBSERVATIONS,
+    EnvSettings,
+    FloaterBatch,
+    check_actions,
+)
 
 
 def _spaces(batch: FloaterBatch):
@@ -36,7 +42,11 @@ class TetheredFloaterEnv(gym.Env):
     ## Action Space
     `Box(-1, 1, (k,), float32)`: damper coefficient (-1 -> 0, +1 -> c_max) and/or tensioner
     stroke (-1 -> -stroke_max, +1 -> +stroke_max; + pays out line), in the order of
-    `control` ("damper", "tensioner", "damper_tensioner").
+    `control` ("damper", "tensioner", "damper_tensioner"). An action must have exactly
+    the shape (k,) (a bare scalar is refused, as by `Box.contains`), real numbers of any
+    dtype, all finite: otherwise `step` raises ValueError saying what was expected. Finite
+    values outside [-1, 1] are clipped to it; `info["clipped_actions"]` counts the steps of
+    the episode so far with a clipped value (so the final step's info holds the episode's).
 
     ## Observation Space
     `Box(-10, 10, (11,), float32)`, scaled to O(1): pitch / pitch_scale, pitch rate /
@@ -79,8 +89,7 @@ class TetheredFloaterEnv(gym.Env):
         return self._batch.observations()[0], self._batch.info(0)
 
     def step(self, action):
-        a = np.asarray(action, dtype=float).reshape(1, -1)
-        self._batch.act(a)
+        a = self._batch.act(check_actions(action, self.action_space.shape)[None])
         self._batch.advance()
         obs = self._batch.observations()[0]
         reward = float(self._batch.rewards(a)[0])
@@ -94,7 +103,9 @@ class TetheredFloaterVectorEnv(VectorEnv):
 
     Autoreset follows Gymnasium's next-step mode: the step after an episode ends returns
     the first observation of the next one (reward 0, not done). Sub-environment i is seeded
-    with seed + i.
+    with seed + i. Actions: shape (num_envs, k), checked and clipped as the scalar env's;
+    on a step where episodes end, `infos["clipped_actions"]` (masked by
+    `infos["_clipped_actions"]`) holds those episodes' clipped-step counts.
     """
 
     metadata = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
@@ -141,8 +152,7 @@ class TetheredFloaterVectorEnv(VectorEnv):
         return self._batch.info(i)
 
     def step(self, actions):
-        a = np.asarray(actions, dtype=float).reshape(self.num_envs, -1)
-        self._batch.act(a)
+        a = self._batch.act(check_actions(actions, self.action_space.shape))
         self._batch.advance()
         rewards = self._batch.rewards(a)
         terminated = self._batch.terminated()
@@ -153,4 +163,11 @@ class TetheredFloaterVectorEnv(VectorEnv):
             terminated[i] = truncated[i] = False
         obs = self._batch.observations()
         self._needs_reset = terminated | truncated
-        return obs, rewards, terminated, truncated, {}
+        return obs, rewards, terminated, truncated, self._final_infos(self._needs_reset)
+
+    def _final_infos(self, done: np.ndarray) -> dict:
+        """Gymnasium vector infos of the members whose episode ends now ({} if none)."""
+        if not done.any():
+            return {}
+        return {"clipped_actions": np.where(done, self._batch.clipped_actions, 0),
+                "_clipped_actions": done.copy()}

@@ -8,6 +8,10 @@ returned observation is the new episode's first, the last one is in
 `infos[i]["terminal_observation"]` and `infos[i]["TimeLimit.truncated"]` marks a time limit.
 `seed(s)` seeds member i with s + i at the next `reset()`, like SB3's DummyVecEnv over
 scalar envs reset with those seeds, so both give the same trajectories.
+
+Actions of shape (num_envs, k), finite real numbers, else `step_async` raises ValueError
+(nothing non-finite reaches VecNormalize or the policy's buffers); out-of-range values are
+clipped and counted as in the vector env (`infos[i]["clipped_actions"]` at an episode's end).
 """
 
 from __future__ import annotations
@@ -17,7 +21,7 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
-from tether_env.envs.core import EnvSettings
+from tether_env.envs.core import EnvSettings, check_actions
 from tether_env.envs.floater_env import TetheredFloaterVectorEnv
 
 
@@ -51,7 +55,10 @@ class SB3VecEnv(VecEnv):
         return obs
 
     def step_async(self, actions: np.ndarray) -> None:
-        self._actions = np.asarray(actions, np.float32).reshape(self.num_envs, -1)
+        a = check_actions(actions, self.venv.action_space.shape)
+        # rounded to the space's float32 as before; clipping at +-2 first keeps huge finite
+        # values finite and still out of range (so they are clipped and counted downstream)
+        self._actions = np.clip(a, -2.0, 2.0).astype(np.float32)
 
     def step_wait(self):
         if self._actions is None:
