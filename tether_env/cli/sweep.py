@@ -11,6 +11,7 @@ from tether_env.cli.common import (
     positive,
 )
 from tether_env.cli.regular import result_payload
+from tether_env.cli.resume import add_resume_args, journal_from_args, model_options
 from tether_env.cli.stability import add_plot_arg, parse_range, plot_path
 from tether_env.errors import ConfigError
 
@@ -51,6 +52,7 @@ def register(sub) -> None:
                    help="no progress bar on stderr")
     add_model_args(p)
     add_plot_arg(p, "sweep")
+    add_resume_args(p)
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -69,9 +71,13 @@ def run(args) -> None:
         cases += S.grid_cases(cfg, args.grid, args.steepness)
     cases.sort(key=lambda c: c.omega)
     models = (args.model,) + tuple(a for a in args.ablations if a != args.model)
-    sweeps = S.run_sweep(cfg, cases, models, tether=args.tether, duration=args.duration,
-                         seed=args.seed, progress=args.progress, dt=args.dt,
-                         radiation=args.radiation, hydrostatics=args.hydrostatics)
+    journal = journal_from_args(args, "sweep", cfg, cases=cases, models=models,
+                                duration=args.duration, seed=args.seed, **model_options(args))
+    with journal:
+        sweeps = S.run_sweep(cfg, cases, models, tether=args.tether, duration=args.duration,
+                             seed=args.seed, progress=args.progress, dt=args.dt,
+                             radiation=args.radiation, hydrostatics=args.hydrostatics,
+                             journal=journal)
     runs = []
     for ab, results in sweeps.items():
         for res in results:

@@ -86,23 +86,30 @@ def strip_kinematics(model: FloaterModel, comps, duration: float, ramp: float,
     return out
 
 
+def initial_pitches(n: int, seed: int, perturbation: float = PERTURBATION) -> list[float]:
+    """The seeded initial pitch (rad) of each of `n` runs of a batch, in order."""
+    rng = np.random.default_rng(seed)
+    return [perturbation * rng.standard_normal() for _ in range(n)]
+
+
 def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float = 10.0,
                 tether: str = "elastic", ablation: str = "full", seed: int = 0,
                 model: FloaterModel | None = None, dt: float | None = None,
                 perturbation: float = PERTURBATION, progress: bool = False,
-                label: str = "regular runs") -> list[RegularResult]:
+                label: str = "regular runs", kicks=None) -> list[RegularResult]:
     """Run every case of `cases` (RegularCase list) together; return their analyses.
-    With `progress`, the batch advances in chunks behind a progress bar on stderr."""
+    With `progress`, the batch advances in chunks behind a progress bar on stderr.
+    `kicks` (rad, one per case) replaces the initial pitches drawn from `seed`."""
     cases = list(cases)
     for case in cases:
         check_regular(case.amplitude, case.omega, cfg.water_depth)
     model = model or build_model(cfg, tether=tether, ablation=ablation, dt=dt)
     db = database.load_for(cfg)
     sim = BatchSimulator(model, len(cases), table_dt=TABLE_DT)
-    rng = np.random.default_rng(seed)
-    for i, case in enumerate(cases):
+    if kicks is None:
+        kicks = initial_pitches(len(cases), seed, perturbation)
+    for i, (case, kick) in enumerate(zip(cases, kicks, strict=True)):
         variant = cfg if case.pretension is None else cfg.with_pretension(case.pretension)
-        kick = perturbation * rng.standard_normal()
         comps = regular_components(case.amplitude, case.omega, db.water_depth, db.g)
         sim.reset([i], state=model.mode_state(kick, variant), params=model.params_for(variant),
                   table=excitation_table(db, case.omega, case.amplitude, duration, ramp),

@@ -15,16 +15,21 @@ are plotted against the wave frequency on one axis.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics.model import FloaterModel, build_model
+from tether_env.dynamics.simulator import Events
 from tether_env.errors import ConfigError, WaveError
+from tether_env.experiments.journal import Journal
 from tether_env.experiments.paper_cases import TABLES
 from tether_env.experiments.regular import (
     PERTURBATION,
     RegularCase,
     RegularResult,
+    initial_pitches,
     run_regular,
 )
 from tether_env.waves import dispersion
@@ -64,29 +69,69 @@ def grid_cases(cfg: FloaterConfig, omegas, steepness: float) -> list[RegularCase
 def run_cases(cfg: FloaterConfig, cases, duration: float = 300.0, ramp: float = 10.0,
               seed: int = 0, model: FloaterModel | None = None, tether: str = "elastic",
               ablation: str = "full", perturbation: float = PERTURBATION,
-              progress: bool = False, label: str = "") -> list[RegularResult]:
-    """`run_regular` of `cases` in one batch, with a progress bar."""
+              progress: bool = False, label: str = "", journal: Journal | None = None,
+              key: str = "case") -> list[RegularResult]:
+    """`run_regular` of `cases` in one batch, with a progress bar.
+
+    With a `journal`, the cases it holds (keys `key/i`, i the index in `cases`) are taken
+    from it, the others run in batches of `journal.batch_size` and each finished case is
+    recorded; the results are then those read back from the journal (no time series), the
+    same whether the run was interrupted and resumed or not."""
     cases = list(cases)
     if not cases:
         raise WaveError("a sweep needs at least one wave case")
     model = model or build_model(cfg, tether=tether, ablation=ablation)
-    return run_regular(cfg, cases, duration=duration, ramp=ramp, seed=seed, model=model,
-                       perturbation=perturbation, progress=progress,
-                       label=label or f"sweep {model.ablation}")
+    label = label or f"sweep {model.ablation}"
+    kw = dict(duration=duration, ramp=ramp, seed=seed, model=model, perturbation=perturbation,
+              progress=progress)
+    if journal is None:
+        return run_regular(cfg, cases, label=label, **kw)
+    keys = [f"{key}/{i}" for i in range(len(cases))]
+    kicks = initial_pitches(len(cases), seed, perturbation)
+    todo = [i for i, k in enumerate(keys) if journal.get(k) is None]
+    size = journal.batch_size or max(len(todo), 1)
+    for j in range(0, len(todo), size):
+        part = todo[j:j + size]
+        done = len(cases) - len(todo) + j
+        results = run_regular(cfg, [cases[i] for i in part], kicks=[kicks[i] for i in part],
+                              label=f"{label} [{done + 1}-{done + len(part)}]", **kw)
+        for i, res in zip(part, results, strict=True):
+            journal.record(keys[i], result_record(res))
+    return [result_from_record(case, journal.get(k)) for case, k in zip(cases, keys,
+                                                                         strict=True)]
+
+
+def result_record(res: RegularResult) -> dict:
+    """What a journal keeps of a regular run: its case and analysis, no time series."""
+    return {"case": dataclasses.asdict(res.case), "channels": res.channels,
+            "phases": res.phases, "window": res.window,
+            "events": dataclasses.asdict(res.events), "rigid_invalid": res.rigid_invalid}
+
+
+def result_from_record(case: RegularCase, rec: dict) -> RegularResult:
+    """The RegularResult (empty time series) of a journal record of `case`."""
+    if RegularCase(**rec["case"]) != case:
+        raise ConfigError(f"the journal's record {rec['case']} is not the case {case} of this "
+                          f"run; choose another --out")
+    return RegularResult(case, rec["channels"], rec["phases"], tuple(rec["window"]),
+                         Events(**rec["events"]), np.zeros(0), np.zeros((0, 5)),
+                         rec["rigid_invalid"])
 
 
 def run_sweep(cfg: FloaterConfig, cases, ablations=("full",), tether: str = "elastic",
               duration: float = 300.0, seed: int = 0, progress: bool = False,
               dt: float | None = None, radiation: str = "memory",
-              hydrostatics: str = "pitched") -> dict:
-    """{ablation: list of RegularResult} for each ablation (one batch each)."""
+              hydrostatics: str = "pitched", journal: Journal | None = None) -> dict:
+    """{ablation: list of RegularResult} for each ablation (one batch each, or batches of
+    `journal.batch_size` recorded in the `journal`, see `run_cases`)."""
     cases = list(cases)
     out = {}
     for ab in ablations:
         model = build_model(cfg, tether=tether, ablation=ab, dt=dt, radiation=radiation,
                             hydrostatics=hydrostatics)
         out[ab] = run_cases(cfg, cases, duration=duration, seed=seed, model=model,
-                            progress=progress, label=f"sweep {ab} ({len(cases)} runs)")
+                            progress=progress, label=f"sweep {ab} ({len(cases)} runs)",
+                            journal=journal, key=f"sweep {ab}")
     return out
 
 
