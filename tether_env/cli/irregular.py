@@ -13,6 +13,7 @@ from tether_env.cli.common import (
     non_negative,
     positive,
 )
+from tether_env.cli.resume import add_resume_args, journal_from_args, model_options
 from tether_env.cli.stability import add_plot_arg, plot_path
 
 SPECTRA = ("jonswap", "pm", "bretschneider", "issc")
@@ -47,6 +48,7 @@ def register(sub) -> None:
     p.add_argument("--no-progress", dest="progress", action="store_false")
     add_model_args(p)
     add_plot_arg(p, "irregular")
+    add_resume_args(p)
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -60,8 +62,14 @@ def run(args) -> None:
     spectrum = make_target(args.spectrum, hs=args.hs, tp=args.tp, t1=args.t1, gamma=args.gamma)
     model = model_from_args(cfg, args)
     seeds = tuple(range(args.seed, args.seed + args.seeds))
-    run_ = run_irregular(cfg, spectrum, duration=args.duration, seeds=seeds, model=model,
-                         n_components=args.components, progress=args.progress)
+    journal = journal_from_args(args, "irregular", cfg, spectrum=args.spectrum, hs=args.hs,
+                                tp=args.tp, t1=args.t1, gamma=args.gamma,
+                                duration=args.duration, seeds=seeds,
+                                components=args.components, **model_options(args))
+    with journal:
+        run_ = run_irregular(cfg, spectrum, duration=args.duration, seeds=seeds, model=model,
+                             n_components=args.components, progress=args.progress,
+                             journal=journal)
     lin = linear_model(model=model)
     res = analyse_irregular(run_, lin, discard=args.discard, segment_duration=args.segment)
     res.update(model=args.model, tether=args.tether, hydrostatics=args.hydrostatics,

@@ -17,6 +17,7 @@ from tether_env.cli.common import (
     model_from_args,
     positive,
 )
+from tether_env.cli.resume import add_resume_args, journal_from_args, model_options
 from tether_env.errors import ConfigError
 
 
@@ -84,6 +85,7 @@ def register(sub) -> None:
                         "frequencies")
     p.add_argument("--seed", type=int, default=0, help="seed of the initial perturbations")
     add_plot_arg(p, "stability")
+    add_resume_args(p)
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -105,11 +107,15 @@ def run(args) -> None:
     cases = []
     table = TABLES.get(cfg.name, ())
     sims = {}
+    journal = journal_from_args(args, "stability", cfg, duration=args.duration, seed=args.seed,
+                                onset=args.onset, orbit=args.orbit, **model_options(args))
     if simulate and table:
         from tether_env.experiments.sweep import run_cases
 
-        res = run_cases(cfg, table, duration=args.duration, seed=args.seed, model=model,
-                        progress=True, label="test cases")
+        with journal:
+            res = run_cases(cfg, table, duration=args.duration, seed=args.seed, model=model,
+                            progress=True, label="test cases", journal=journal,
+                            key="test cases")
         sims = {r.case.name: r.subharmonic_ratio for r in res}
     for c in table:
         verdict = S.is_stable(lin, c.omega, c.amplitude, system)
@@ -120,11 +126,14 @@ def run(args) -> None:
     diagram["cases"] = cases
     onsets = []
     if args.onset is not None:
-        onsets = onset_check(cfg, lin, system, model, args.onset, args.duration, args.seed)
+        with journal:
+            onsets = onset_check(cfg, lin, system, model, args.onset, args.duration, args.seed,
+                                 journal)
         diagram["onset"] = onsets
     orbits = []
     if args.orbit is not None:
-        orbits = orbit_check(cfg, system, model, args.orbit)
+        with journal:
+            orbits = orbit_check(cfg, system, model, args.orbit, journal)
         diagram["orbit_floquet"] = orbits
     if path:
         from tether_env.experiments.figures import plot_stability
@@ -138,7 +147,7 @@ def run(args) -> None:
     emit(args, diagram, human(diagram, lin))
 
 
-def onset_check(cfg, lin, system, model, omegas, duration, seed) -> list[dict]:
+def onset_check(cfg, lin, system, model, omegas, duration, seed, journal=None) -> list[dict]:
     """Time-domain onset amplitudes at `omegas` against both predictions."""
     from tether_env.analysis import stability as S
     from tether_env.experiments.onset import onset_amplitudes
@@ -152,7 +161,7 @@ def onset_check(cfg, lin, system, model, omegas, duration, seed) -> list[dict]:
         raise ConfigError(f"--onset: no instability predicted below the breaking limit at "
                           f"{bad} rad/s; choose frequencies inside a tongue")
     res = onset_amplitudes(cfg, w, 0.5 * guess, 2.0 * guess, duration=duration, seed=seed,
-                           model=model, progress=True)
+                           model=model, progress=True, journal=journal)
     out = []
     for o, f, c in zip(res, fl, cf, strict=True):
         td = o.amplitude
@@ -163,7 +172,7 @@ def onset_check(cfg, lin, system, model, omegas, duration, seed) -> list[dict]:
     return out
 
 
-def orbit_check(cfg, system, model, omegas) -> list[dict]:
+def orbit_check(cfg, system, model, omegas, journal=None) -> list[dict]:
     """Orbit-Floquet onset amplitudes at `omegas`, bracketed around the linear Floquet's."""
     from tether_env.analysis import stability as S
     from tether_env.experiments.onset import orbit_critical_amplitudes
@@ -174,7 +183,8 @@ def orbit_check(cfg, system, model, omegas) -> list[dict]:
         bad = ", ".join(f"{x:g}" for x in w[~np.isfinite(fl)])
         raise ConfigError(f"--orbit: the Floquet analysis finds no instability below the "
                           f"breaking limit at {bad} rad/s; choose frequencies inside a tongue")
-    res = orbit_critical_amplitudes(cfg, w, 0.5 * fl, 2.0 * fl, model=model, progress=True)
+    res = orbit_critical_amplitudes(cfg, w, 0.5 * fl, 2.0 * fl, model=model, progress=True,
+                                    journal=journal)
     return [{"omega": o.omega, "critical_amplitude": o.amplitude, "linear_floquet": f,
              "bracket": list(o.bracket)} for o, f in zip(res, fl, strict=True)]
 

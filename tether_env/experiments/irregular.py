@@ -22,6 +22,7 @@ realisations:
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,6 +33,7 @@ from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError, WaveError
+from tether_env.experiments.journal import Journal, pack_array, unpack_array
 from tether_env.experiments.progress import advance_recorded
 from tether_env.hydro import database
 from tether_env.waves import limits, synthesis
@@ -73,8 +75,14 @@ class IrregularRun:
 def run_irregular(cfg: FloaterConfig, spectrum, duration: float = 1200.0, seeds=(0,),
                   model: FloaterModel | None = None, tether: str = "elastic",
                   ablation: str = "full", n_components: int = synthesis.DEFAULT_COMPONENTS,
-                  ramp: float = 10.0, progress: bool = False) -> IrregularRun:
-    """Integrate one realisation of `spectrum` per seed, all in one batch (SI units)."""
+                  ramp: float = 10.0, progress: bool = False,
+                  journal: Journal | None = None) -> IrregularRun:
+    """Integrate one realisation of `spectrum` per seed, all in one batch (SI units).
+
+    With a `journal`, the seeds it holds (keys `seed/S`) are read from it, the others run
+    in batches of `journal.batch_size` and each finished seed's record (channels and
+    events) is kept in it; the run is then assembled from the journal's records, the same
+    whether it was interrupted and resumed or not."""
     seeds = tuple(int(s) for s in np.atleast_1d(seeds))
     if not seeds or any(s < 0 for s in seeds):
         raise WaveError("irregular runs need one or more non-negative integer seeds")
@@ -82,28 +90,53 @@ def run_irregular(cfg: FloaterConfig, spectrum, duration: float = 1200.0, seeds=
         raise WaveError(f"duration must be positive (s), got {duration}")
     limits.check(spectrum, cfg.water_depth, cfg.g)
     model = model or build_model(cfg, tether=tether, ablation=ablation)
-    db = database.load_for(cfg)
     every = max(1, int(round(RECORD_DT / model.dt)))
     rec_dt = every * model.dt
-    sim = BatchSimulator(model, len(seeds), table_dt=TABLE_DT)
-    comps = []
-    for i, s in enumerate(seeds):
-        c = synthesis.synthesise(spectrum, np.random.default_rng(s), n_components,
-                                 depth=cfg.water_depth, g=cfg.g)
-        comps.append(c)
-        table = excitation_series(c, db, duration + 4 * TABLE_DT, TABLE_DT, ramp=ramp)
-        sim.reset([i], state=model.rest_state(), table=table)
+    comps = [synthesis.synthesise(spectrum, np.random.default_rng(s), n_components,
+                                  depth=cfg.water_depth, g=cfg.g) for s in seeds]
     n_total = max(1, int(round(duration / model.dt)) // every) * every
-    series = advance_recorded(sim, n_total, every, progress, "irregular run")
+    sea = dict(model=model, db=database.load_for(cfg), duration=duration, ramp=ramp,
+               n_total=n_total, every=every, progress=progress)
+    if journal is None:
+        series, events = _simulate(comps, label="irregular run", **sea)
+    else:
+        series, events = _journaled_seeds(seeds, comps, journal, sea)
     t = np.arange(series.shape[1]) * rec_dt
     eta = np.stack([elevation_series(c, t[-1] + rec_dt / 2, rec_dt, ramp=ramp)[:t.size]
                     for c in comps])
-    events = [sim.events_of(i) for i in range(len(seeds))]
     for s, ev in zip(seeds, events, strict=True):
         if ev.diverged:
             raise SimulationError(f"irregular run (seed {s}) diverged: non-finite state or "
                                   f"capsize; reduce Hs or the step (--dt)")
     return IrregularRun(cfg, spectrum, seeds, comps, t, eta, series, events, model)
+
+
+def _simulate(comps, model, db, duration, ramp, n_total, every, progress, label):
+    """(records (n, n_t, 5), Events per sea) of one batch from rest, one sea per comps."""
+    sim = BatchSimulator(model, len(comps), table_dt=TABLE_DT)
+    for i, c in enumerate(comps):
+        table = excitation_series(c, db, duration + 4 * TABLE_DT, TABLE_DT, ramp=ramp)
+        sim.reset([i], state=model.rest_state(), table=table)
+    series = advance_recorded(sim, n_total, every, progress, label)
+    return series, [sim.events_of(i) for i in range(len(comps))]
+
+
+def _journaled_seeds(seeds, comps, journal: Journal, sea: dict):
+    """`_simulate` of the seeds `journal` lacks, in batches, each seed recorded; then
+    everything read back from the journal."""
+    keys = [f"seed/{s}" for s in seeds]
+    todo = [i for i, k in enumerate(keys) if journal.get(k) is None]
+    size = journal.batch_size or max(len(todo), 1)
+    for j in range(0, len(todo), size):
+        part = todo[j:j + size]
+        label = f"irregular run (seed {', '.join(str(seeds[i]) for i in part)})"
+        series, events = _simulate([comps[i] for i in part], label=label, **sea)
+        for i, rec, ev in zip(part, series, events, strict=True):
+            journal.record(keys[i], {"seed": seeds[i], "series": pack_array(rec),
+                                     "events": dataclasses.asdict(ev)})
+    recs = [journal.get(k) for k in keys]
+    return (np.stack([unpack_array(r["series"]) for r in recs]),
+            [Events(**r["events"]) for r in recs])
 
 
 def analyse_irregular(run: IrregularRun, lin: LinearModel | None = None,

@@ -25,6 +25,7 @@ of `analysis.stability` leaves out.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -36,7 +37,8 @@ from tether_env.dynamics import kernel
 from tether_env.dynamics import layout as L
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator
-from tether_env.errors import SimulationError, WaveError
+from tether_env.errors import ConfigError, SimulationError, WaveError
+from tether_env.experiments.journal import Journal
 from tether_env.experiments.progress import progress_bar
 from tether_env.experiments.regular import RECORD_DT, TABLE_DT, excitation_table
 from tether_env.hydro import database
@@ -201,15 +203,39 @@ def bisect_growth(w, lo, hi, steps, rates, progress=False) -> list[Onset]:
     return out
 
 
+def journaled(rates, journal: Journal | None, key: str):
+    """`rates(ws, amps)` whose k-th call is kept in `journal` as `key/k` (frequencies,
+    amplitudes and rates) and taken from it when already there; the rates returned are
+    always the journal's, so a resumed bisection retraces the uninterrupted one exactly.
+    No journal: `rates` itself."""
+    if journal is None:
+        return rates
+    calls = itertools.count()
+
+    def wrapped(ws, amps):
+        k = f"{key}/{next(calls)}"
+        ws, amps = [float(x) for x in ws], [float(x) for x in amps]
+        if journal.get(k) is None:
+            journal.record(k, {"omegas": ws, "amplitudes": amps, "rates": rates(ws, amps)})
+        rec = journal.get(k)
+        if rec["omegas"] != ws or rec["amplitudes"] != amps:
+            raise ConfigError(f"the journal's batch {k} ran other waves than this run's; "
+                              f"choose another --out")
+        return np.array(rec["rates"], float)
+
+    return wrapped
+
+
 def onset_amplitudes(cfg: FloaterConfig, omegas, low, high, steps: int = 8,
                      duration: float = DURATION, seed: int = 0,
                      model: FloaterModel | None = None, pretension: float | None = None,
                      perturbation: float = PERTURBATION, progress: bool = False,
-                     force_scale=(1.0, 1.0, 1.0)) -> list[Onset]:
+                     force_scale=(1.0, 1.0, 1.0), journal: Journal | None = None) -> list[Onset]:
     """Onset amplitude (m) at each frequency (rad/s) by bisection between `low` and `high`
     (m, per frequency or scalar; high is capped at the breaking limit). The bracket ends
     are run first (one batch); then `steps` bisection steps, each one batch over every
-    frequency whose bracket holds a sign change."""
+    frequency whose bracket holds a sign change. Each batch finished is kept in `journal`
+    (see `journaled`)."""
     w, lo, hi = _brackets(cfg, omegas, low, high, "onset")
     model = model or build_model(cfg)
     kw = dict(duration=duration, seed=seed, model=model, pretension=pretension,
@@ -218,7 +244,7 @@ def onset_amplitudes(cfg: FloaterConfig, omegas, low, high, steps: int = 8,
     def rates(ws, amps):
         return np.array([g.rate for g in run_growth(cfg, ws, amps, **kw)])
 
-    return bisect_growth(w, lo, hi, steps, rates, progress)
+    return bisect_growth(w, lo, hi, steps, journaled(rates, journal, "onset"), progress)
 
 
 # ------------------------------------------------------------------ Floquet about the orbit
@@ -445,10 +471,12 @@ def _stabilised_orbit(cfg, variant, model, omegas, amplitudes, ramp, settle):
 def orbit_critical_amplitudes(cfg: FloaterConfig, omegas, low, high, steps: int = 10,
                               model: FloaterModel | None = None,
                               pretension: float | None = None,
-                              progress: bool = False) -> list[Onset]:
+                              progress: bool = False,
+                              journal: Journal | None = None) -> list[Onset]:
     """Critical amplitude (m) of the orbit Floquet analysis at each frequency (rad/s), by
     bisection on |multiplier| - 1 between `low` and `high` (m), one batch of orbits per
-    step; the last bracket is interpolated linearly in the growth rate."""
+    step (each kept in `journal`, see `journaled`); the last bracket is interpolated
+    linearly in the growth rate."""
     w, lo, hi = _brackets(cfg, omegas, low, high, "orbit")
     model = model or build_model(cfg)
 
@@ -456,4 +484,4 @@ def orbit_critical_amplitudes(cfg: FloaterConfig, omegas, low, high, steps: int 
         return np.array([o.growth_rate for o in orbit_floquet(cfg, ws, amps, model=model,
                                                                 pretension=pretension)])
 
-    return bisect_growth(w, lo, hi, steps, rates, progress)
+    return bisect_growth(w, lo, hi, steps, journaled(rates, journal, "orbit"), progress)
