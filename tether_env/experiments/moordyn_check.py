@@ -55,6 +55,7 @@ from pathlib import Path
 import numpy as np
 
 from tether_env.config.floater import FloaterConfig
+from tether_env.files import write_text
 from tether_env.waves.synthesis import ramp_factor
 
 RAMP = 5.0  # s, half-cosine ramp of the imposed motion
@@ -215,7 +216,7 @@ def moordyn_imposed_line(cfg: FloaterConfig, omega: float, amp_x: float, amp_z: 
     tmp = tempfile.TemporaryDirectory(prefix="tether_md_") if workdir is None else None
     root = Path(workdir or tmp.name)
     path = root / "tether.txt"
-    path.write_text(input_file(props, dt))
+    write_text(path, input_file(props, dt))
     log = root / "moordyn_stdout.txt"
     rest = np.array([0.0, 0.0, props.span - props.depth])
     n_steps = int(round(duration / coupling_dt))

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from tether_env.errors import TetherEnvError
+from tether_env.files import atomic_path
 
 
 def pyplot():
@@ -20,13 +21,15 @@ def pyplot():
 
 
 def save_figure(fig, path: str | Path, dpi: int = 130) -> Path:
-    """Write `fig` as PNG and close it; an unwritable path is a TetherEnvError (exit 2)."""
+    """Write `fig` as PNG atomically (a temporary file renamed onto `path`, so a run killed
+    meanwhile leaves the previous file) and close it; an unwritable path is a
+    TetherEnvError (exit 2)."""
     plt = pyplot()
     try:
-        fig.savefig(path, dpi=dpi)
-    except (OSError, ValueError) as exc:
-        detail = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
-        raise TetherEnvError(f"cannot write the plot {path}: {detail}") from None
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=dpi, format="png")
+    except ValueError as exc:
+        raise TetherEnvError(f"cannot write the plot {path}: {exc}") from None
     finally:
         plt.close(fig)
     return Path(path)

@@ -106,10 +106,14 @@ def to_dataset(db: HydroDatabase) -> xr.Dataset:
 
 
 def save(db: HydroDatabase, path: str | Path) -> Path:
-    """Write `db` to NetCDF (NETCDF3 via scipy, no extra library needed)."""
+    """Write `db` to NetCDF (NETCDF3 via scipy, no extra library needed), atomically: a
+    temporary file renamed onto `path`, so an interrupted write leaves the previous file."""
+    from tether_env.files import atomic_path, make_dir
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    to_dataset(db).to_netcdf(path, engine="scipy")
+    make_dir(path.parent)
+    with atomic_path(path) as tmp:
+        to_dataset(db).to_netcdf(tmp, engine="scipy")
     return path
 
 
