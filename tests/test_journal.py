@@ -188,3 +188,24 @@ def test_bisection_resumes_from_its_finished_batches(tmp_path):
     with open_journal(path, "stability", {}, resume=True) as j:  # other waves: refused
         with pytest.raises(ConfigError, match="batch onset/0 ran other waves"):
             ON.journaled(rates, j, "onset")(w + 1, np.full(3, 0.01))
+
+
+def test_onset_amplitudes_resume_after_an_interruption(tmp_path, monkeypatch):
+    """The real time-domain bisection (short runs) cut after its first batch and resumed
+    gives the uninterrupted onset."""
+    from tether_env.config.floater import load_floater
+
+    cfg = load_floater("spm")
+    kw = dict(steps=1, duration=40.0)
+    plain = ON.onset_amplitudes(cfg, [9.4], 0.0175, 0.07, **kw)
+    path = tmp_path / "onset.jsonl"
+    _interrupt_after(monkeypatch, ON, "run_growth", 1)
+    with pytest.raises(KeyboardInterrupt), open_journal(path, "stability", {}) as j:
+        ON.onset_amplitudes(cfg, [9.4], 0.0175, 0.07, journal=j, **kw)
+    assert _finished(path) == 1
+    monkeypatch.undo()
+    calls = _interrupt_after(monkeypatch, ON, "run_growth", 10)
+    with open_journal(path, "stability", {}, resume=True) as j:
+        resumed = ON.onset_amplitudes(cfg, [9.4], 0.0175, 0.07, journal=j, **kw)
+    assert len(calls) == len(plain[0].history) - 2  # the bracket ends came from the journal
+    assert (resumed[0].amplitude, resumed[0].bracket) == (plain[0].amplitude, plain[0].bracket)
