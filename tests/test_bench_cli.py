@@ -5,10 +5,10 @@ from conftest import cli_json, run_cli
 
 
 def test_bench_times_the_envs_and_the_references_in_one_run():
-    out = cli_json("bench", "--envs", "tether_env:SPMDamper-v0", "tether_env:TLSPARDamper-v0",
+    out = cli_json("bench", "--envs", "tether_env:SPMDamper-v1", "tether_env:TLSPARDamper-v1",
                    "--num-envs", "1,4", "--seconds", "0.3")
     cases = {(r["env_id"], r["kind"], r["num_envs"]) for r in out["results"]}
-    assert cases == {(e, k, n) for e in ("tether_env:SPMDamper-v0", "tether_env:TLSPARDamper-v0")
+    assert cases == {(e, k, n) for e in ("tether_env:SPMDamper-v1", "tether_env:TLSPARDamper-v1")
                      for k, n in (("scalar", 1), ("vector", 1), ("vector", 4))}
     refs = {r["env_id"] for r in out["reference"]}
     assert refs == {"CartPole-v1", "Pendulum-v1"}
@@ -26,7 +26,7 @@ def test_bench_times_the_envs_and_the_references_in_one_run():
 
 
 def test_bench_rejects_bad_input():
-    for args in (("--envs", "tether_env:NoSuch-v0"), ("--num-envs", "0"),
+    for args in (("--envs", "tether_env:NoSuch-v1"), ("--num-envs", "0"),
                  ("--num-envs", "a,b"), ("--seconds", "-1")):
         proc = run_cli("bench", *args, check=False)
         assert proc.returncode == 2, args

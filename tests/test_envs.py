@@ -28,7 +28,7 @@ def _rollout(env, seed, n=30):
     return out
 
 
-@pytest.mark.parametrize("env_id", ["SPMDamper-v0", "TLSPARDamperTensioner-v0"])
+@pytest.mark.parametrize("env_id", ["SPMDamper-v1", "TLSPARDamperTensioner-v1"])
 def test_gymnasium_checker_passes_without_warnings(env_id):
     from gymnasium.utils.env_checker import check_env
 
@@ -41,13 +41,13 @@ def test_gymnasium_checker_passes_without_warnings(env_id):
 def test_registered_ids_and_spaces():
     for env_id in ENVS:
         assert env_id in gym.registry
-    env = gym.make("tether_env:SPMDamperTensioner-v0", **SHORT)
+    env = gym.make("tether_env:SPMDamperTensioner-v1", **SHORT)
     assert env.action_space.shape == (2,) and env.action_space.dtype == np.float32
     assert np.all(np.isfinite(env.observation_space.low))
 
 
 def test_same_seed_same_trajectory_different_seed_different():
-    env = gym.make("tether_env:SPMDamper-v0", **SHORT)
+    env = gym.make("tether_env:SPMDamper-v1", **SHORT)
     a, b, c = _rollout(env, 7), _rollout(env, 7), _rollout(env, 8)
     for x, y in zip(a, b, strict=True):
         np.testing.assert_array_equal(x, y)
@@ -68,13 +68,13 @@ def test_pickled_env_continues_identically():
 
 
 def test_make_in_a_fresh_subprocess():
-    code = ("import gymnasium as gym; e = gym.make('tether_env:SPMTensioner-v0', "
+    code = ("import gymnasium as gym; e = gym.make('tether_env:SPMTensioner-v1', "
             "episode_duration=1.0); o, _ = e.reset(seed=0); print(o.shape)")
     assert run_python(code) == "(11,)"
 
 
 def test_vector_env_matches_scalar_envs():
-    vec = gym.make_vec("tether_env:SPMDamper-v0", num_envs=3,
+    vec = gym.make_vec("tether_env:SPMDamper-v1", num_envs=3,
                        vectorization_mode="vector_entry_point", **SHORT)
     assert isinstance(vec.unwrapped, TetheredFloaterVectorEnv)
     obs_v, _ = vec.reset(seed=10)

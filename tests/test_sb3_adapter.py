@@ -22,7 +22,7 @@ SHORT = {"floater": "spm", "control": "damper", "episode_duration": 0.5}  # 10 s
 def test_sb3_checker_passes_on_the_scalar_env_without_warnings():
     from stable_baselines3.common.env_checker import check_env
 
-    env = gym.make("tether_env:SPMDamper-v0", episode_duration=2.0)
+    env = gym.make("tether_env:SPMDamper-v1", episode_duration=2.0)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         check_env(env.unwrapped, warn=True)
@@ -110,6 +110,6 @@ def test_attribute_access_and_wrapping():
 
 
 def test_importing_tether_env_does_not_import_sb3_or_torch():
-    code = ("import sys, gymnasium as gym, tether_env; gym.make('tether_env:SPMDamper-v0'); "
+    code = ("import sys, gymnasium as gym, tether_env; gym.make('tether_env:SPMDamper-v1'); "
             "print(any(m in sys.modules for m in ('stable_baselines3', 'torch')))")
     assert run_python(code) == "False"

@@ -28,8 +28,8 @@ def _sizes(text: str) -> list[int]:
 
 def register(sub) -> None:
     p = sub.add_parser("bench", help="environment steps per second against reference envs")
-    p.add_argument("--envs", nargs="+", default=["tether_env:SPMDamper-v0"], metavar="ID",
-                   help="environment ids to time (default tether_env:SPMDamper-v0)")
+    p.add_argument("--envs", nargs="+", default=["tether_env:SPMDamper-v1"], metavar="ID",
+                   help="environment ids to time (default tether_env:SPMDamper-v1)")
     p.add_argument("--num-envs", type=_sizes, default=[1, 16, 256], metavar="N,N,...",
                    help="vector sizes (default 1,16,256)")
     p.add_argument("--seconds", type=positive("--seconds"), default=3.0,

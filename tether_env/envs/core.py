@@ -34,6 +34,32 @@ CAPSIZE, BREAKING, DIVERGED = (TERMINATIONS.index(k) for k in ("capsize", "break
 TIME_LIMIT = TERMINATIONS.index("time_limit")
 
 
+def check_actions(actions, shape: tuple[int, ...]) -> np.ndarray:
+    """`actions` as a float64 array of exactly `shape` (the action space's), or a ValueError
+    saying what was expected: that shape, real numbers (bool, int or float), all finite.
+
+    As Gymnasium's `Box.contains`, the shape must match exactly (a bare scalar is not an
+    action of a `Box` of shape (1,)); unlike it, any real dtype is accepted (float64 too).
+    """
+    try:
+        a = np.asarray(actions)
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"action must be an array of real numbers of shape {shape}; "
+                         f"got {type(actions).__name__} ({exc})") from None
+    if a.dtype.kind not in "biuf":
+        raise ValueError(f"action must be an array of real numbers of shape {shape}; got "
+                         f"{type(actions).__name__} of dtype {a.dtype}")
+    if a.shape != shape:
+        raise ValueError(f"action must have shape {shape} (the action space's), got shape "
+                         f"{a.shape}")
+    a = a.astype(np.float64, copy=False)
+    if not np.isfinite(a).all():
+        bad = int(np.size(a) - np.count_nonzero(np.isfinite(a)))
+        raise ValueError(f"action must be finite: {bad} of its {a.size} values are NaN or "
+                         f"infinite (shape {shape})")
+    return a
+
+
 def default_sea(cfg, pitch_frequency: float) -> SeaSampler:
     """Seas that excite the Mathieu tongue: regular waves at 1.85-2.15 w1 and JONSWAP seas
     peaking there, heights scaled by the waterline radius r (m)."""
@@ -139,24 +165,6 @@ class FloaterBatch:
         self.tracker.start(i, sea.omega if sea.kind == "regular" else 2 * math.pi / sea.tp)
 
     # --- stepping -------------------------------------------------------------------------
-    def check_actions(self, actions, shape: tuple) -> np.ndarray:
-        """Actions as float (n, action_dim); ValueError if not finite or of another shape."""
-        try:
-            a = np.asarray(actions, dtype=float)
-        except (TypeError, ValueError):
-            raise ValueError(f"action must be a numeric array of shape {shape}, got "
-                             f"{type(actions).__name__}") from None
-        if a.shape != shape and a.size == self.n * self.action_dim and \
-                a.shape in ((self.n * self.action_dim,), (self.n, self.action_dim)):
-            a = a.reshape(self.n, self.action_dim)
-        if a.shape not in (shape, (self.n, self.action_dim)):
-            raise ValueError(f"action must have shape {shape} (actuators: "
-                             f"{', '.join(self.actuators)}), got shape {a.shape}")
-        a = a.reshape(self.n, self.action_dim)
-        if not np.isfinite(a).all():
-            raise ValueError(f"action must be finite, got {actions!r}")
-        return a
-
     def step(self, a: np.ndarray) -> tuple:
         """Advance every member one control step with checked actions a (n, k).
 

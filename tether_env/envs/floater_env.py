@@ -8,7 +8,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
-from tether_env.envs.core import FloaterBatch
+from tether_env.envs.core import FloaterBatch, check_actions
 from tether_env.envs.metrics import KEYS, member
 from tether_env.envs.sensing import OBS_LIMIT
 from tether_env.envs.settings import EnvSettings
@@ -128,7 +128,7 @@ class TetheredFloaterEnv(gym.Env):
 
     def step(self, action):
         b = self._batch
-        a = b.check_actions(action, self._shape)
+        a = check_actions(action, self._shape).reshape(1, -1)
         rewards, terms, terminated, truncated = b.step(a)
         obs = b.sensors.push(b.sensors.measure(b.raw_channels(), b.pretension, self.np_random))
         info = {"reward_terms": {k: float(v[0]) for k, v in terms.items()},
@@ -269,7 +269,7 @@ class TetheredFloaterVectorEnv(VectorEnv):
 
     def step(self, actions):
         b = self._batch
-        a = b.check_actions(actions, self._shape)
+        a = check_actions(actions, self._shape)
         rewards, terms, terminated, truncated = b.step(a)
         done = terminated | truncated
         ended = np.flatnonzero(done & ~self._needs_reset)

@@ -5,9 +5,15 @@ Importing this module imports stable_baselines3 (the `[train]` extra); nothing i
 
 SB3 semantics, not Gymnasium's: a member whose episode ends is reset in the same step, the
 returned observation is the new episode's first, the last one is in
-`infos[i]["terminal_observation"]` and `infos[i]["TimeLimit.truncated"]` marks a time limit.
+`infos[i]["terminal_observation"]` and `infos[i]["TimeLimit.truncated"]` marks a time limit;
+the ended member's `episode_metrics` (`envs.metrics`) are in `infos[i]["episode_metrics"]`.
 `seed(s)` seeds member i with s + i at the next `reset()`, like SB3's DummyVecEnv over
 scalar envs reset with those seeds, so both give the same trajectories.
+
+Actions of shape (num_envs, k), finite real numbers, else `step_async` raises ValueError
+(nothing non-finite reaches VecNormalize or the policy's buffers); out-of-range values are
+clipped and counted (`episode_metrics.clipped_actions`). `set_options` passes reset options
+(`envs.tasks`) to the next `reset()`.
 """
 
 from __future__ import annotations
@@ -17,7 +23,7 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv, VecEnvIndices
 
-from tether_env.envs.core import EnvSettings
+from tether_env.envs.core import EnvSettings, check_actions
 from tether_env.envs.floater_env import TetheredFloaterVectorEnv
 
 
@@ -26,7 +32,7 @@ class SB3VecEnv(VecEnv):
 
     Give an existing `TetheredFloaterVectorEnv` as `venv`, or build one from `num_envs`,
     `settings` and EnvSettings overrides. Infos carry `TimeLimit.truncated` every step and,
-    when an episode ends, the member's final env info (pitch, tensions, slack time...).
+    when an episode ends, the member's `episode_metrics`.
     The members share one vector env, so `get_attr`/`set_attr`/`env_method` act on it.
     """
 
@@ -45,13 +51,17 @@ class SB3VecEnv(VecEnv):
     def reset(self) -> np.ndarray:
         obs = np.empty((self.num_envs, *self.observation_space.shape), np.float32)
         for i in range(self.num_envs):
-            obs[i], self.reset_infos[i] = self.venv.reset_member(i, self._seeds[i])
+            obs[i], self.reset_infos[i] = self.venv.reset_member(i, self._seeds[i],
+                                                                 self._options[i] or None)
         self._reset_seeds()
         self._reset_options()
         return obs
 
     def step_async(self, actions: np.ndarray) -> None:
-        self._actions = np.asarray(actions, np.float32).reshape(self.num_envs, -1)
+        a = check_actions(actions, self.venv.action_space.shape)
+        # rounded to the space's float32 as before; clipping at +-2 first keeps huge finite
+        # values finite and still out of range (so they are clipped and counted downstream)
+        self._actions = np.clip(a, -2.0, 2.0).astype(np.float32)
 
     def step_wait(self):
         if self._actions is None:
@@ -63,7 +73,7 @@ class SB3VecEnv(VecEnv):
         infos: list[dict[str, Any]] = [{"TimeLimit.truncated": bool(truncated[i])}
                                        for i in range(self.num_envs)]
         for i in np.flatnonzero(dones):
-            infos[i].update(self.venv.member_info(i))
+            infos[i]["episode_metrics"] = self.venv.member_metrics(i)
             infos[i]["terminal_observation"] = obs[i].copy()
             obs[i], self.reset_infos[i] = self.venv.reset_member(i)
         return obs, rewards.astype(np.float32), dones.astype(bool), infos
