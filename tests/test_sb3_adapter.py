@@ -73,7 +73,7 @@ def test_truncation_gives_terminal_observation_and_a_fresh_episode():
         assert infos[i]["TimeLimit.truncated"] is True
         assert infos[i]["terminal_observation"].shape == (11,)
         assert not np.array_equal(infos[i]["terminal_observation"], obs[i])
-        assert np.isfinite(infos[i]["max_tension"])
+        assert np.isfinite(infos[i]["episode_metrics"]["max_tension"])
     # the new episodes really started: ten more steps to the next truncation
     for step in range(1, 11):
         _, _, dones, _ = vec.step(zeros)

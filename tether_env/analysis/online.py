@@ -1,10 +1,11 @@
 """Streaming band amplitudes: the metrics of an episode kept current at every sample.
 
-A signal x sampled every dt s is passed through causal Butterworth band-passes (order 4,
+A signal x sampled every dt s is passed through causal Butterworth band-passes (order 8,
 second-order sections, band centre +- a fraction); the band's amplitude is sqrt(2) times
 the RMS of the filtered signal over the second half of the samples so far, so a sinusoid
-inside the band reads as its amplitude (the pass band is flat to 0.2 % within +-10 % of the
-centre and attenuates 50x at twice it). Each sample costs O(1): the squared outputs are kept
+inside the band reads as its amplitude. For a band of +-25 %: the gain is 1 within 0.5 %
+from 0.8 to 1.2 times the centre, 0.97 at 0.8 and 1.2, 0.7 at the edges, 0.011 at 1.5 and
+1e-4 at 2 times the centre. Each sample costs O(1): the squared outputs are kept (float32)
 so the window's start can move forward.
 """
 
@@ -15,7 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
-ORDER = 4  # Butterworth order of each band-pass (2 ORDER poles)
+ORDER = 8  # Butterworth order of each band-pass (2 ORDER poles, ORDER sections)
 
 
 def bandpass_sections(centre: float, half_width: float, dt: float) -> np.ndarray:
@@ -56,7 +57,7 @@ def track(x, sections, state, squares, sums, counts, sum_sq, max_abs):
                 z[1] = c[2] * y - c[5] * out
                 y = out
             squares[e, b, k] = y * y
-            sums[e, b] += y * y
+            sums[e, b] += squares[e, b, k]  # as stored, so that removing it is exact
             if (k + 1) // 2 > k // 2:  # the window [k' // 2, k') gained a start sample
                 sums[e, b] -= squares[e, b, k // 2]
         counts[e] = k + 1

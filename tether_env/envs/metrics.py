@@ -13,7 +13,7 @@
 - episode_return: the sum of the rewards; duration (s): simulated time;
 - termination: "time_limit", "capsize", "breaking", "diverged", or "running".
 
-The bands are order-4 Butterworth band-passes run at the control rate (`analysis.online`),
+The bands are order-8 Butterworth band-passes run at the control rate (`analysis.online`),
 so a sinusoid in the band reads as its amplitude; in a regular sea near 2 w1 the
 sub-harmonic equals `tether-env regular`'s `channels.pitch.subharmonic`.
 """
@@ -45,7 +45,7 @@ class EpisodeTracker:
         self.sections[:, 0] = self.sub
         self.sections[:, 1] = self.sub
         self.state = np.zeros((n, 2, ORDER, 2))
-        self.squares = np.zeros((n, 2, max(int(capacity), 1)))
+        self.squares = np.zeros((n, 2, max(int(capacity), 1)), np.float32)
         self.sums = np.zeros((n, 2))
         self.counts = np.zeros(n, np.int64)
         self.sum_sq = np.zeros(n)
@@ -68,7 +68,7 @@ class EpisodeTracker:
     def add(self, pitch: np.ndarray, rewards: np.ndarray, clipped: np.ndarray) -> None:
         """One control step of every member: pitch (n,) rad, rewards (n,), clipped (n,)."""
         if self.counts.max() >= self.squares.shape[2]:
-            grown = np.zeros(self.squares.shape[:2] + (2 * self.squares.shape[2],))
+            grown = np.zeros(self.squares.shape[:2] + (2 * self.squares.shape[2],), np.float32)
             grown[:, :, :self.squares.shape[2]] = self.squares
             self.squares = grown
         track(np.ascontiguousarray(pitch, float), self.sections, self.state, self.squares,
