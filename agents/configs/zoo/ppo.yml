@@ -5,7 +5,7 @@
 # The damper ids carry agents/configs/{spm,tlspar}_damper.yaml's settings (tests/test_zoo.py
 # checks that they agree); the tensioner ids reuse them untuned. rl-zoo3 builds its envs
 # from the scalar entry point (SB3's DummyVecEnv), not the native vector env that
-# `tether-agents train` uses, so it is several times slower per step.
+# `tether-agents train` uses: about 2,500 steps/s on 2 cores against about 15,000.
 
 default: &ppo
   n_envs: 16
