@@ -93,7 +93,8 @@ def test_out_of_range_actions_are_clipped_and_counted_per_episode():
         assert info2["episode_metrics"]["clipped_actions"] == 2 * (k // 3) + (1 if k % 3 < 2 else 2)
         if trunc2:
             break
-    assert trunc2 and info2["episode_metrics"]["clipped_actions"] == 7  # 10 steps of 0.05 s, 7 clipped
+    # 10 steps of 0.05 s, 7 clipped
+    assert trunc2 and info2["episode_metrics"]["clipped_actions"] == 7
     outside.reset(seed=5)
     _, _, _, _, info = outside.step(np.zeros(2))
     assert info["episode_metrics"]["clipped_actions"] == 0
