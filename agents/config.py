@@ -16,10 +16,36 @@ import yaml
 
 from tether_env.config.schema import build, resolve_yaml
 from tether_env.envs.core import EnvSettings
-from tether_env.errors import ConfigError
+from tether_env.errors import ConfigError, TetherEnvError
+from tether_env.files import read_text
 
 BUILTIN_DIR = Path(__file__).resolve().parent / "configs"
 ENV_NOT_OVERRIDABLE = ("floater", "control", "sea")  # given by the env id / not YAML-able
+# Upper bounds, generous for real use, checked before anything is allocated.
+MAX_INT = 2**63  # any integer in the YAML
+MAX_DEPTH = 20  # nesting of the YAML
+MAX_SEED = 2**32 - 1  # numpy / torch seeds
+MAX_TIMESTEPS = 10**11  # training timesteps (all envs)
+MAX_ENVS = 65_536  # training floaters integrated together
+MAX_ROLLOUT = 2**22  # n_steps * n_envs: the rollout buffer, about 0.3 GB of floats
+MAX_EPOCHS = 1000
+MAX_THREADS = 256
+MAX_LAYERS = 16
+MAX_WIDTH = 4096
+LOG_STD_BOUND = 20.0  # |log std| of the Gaussian policy (actions live in [-1, 1])
+MAX_EPISODES = 65_536  # benchmark episodes, integrated together
+MAX_SERIES = 2**24  # benchmark episodes x control steps (three float64 series each)
+MAX_PRETENSION = 3.0  # env.pretension_range, fraction of the nominal pretension
+ENV_BOUNDS = {  # EnvSettings overrides: (low, high, low excluded), SI units
+    "control_dt": (0.0, 100.0, True), "episode_duration": (0.0, 1e5, True),
+    "pitch_scale": (0.0, 10.0, True), "ramp": (0.0, 1e5, False),
+    "action_cost": (0.0, 1e3, False), "initial_pitch": (0.0, 0.5, False),
+    "n_components": (1, 10_000, False)}
+COUNTS = {"total_timesteps": (1, MAX_TIMESTEPS), "n_envs": (1, MAX_ENVS), "seed": (0, MAX_SEED),
+          "torch_threads": (1, MAX_THREADS), "checkpoint_every": (1, MAX_TIMESTEPS),
+          "ppo.n_steps": (2, MAX_ROLLOUT), "ppo.batch_size": (2, MAX_ROLLOUT),
+          "ppo.n_epochs": (1, MAX_EPOCHS), "benchmark.episodes": (1, MAX_EPISODES),
+          "benchmark.first_seed": (0, MAX_SEED)}
 
 
 @dataclass(frozen=True)
@@ -91,13 +117,19 @@ def load_config(name_or_path: str | Path) -> AgentConfig:
     path = resolve_yaml(str(name_or_path), BUILTIN_DIR, "agent config")
     source = str(path)
     try:
-        data = yaml.safe_load(path.read_text())
+        text = read_text(path, "YAML agent config")
+    except TetherEnvError as exc:
+        raise ConfigError(str(exc)) from None
+    try:
+        data = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         raise ConfigError(f"{source}: not valid YAML ({str(exc).splitlines()[0]})") from None
-    except OSError as exc:
-        raise ConfigError(f"{source}: cannot read ({exc.strerror})") from None
+    except RecursionError:
+        raise ConfigError(f"{source}: YAML nested too deeply") from None
     if not isinstance(data, dict):
         raise ConfigError(f"{source}: the file must hold a mapping of agent config keys")
+    _check_numbers(data, "", source)
+    _check_counts(data, source)
     data = dict(data)
     data.pop("source", None)
     env = _env_overrides(data.pop("env", None) or {}, source)
@@ -105,6 +137,27 @@ def load_config(name_or_path: str | Path) -> AgentConfig:
     cfg = dataclasses.replace(cfg, env=env, source=source)
     validate(cfg)
     return cfg
+
+
+def _check_numbers(data: Any, where: str, source: str, depth: int = 0) -> None:
+    """Integers beyond +-2^63 and nesting deeper than MAX_DEPTH are rejected up front (no
+    field of an agent config needs either; a float conversion of such an int overflows)."""
+    if depth > MAX_DEPTH:
+        raise ConfigError(f"{source}: '{where}' is nested deeper than {MAX_DEPTH} levels")
+    items = data.items() if isinstance(data, dict) else \
+        enumerate(data) if isinstance(data, list) else ()
+    for key, value in items:
+        path = f"{where}[{key}]" if isinstance(data, list) else \
+            f"{where}.{key}" if where else str(key)
+        if isinstance(value, int) and not isinstance(value, bool) and abs(value) > MAX_INT:
+            raise ConfigError(f"{source}: '{path}' = {_short(value)} is out of range "
+                              f"(integers up to 2^63)")
+        _check_numbers(value, path, source, depth + 1)
+
+
+def _short(value: int) -> str:
+    text = str(value)
+    return text if len(text) <= 24 else f"{text[:10]}...({len(text)} digits)"
 
 
 def _env_overrides(data: Any, source: str) -> dict:
@@ -119,15 +172,13 @@ def _env_overrides(data: Any, source: str) -> dict:
     out = {key: getattr(built, key) for key in data}
     if "pretension_range" in out:
         lo_hi = out["pretension_range"]
-        if len(lo_hi) != 2 or not 0 < lo_hi[0] <= lo_hi[1]:
+        if len(lo_hi) != 2 or not 0 < lo_hi[0] <= lo_hi[1] <= MAX_PRETENSION:
             raise ConfigError(f"{source}: 'env.pretension_range' must be [low, high] with "
-                              f"0 < low <= high, got {list(lo_hi)}")
-    for key in ("control_dt", "episode_duration", "pitch_scale"):
-        if key in out and not out[key] > 0:
-            raise ConfigError(f"{source}: 'env.{key}' must be positive, got {out[key]}")
-    for key in ("ramp", "action_cost", "initial_pitch"):
-        if key in out and out[key] < 0:
-            raise ConfigError(f"{source}: 'env.{key}' must be non-negative, got {out[key]}")
+                              f"0 < low <= high <= {MAX_PRETENSION:g} (fractions of the "
+                              f"nominal pretension), got {list(lo_hi)}")
+    for key, (lo, hi, lo_open) in ENV_BOUNDS.items():
+        if key in out:
+            _within(out[key], lo, hi, source, f"env.{key}", lo_open=lo_open)
     return out
 
 
@@ -136,30 +187,78 @@ def _require(ok: bool, source: str, key: str, message: str) -> None:
         raise ConfigError(f"{source}: '{key}' {message}")
 
 
+def _within(value, lo, hi, source: str, key: str, lo_open: bool = False) -> None:
+    """`value` in [lo, hi] (or (lo, hi] with lo_open), else a ConfigError stating the range."""
+    ok = (value > lo if lo_open else value >= lo) and value <= hi
+    _require(ok, source, key, f"must lie in {'(' if lo_open else '['}{_num(lo)}, {_num(hi)}], "
+                              f"got {value!r}")
+
+
+def _num(x) -> str:
+    return str(x) if isinstance(x, int) else f"{x:g}"
+
+
+def _check_counts(data: dict, source: str) -> None:
+    """Counts given as non-integers (`n_envs: 1e9`): a message that states the allowed range."""
+    for dotted, (lo, hi) in COUNTS.items():
+        node = data
+        for part in dotted.split("."):
+            node = node.get(part) if isinstance(node, dict) else None
+        if isinstance(node, float) or isinstance(node, bool):
+            raise ConfigError(f"{source}: '{dotted}' must be an integer in [{lo}, {hi}], got "
+                              f"{node!r}")
+
+
 def validate(cfg: AgentConfig) -> None:
-    """Value checks beyond types: counts, rates, the env id."""
+    """Value checks beyond types: counts and sizes with upper bounds (checked before anything
+    is allocated), rates, the env id and the episode length."""
     s, p, b = cfg.source or "config", cfg.ppo, cfg.benchmark
-    _require(cfg.total_timesteps >= 1, s, "total_timesteps", "must be at least 1")
-    _require(cfg.n_envs >= 1, s, "n_envs", "must be at least 1")
-    _require(cfg.torch_threads >= 1, s, "torch_threads", "must be at least 1")
-    _require(cfg.checkpoint_every >= 1, s, "checkpoint_every", "must be at least 1")
-    _require(p.n_steps >= 2, s, "ppo.n_steps", "must be at least 2")
-    _require(p.batch_size >= 2, s, "ppo.batch_size", "must be at least 2")
+    _within(cfg.total_timesteps, 1, MAX_TIMESTEPS, s, "total_timesteps")
+    _within(cfg.n_envs, 1, MAX_ENVS, s, "n_envs")
+    _within(cfg.seed, 0, MAX_SEED, s, "seed")
+    _within(cfg.torch_threads, 1, MAX_THREADS, s, "torch_threads")
+    _within(cfg.checkpoint_every, 1, MAX_TIMESTEPS, s, "checkpoint_every")
+    _within(p.n_steps, 2, MAX_ROLLOUT, s, "ppo.n_steps")
+    _require(p.n_steps * cfg.n_envs <= MAX_ROLLOUT, s, "ppo.n_steps",
+             f"times n_envs ({p.n_steps} * {cfg.n_envs}) must be at most {MAX_ROLLOUT} "
+             f"steps per rollout")
+    _require(p.batch_size >= 2, s, "ppo.batch_size", f"must be at least 2, got {p.batch_size}")
     _require((p.n_steps * cfg.n_envs) % p.batch_size == 0, s, "ppo.batch_size",
-             f"must divide n_steps * n_envs = {p.n_steps * cfg.n_envs}")
-    _require(p.n_epochs >= 1, s, "ppo.n_epochs", "must be at least 1")
-    _require(p.learning_rate > 0, s, "ppo.learning_rate", "must be positive")
-    _require(0 < p.gamma <= 1, s, "ppo.gamma", "must lie in (0, 1]")
-    _require(0 <= p.gae_lambda <= 1, s, "ppo.gae_lambda", "must lie in [0, 1]")
-    _require(p.clip_range > 0, s, "ppo.clip_range", "must be positive")
-    _require(len(p.net_arch) >= 1 and min(p.net_arch) >= 1, s, "ppo.net_arch",
-             "must list at least one positive layer width")
-    _require(b.episodes >= 1, s, "benchmark.episodes", "must be at least 1")
+             f"must divide n_steps * n_envs = {p.n_steps * cfg.n_envs}, got {p.batch_size}")
+    _within(p.n_epochs, 1, MAX_EPOCHS, s, "ppo.n_epochs")
+    _within(p.learning_rate, 0, 1, s, "ppo.learning_rate", lo_open=True)
+    _within(p.gamma, 0, 1, s, "ppo.gamma", lo_open=True)
+    _within(p.gae_lambda, 0, 1, s, "ppo.gae_lambda")
+    _within(p.clip_range, 0, 10, s, "ppo.clip_range", lo_open=True)
+    _within(p.ent_coef, 0, 100, s, "ppo.ent_coef")
+    _within(p.vf_coef, 0, 100, s, "ppo.vf_coef")
+    _within(p.max_grad_norm, 0, 1e6, s, "ppo.max_grad_norm", lo_open=True)
+    _within(p.log_std_init, -LOG_STD_BOUND, LOG_STD_BOUND, s, "ppo.log_std_init")
+    _within(len(p.net_arch), 1, MAX_LAYERS, s, "ppo.net_arch (number of layers)")
+    for k, width in enumerate(p.net_arch):
+        _within(width, 1, MAX_WIDTH, s, f"ppo.net_arch[{k}]")
+    _within(b.episodes, 1, MAX_EPISODES, s, "benchmark.episodes")
     _require(-1 <= b.representative < b.episodes, s, "benchmark.representative",
-             f"must index one of the {b.episodes} episodes, or be -1 (automatic)")
-    _require(0 < b.band < 0.5, s, "benchmark.band", "must lie in (0, 0.5)")
-    _require(b.first_seed >= 0, s, "benchmark.first_seed", "must be non-negative")
+             f"must index one of the {b.episodes} episodes, or be -1 (automatic), got "
+             f"{b.representative}")
+    _within(b.band, 0, 0.5, s, "benchmark.band", lo_open=True)
+    _within(b.first_seed, 0, MAX_SEED + 1 - b.episodes, s, "benchmark.first_seed")
     env_spec(cfg)
+    _check_episode_length(cfg)
+
+
+def _check_episode_length(cfg: AgentConfig) -> None:
+    """Control steps per episode: at least 1, and the benchmark's series (episodes x steps)
+    within MAX_SERIES values."""
+    s, settings = cfg.source or "config", env_settings(cfg)
+    ratio = settings.episode_duration / settings.control_dt
+    _require(1 <= ratio <= MAX_SERIES, s, "env.episode_duration",
+             f"/ env.control_dt must give 1 to {MAX_SERIES} control steps, got "
+             f"{settings.episode_duration:g} s / {settings.control_dt:g} s")
+    cells = cfg.benchmark.episodes * int(round(ratio))
+    _require(cells <= MAX_SERIES, s, "benchmark.episodes",
+             f"times the control steps per episode ({cfg.benchmark.episodes} * "
+             f"{int(round(ratio))}) must be at most {MAX_SERIES} recorded steps")
 
 
 def env_spec(cfg: AgentConfig):
