@@ -43,7 +43,7 @@ def default_policies(model_path: str | Path | None = None) -> list[tuple[str, Po
     if model_path is not None:
         from agents.ppo_policy import PPOPolicy
 
-        policies.append(("ppo", PPOPolicy.from_dir(model_path)))
+        policies.append(("ppo", PPOPolicy.from_path(model_path)))
     return policies
 
 

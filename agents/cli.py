@@ -2,6 +2,9 @@
 
 CONFIG is a built-in agent config (see agents/configs/) or a YAML path. Progress goes to
 stderr; `--json` prints one strict JSON object on stdout; bad input exits 2 with one line.
+`train` and `run` stop on SIGINT / SIGTERM after saving a checkpoint (exit 130 / 143) and
+continue with `--resume`; `benchmark` keeps its finished results across reruns. A model file
+is a pickle: loading one runs code, so benchmark only models you trust.
 """
 
 from __future__ import annotations
@@ -87,12 +90,22 @@ def _human_table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def cmd_train(args) -> None:
-    from agents.train import train
+def _train(cfg, args):
+    """Train (or resume); on SIGINT / SIGTERM one line and exit 130 / 143 after the
+    checkpoint is saved."""
+    from agents.train import TrainingInterrupted, train
 
+    try:
+        return train(cfg, args.out, progress=_progress, resume=args.resume)
+    except TrainingInterrupted as exc:
+        sys.stderr.write(f"{PROG}: {exc}\n")
+        raise SystemExit(exc.exit_code) from None
+
+
+def cmd_train(args) -> None:
     cfg = _config(args)
     _require_sb3()
-    result = train(cfg, args.out, progress=_progress)
+    result = _train(cfg, args)
     emit(args, _train_payload(result),
          f"model {result.model_path}; {result.timesteps} steps in {result.wall_time:.0f} s")
 
@@ -119,12 +132,11 @@ def cmd_report(args) -> None:
 def cmd_run(args) -> None:
     from agents.benchmark import run_benchmark
     from agents.report import write_report
-    from agents.train import train
 
     cfg = _config(args)
     _require_sb3()
     out = Path(args.out)
-    trained = train(cfg, out, progress=_progress)
+    trained = _train(cfg, args)
     payload = run_benchmark(cfg, out, model_path=trained.model_path, progress=_progress)
     report = write_report(out)
     bench = _bench_payload(payload, out)
@@ -145,15 +157,23 @@ def build_parser() -> argparse.ArgumentParser:
             p.add_argument("--out", required=True, metavar="DIR", help="output directory")
         p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
 
+    def add_resume(p):
+        p.add_argument("--resume", action="store_true",
+                       help="continue the run in DIR from its newest checkpoint (without it, "
+                            "a DIR holding a run is an error)")
+
     p = sub.add_parser("train", help="train PPO; model, checkpoints and log into DIR")
     common(p)
     p.add_argument("--timesteps", type=count("--timesteps"), metavar="N",
                    help="override total_timesteps")
+    add_resume(p)
     p.set_defaults(func=cmd_train)
 
     p = sub.add_parser("benchmark", help="evaluate the baselines (and PPO) on seeded episodes")
     common(p)
-    p.add_argument("--model", metavar="PATH", help="PPO model .zip (default DIR/model.zip)")
+    p.add_argument("--model", metavar="PATH", help="PPO model .zip (default DIR/model.zip); its "
+                   "statistics of the same step are read beside it. Loading runs pickle: "
+                   "trusted files only")
     p.add_argument("--episodes", type=count("--episodes"), metavar="N",
                    help="override benchmark.episodes")
     p.set_defaults(func=cmd_benchmark)
@@ -169,6 +189,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override total_timesteps")
     p.add_argument("--episodes", type=count("--episodes"), metavar="N",
                    help="override benchmark.episodes")
+    add_resume(p)
     p.set_defaults(func=cmd_run)
     return parser
 

@@ -1,12 +1,17 @@
-"""A trained PPO model as a batch policy: observations (n, obs_dim) -> actions (n, k)."""
+"""A trained PPO model as a batch policy: observations (n, obs_dim) -> actions (n, k).
+
+Loading a model runs pickle (see `agents.checkpoint`): load only models you trust. Only the
+model file named and, beside it, its sidecar and same-step statistics are read.
+"""
 
 from __future__ import annotations
 
-import pickle
+import sys
 from pathlib import Path
 
 import numpy as np
 
+from agents import checkpoint
 from tether_env.errors import TetherEnvError
 
 
@@ -18,30 +23,55 @@ class PPOPolicy:
     """
 
     def __init__(self, model_path: str | Path, vecnormalize: str | Path | None = None):
-        from stable_baselines3 import PPO
-
-        model_path = Path(model_path)
-        if not model_path.is_file():
-            raise TetherEnvError(f"model not found: {model_path}")
-        try:
-            self.model = PPO.load(model_path, device="cpu")
-        except Exception as exc:  # a foreign or truncated zip
-            raise TetherEnvError(f"{model_path}: not a loadable PPO model ({exc})") from None
+        self.model_path = Path(model_path)
+        self.model = checkpoint.load_model(self.model_path)
+        space = self.model.observation_space
+        if space is None or len(getattr(space, "shape", ()) or ()) != 1:
+            raise TetherEnvError(f"{model_path}: the model's observations are not a vector")
+        self.obs_dim = int(space.shape[0])
         self.normalizer = None
-        if vecnormalize is not None:
-            with open(vecnormalize, "rb") as f:
-                self.normalizer = pickle.load(f)
+        self.stats_path = Path(vecnormalize) if vecnormalize is not None else None
+        if self.stats_path is not None:
+            self.normalizer = checkpoint.load_normalizer(self.stats_path, self.obs_dim)
             self.normalizer.training = False
-        self.model_path = model_path
 
     @classmethod
-    def from_dir(cls, model_path: str | Path) -> PPOPolicy:
-        """Load a model and the `vecnormalize.pkl` beside it, if there is one."""
-        from agents.train import VECNORMALIZE
-
+    def from_path(cls, model_path: str | Path) -> PPOPolicy:
+        """A model with the statistics of the same step beside it, as its sidecar says
+        (`model_4096.zip` -> `vecnormalize_4096.pkl`); an error if the model was trained
+        with normalisation and its statistics are missing."""
         model_path = Path(model_path)
-        norm = model_path.with_name(VECNORMALIZE)
-        return cls(model_path, norm if norm.is_file() else None)
+        if not model_path.is_file():
+            raise TetherEnvError(f"{model_path}: no such model file")
+        info = checkpoint.read_sidecar(model_path)
+        stats = checkpoint.stats_path(model_path)
+        if info is None:
+            if stats.is_file():
+                return cls(model_path, stats)
+            sys.stderr.write(f"benchmark: warning: {model_path} has no sidecar "
+                             f"{checkpoint.sidecar_path(model_path).name} and no {stats.name}"
+                             f" beside it: running it on unnormalised observations\n")
+            return cls(model_path, None)
+        if info["normalize"]:
+            if not stats.is_file():
+                raise TetherEnvError(f"{model_path}: trained with normalised observations "
+                                     f"but its statistics {stats} are missing")
+            return cls(model_path, stats)
+        return cls(model_path, None)
+
+    def check_spaces(self, obs_dim: int, action_dim: int) -> None:
+        """TetherEnvError unless the model fits an env of these dimensions."""
+        act = getattr(self.model.action_space, "shape", None)
+        if self.obs_dim != obs_dim or act != (action_dim,):
+            raise TetherEnvError(f"{self.model_path}: the model takes {self.obs_dim} "
+                                 f"observations and gives actions of shape {act}; the "
+                                 f"environment has {obs_dim} and ({action_dim},)")
+
+    def identity(self) -> dict:
+        """What the policy's results depend on: the model's and statistics' bytes."""
+        return {"kind": "ppo", "model_sha256": checkpoint.file_hash(self.model_path),
+                "vecnormalize_sha256": checkpoint.file_hash(self.stats_path)
+                if self.stats_path is not None else None}
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         batch = np.ndim(obs) == 2
