@@ -1,15 +1,26 @@
 """Benchmark runner: every policy on the same seeded episodes, batched through the vector env.
 
 Episode k of every policy starts from `reset(seed=first_seed + k)`, so all policies meet the
-same sea states, pretensions and initial pitch. The results file (`benchmark.json`) is
-rewritten after each policy, so a failure keeps every policy that finished (and the failure
-is recorded before it propagates). Metrics: see `agents.metrics`; the pitch and damper
+same sea states, pretensions and initial pitch.
+
+Results are cells keyed by (policy, case, seed), each with a fingerprint of what it depends
+on (env settings, metric band, policy identity: its parameters or the model's and
+statistics' file hashes, git revision, version). The results file (`benchmark.json`) is
+rewritten atomically after each policy, never before the first one finishes; a rerun into
+the same folder reuses the finished cells whose fingerprint matches and recomputes the
+others, saying so on stderr. A killed or failing run therefore keeps every earlier result
+and every policy it finished (a failure is recorded before it propagates). Cells are
+computed in one batch per policy; episodes are independent of the batch they run in. The
+fingerprint holds the git revision, not uncommitted changes: benchmark a dirty tree into a
+fresh folder. Metrics: see `agents.metrics`; the pitch and damper
 series are read from the (float32, clipped) observations, scaled back to rad and N m s/rad.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import json
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -18,14 +29,17 @@ import numpy as np
 
 from agents.baselines import ConstantDamper, Passive, PitchScheduledDamper
 from agents.config import AgentConfig, env_settings
-from agents.metrics import UNITS, episode_metrics, summarise
+from agents.metrics import METRICS, UNITS, episode_metrics, summarise
 from tether_env.config.floater import load_floater
 from tether_env.envs.core import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.envs.floater_env import TetheredFloaterVectorEnv
-from tether_env.files import make_dir, write_json
+from tether_env.errors import TetherEnvError
+from tether_env.files import make_dir, read_json, write_json
+from tether_env.jsonable import to_jsonable
 from tether_env.provenance import provenance
 
 RESULTS = "benchmark.json"
+CASE = "default"  # the config's env settings: the one case until benchmark suites exist
 PITCH = OBSERVATIONS.index("pitch")
 DAMPER = OBSERVATIONS.index("damper")
 
@@ -112,41 +126,161 @@ def run_benchmark(config: AgentConfig, out_dir: str | Path, model_path: str | Pa
                   policies: list[tuple[str, Policy]] | None = None,
                   progress: Callable[[str], None] | None = None) -> dict:
     """Evaluate `policies` (default: the baselines, plus PPO if `model_path`) on the
-    config's benchmark episodes; writes and returns the results payload."""
+    config's benchmark episodes; writes and returns the results payload.
+
+    Finished cells of an earlier run in `out_dir` (see the module docstring) are reused when
+    their fingerprint matches, recomputed (and said so) when it does not; the file is only
+    rewritten, atomically, once a policy has finished, and keeps the earlier cells not (yet)
+    part of this run under `kept_cells`."""
     out = make_dir(out_dir)
+    say = progress or (lambda message: None)
     if policies is None:
         policies = default_policies(model_path)
     settings = env_settings(config)
     seeds = config.eval_seeds
     _set_torch_threads(config.torch_threads)
     probe = TetheredFloaterVectorEnv(1, settings=settings)
+    dims = (probe.single_observation_space.shape[0], probe.single_action_space.shape[0])
     payload = {"config": config.to_dict(), **provenance(),
                "env_settings": dataclasses.asdict(settings), "seeds": seeds,
                "pitch_frequency": probe.pitch_frequency,
                "model": str(model_path) if model_path is not None else None,
-               "units": UNITS, "results": [], "failed": None}
+               "units": UNITS, "results": [], "kept_cells": [], "failed": None}
     probe.close()
+    for _, policy in policies:
+        if hasattr(policy, "check_spaces"):
+            policy.check_spaces(*dims)
     path = out / RESULTS
-    write_json(path, payload)
+    stored = stored_cells(path, say)
     keep = config.benchmark.representative
     for name, policy in policies:
-        if progress is not None:
-            progress(f"benchmark: {name} on {len(seeds)} episodes")
+        fp = fingerprint(payload, config.benchmark.band, policy, CASE)
+        old = _reusable(stored.get((name, CASE)), fp, name, say)
         t0 = time.perf_counter()
         try:
-            episodes, series = run_episodes(policy, settings, seeds, config.benchmark.band,
-                                            keep=keep)
-            keep = payload["representative"] = series["index"]  # -1 resolved on the first
+            episodes, series, keep = _policy_cells(policy, settings, seeds, config, old, keep,
+                                                   name, say)
         except BaseException as exc:
             payload["failed"] = {"policy": name, "error": f"{type(exc).__name__}: {exc}"}
-            write_json(path, payload)
+            _write(path, payload, stored)
             raise
-        payload["results"].append({"policy": name, "description": repr(policy),
-                                   "wall_time": time.perf_counter() - t0,
-                                   "summary": summarise(episodes), "episodes": episodes,
-                                   "series": series})
-        write_json(path, payload)
+        payload["representative"] = keep
+        payload["results"].append({
+            "policy": name, "case": CASE, "description": repr(policy), "fingerprint": fp,
+            "wall_time": time.perf_counter() - t0 + (old or {}).get("wall_time", 0.0),
+            "reused": sum(e["seed"] in (old or {}).get("cells", {}) for e in episodes),
+            "summary": summarise(episodes), "episodes": episodes, "series": series})
+        stored.pop((name, CASE), None)
+        extra = {seed: e for seed, e in (old or {}).get("cells", {}).items() if seed not in seeds}
+        if extra:  # finished cells of seeds this run does not use: kept for a later one
+            stored[(name, f"{CASE}, other seeds")] = {**old, "case": CASE, "cells": extra}
+        _write(path, payload, stored)
     return payload
+
+
+def _policy_cells(policy, settings, seeds, config, old, keep, name, say):
+    """Episodes of one policy on `seeds` (reused cells from `old`, the others computed in
+    one batch), its representative series, and the resolved representative index."""
+    done = (old or {}).get("cells", {})
+    missing = [s for s in seeds if s not in done]
+    say(f"benchmark: {name} on {len(seeds)} episodes"
+        + (f" ({len(seeds) - len(missing)} reused)" if done else ""))
+    band = config.benchmark.band
+    batch_keep = None
+    if missing and (keep < 0 and len(missing) == len(seeds) or
+                    keep >= 0 and seeds[keep] in missing):
+        batch_keep = -1 if keep < 0 else missing.index(seeds[keep])
+    new, series = run_episodes(policy, settings, missing, band, keep=batch_keep) \
+        if missing else ([], None)
+    computed = dict(zip(missing, new, strict=True))
+    episodes = [computed[s] if s in computed else done[s] for s in seeds]
+    if keep < 0:
+        keep = int(np.argmax([e["subharmonic_pitch"] for e in episodes]))
+    if series is not None:
+        series["index"] = keep
+    else:
+        old_series = (old or {}).get("series")
+        if isinstance(old_series, dict) and old_series.get("seed") == seeds[keep]:
+            series = {**old_series, "index": keep}
+        else:
+            series = run_episodes(policy, settings, [seeds[keep]], band, keep=0)[1]
+            series["index"] = keep
+    return episodes, series, keep
+
+
+def fingerprint(payload: dict, band: float, policy, case: str) -> dict:
+    """What a cell's result depends on, besides its seed: the env settings, the metric band,
+    the policy (parameters, or the model's and statistics' bytes), the code revision."""
+    identity = policy.identity() if hasattr(policy, "identity") else repr(policy)
+    return {"case": case, "env_settings": _hash(payload["env_settings"]), "band": band,
+            "policy": _hash(identity), "git_revision": payload.get("git_revision"),
+            "version": payload.get("version")}
+
+
+def _hash(value) -> str:
+    text = json.dumps(to_jsonable(value), sort_keys=True, allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def stored_cells(path: Path, say: Callable[[str], None]) -> dict:
+    """{(policy, case): {"fingerprint", "cells": {seed: episode}, "series", ...}} of the
+    results file already at `path` ({} if none); entries it cannot use are reported."""
+    if not path.exists():
+        return {}
+    payload = read_json(path, "benchmark results (JSON)")
+    entries = payload.get("results", []) + payload.get("kept_cells", []) \
+        if isinstance(payload, dict) and isinstance(payload.get("results", []), list) \
+        and isinstance(payload.get("kept_cells", []), list) else None
+    if entries is None:
+        raise TetherEnvError(f"{path}: not a benchmark results file; move it away or "
+                             f"benchmark into another --out")
+    stored = {}
+    for entry in entries:
+        cells = _entry_cells(entry)
+        if cells is None:
+            say(f"benchmark: {path}: an entry without a usable policy, fingerprint or "
+                f"episodes is recomputed")
+            continue
+        key = (entry["policy"], entry.get("case", CASE))
+        merged = stored.get(key)
+        if merged is not None and merged["fingerprint"] == entry["fingerprint"]:
+            merged["cells"].update(cells)
+        elif merged is None:
+            stored[key] = {**entry, "cells": cells}
+    return stored
+
+
+def _entry_cells(entry) -> dict | None:
+    """{seed: episode} of a stored entry, None if the entry is not usable."""
+    if not (isinstance(entry, dict) and isinstance(entry.get("policy"), str)
+            and isinstance(entry.get("fingerprint"), dict)
+            and isinstance(entry.get("episodes"), list)):
+        return None
+    cells = {}
+    for e in entry["episodes"]:
+        if not (isinstance(e, dict) and isinstance(e.get("seed"), int)
+                and all(k in e for k in (*METRICS, "terminated"))):
+            return None
+        cells[e["seed"]] = e
+    return cells
+
+
+def _reusable(old: dict | None, fp: dict, name: str, say) -> dict | None:
+    """`old` if its fingerprint is `fp`; else None, saying what changed."""
+    if old is None or old["fingerprint"] == fp:
+        return old
+    changed = sorted(k for k in set(fp) | set(old["fingerprint"])
+                     if fp.get(k) != old["fingerprint"].get(k))
+    say(f"benchmark: {name}: {len(old['cells'])} finished cell(s) recomputed: "
+        f"{', '.join(changed)} changed")
+    return None
+
+
+def _write(path: Path, payload: dict, stored: dict) -> None:
+    """The payload with the stored cells not (yet) in its results, atomically."""
+    kept = [{**{k: v for k, v in entry.items() if k not in ("cells", "summary")},
+             "episodes": list(entry["cells"].values())} for entry in stored.values()]
+    write_json(path, {**payload, "kept_cells": kept})
 
 
 def _set_torch_threads(n: int) -> None:
