@@ -8,17 +8,18 @@ representative episode for Passive, the best other baseline and PPO).
 from __future__ import annotations
 
 import csv
+import io
 import math
 from pathlib import Path
 
 import numpy as np
 
 from agents.benchmark import RESULTS, table
-from agents.metrics import UNITS
-from agents.train import LOG, SUMMARY
+from agents.metrics import METRICS, UNITS
+from agents.train import LOG, LOG_COLUMNS, SUMMARY
 from tether_env.errors import TetherEnvError
 from tether_env.experiments.plots import pyplot, save_figure
-from tether_env.files import read_json
+from tether_env.files import atomic_path, read_json, read_text, write_text
 
 REPORT = "report.md"
 BARS = (("return", "episode return", "return (reward per episode)"),  # key, title, y label
@@ -30,13 +31,46 @@ BARS = (("return", "episode return", "return (reward per episode)"),  # key, tit
 
 
 def read_log(path: str | Path) -> dict[str, np.ndarray]:
-    """The training log as columns (empty cells are NaN)."""
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
+    """The training log as columns (empty cells are NaN); TetherEnvError naming the file and
+    the line for a non-UTF-8, header-less, truncated or non-numeric log."""
+    path = Path(path)
+    rows = list(csv.reader(io.StringIO(read_text(path, "training log (CSV)"))))
     if not rows:
         return {}
-    return {k: np.array([float(r[k]) if r[k] not in ("", None) else np.nan for r in rows])
-            for k in rows[0]}
+    header = rows[0]
+    missing = [c for c in LOG_COLUMNS if c not in header]
+    if missing:
+        raise TetherEnvError(f"{path}: not a training log: no column {missing[0]!r} in the "
+                             f"header (expected {','.join(LOG_COLUMNS)})")
+    columns = {name: [] for name in header}
+    for line, row in enumerate(rows[1:], start=2):
+        if len(row) != len(header):
+            raise TetherEnvError(f"{path}: line {line} has {len(row)} fields, the header "
+                                 f"{len(header)} (truncated or malformed)")
+        for name, cell in zip(header, row, strict=True):
+            columns[name].append(_cell(cell, path, line, name))
+    return {k: np.array(v, float) for k, v in columns.items()}
+
+
+def _cell(text: str, path: Path, line: int, column: str) -> float:
+    """A finite number or NaN for an empty cell."""
+    if text == "":
+        return math.nan
+    try:
+        value = float(text)
+    except ValueError:
+        raise TetherEnvError(f"{path}: line {line}, column {column!r}: not a number "
+                             f"({text[:30]!r})") from None
+    if not math.isfinite(value):
+        raise TetherEnvError(f"{path}: line {line}, column {column!r}: not finite ({text})")
+    return value
+
+
+def _save_png(fig, path: Path) -> Path:
+    """The figure as PNG, written atomically (the temporary file keeps the .png suffix)."""
+    with atomic_path(path) as tmp:
+        save_figure(fig, tmp)
+    return path
 
 
 def plot_training(log: dict, path: Path) -> Path:
@@ -52,7 +86,7 @@ def plot_training(log: dict, path: Path) -> Path:
     ax.set(xlabel="timesteps (control steps, all envs)", ylabel="episode return (reward)",
            title="PPO training (stochastic policy)")
     ax.legend()
-    return save_figure(fig, path)
+    return _save_png(fig, path)
 
 
 def plot_metrics(payload: dict, path: Path) -> Path:
@@ -62,19 +96,24 @@ def plot_metrics(payload: dict, path: Path) -> Path:
     colours = ["tab:gray" if n == "passive" else "tab:red" if n == "ppo" else "tab:blue"
                for n in names]
     for ax, (key, title, ylabel) in zip(axes.flat, BARS, strict=True):
-        means = [r["summary"][key]["mean"] for r in payload["results"]]
-        stds = [r["summary"][key]["std"] for r in payload["results"]]
+        means = [_nan(r["summary"][key]["mean"]) for r in payload["results"]]
+        stds = [_nan(r["summary"][key]["std"]) for r in payload["results"]]
         ax.bar(range(len(names)), means, yerr=stds, color=colours, capsize=3)
         ax.set_xticks(range(len(names)), names, rotation=30, ha="right")
         ax.set(ylabel=ylabel, title=title)
     fig.suptitle(f"benchmark: mean ± std over {len(payload['seeds'])} seeded episodes")
-    return save_figure(fig, path)
+    return _save_png(fig, path)
+
+
+def _nan(x) -> float:
+    return math.nan if x is None else float(x)
 
 
 def best_baseline(payload: dict) -> str | None:
     """The non-passive, non-PPO policy with the highest mean return."""
     rows = [r for r in table(payload) if r["policy"] not in ("passive", "ppo")]
-    return max(rows, key=lambda r: r["return"])["policy"] if rows else None
+    return max(rows, key=lambda r: _nan(r["return"]) if r["return"] is not None else -math.inf
+               )["policy"] if rows else None
 
 
 def plot_episode(payload: dict, path: Path) -> Path:
@@ -93,13 +132,18 @@ def plot_episode(payload: dict, path: Path) -> Path:
     ax2.set(xlabel="time t (s)", ylabel="damper command c (N m s/rad)")
     ax1.legend(loc="upper left")
     ax2.legend(loc="upper left")
-    return save_figure(fig, path)
+    return _save_png(fig, path)
 
 
 def _fmt(x, digits: int = 4) -> str:
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "n/a"
     return f"{x:.{digits}g}"
+
+
+def _fixed(x, digits: int = 2) -> str:
+    """Fixed-point, or n/a for a missing (null, from NaN) value."""
+    return "n/a" if x is None or not math.isfinite(x) else f"{x:.{digits}f}"
 
 
 def paired_difference(payload: dict, name: str, reference: str) -> tuple[float, float] | None:
@@ -144,9 +188,9 @@ def _markdown(payload: dict, summary: dict | None, figures: list[str]) -> str:
         diff = paired_difference(payload, r["policy"], "passive")
         d = "—" if diff is None or r["policy"] == "passive" else \
             f"{diff[0]:+.2f} ± {_fmt(diff[1], 3)}"
-        lines.append(f"| {r['policy']} | {r['return']:.2f} ± {r['return_std']:.2f} | {d} | "
+        lines.append(f"| {r['policy']} | {_fixed(r['return'])} ± {_fixed(r['return_std'])} | {d} | "
                      f"{_fmt(r['rms_pitch'])} | {_fmt(r['subharmonic_pitch'])} | "
-                     f"{r['damper_effort']:.3f} | {_fmt(r['max_tension'])} | "
+                     f"{_fixed(r['damper_effort'], 3)} | {_fmt(r['max_tension'])} | "
                      f"{_fmt(r['slack_time'])} | {r['terminated']} |")
     lines += ["", _comparison(payload), "",
               "Δ is the paired difference of episode returns over the same seeds (mean and "
@@ -181,9 +225,8 @@ def write_report(out_dir: str | Path) -> dict:
     out = Path(out_dir)
     if not (out / RESULTS).is_file():
         raise TetherEnvError(f"{out}: no {RESULTS} (run `tether-agents benchmark` first)")
-    payload = read_json(out / RESULTS)
-    if not payload.get("results"):
-        raise TetherEnvError(f"{out / RESULTS}: no finished policy to report")
+    payload = read_json(out / RESULTS, "benchmark results (JSON)")
+    check_results(payload, out / RESULTS)
     figures = []
     if (out / LOG).is_file():
         log = read_log(out / LOG)
@@ -191,10 +234,91 @@ def write_report(out_dir: str | Path) -> dict:
             figures.append(plot_training(log, out / "training_curve.png").name)
     figures.append(plot_metrics(payload, out / "metrics.png").name)
     figures.append(plot_episode(payload, out / "episode.png").name)
-    summary = read_json(out / SUMMARY) if (out / SUMMARY).is_file() else None
-    try:
-        (out / REPORT).write_text(_markdown(payload, summary, figures))
-    except OSError as exc:
-        raise TetherEnvError(f"cannot write {out / REPORT}: {exc.strerror or exc}") from None
+    summary = read_summary(out / SUMMARY) if (out / SUMMARY).is_file() else None
+    write_text(out / REPORT, _markdown(payload, summary, figures))
     return {"report": str(out / REPORT), "figures": [str(out / f) for f in figures],
             "units": {k: UNITS[k] for k in ("return", "rms_pitch", "subharmonic_pitch")}}
+
+
+def _fail(path: Path, where: str, what: str) -> None:
+    raise TetherEnvError(f"{path}: '{where}' {what}")
+
+
+def _need(obj: dict, key: str, kinds, path: Path, where: str, nullable: bool = False):
+    """obj[key], checked to be of `kinds` (bools are not numbers)."""
+    value = obj.get(key) if isinstance(obj, dict) else None
+    if value is None and nullable and isinstance(obj, dict) and key in obj:
+        return None
+    if value is None or isinstance(value, bool) and bool not in kinds or \
+            not isinstance(value, kinds):
+        names = "/".join(k.__name__ for k in kinds)
+        _fail(path, where, f"must be {names}, got {_describe(value)}")
+    return value
+
+
+def _describe(value) -> str:
+    return "nothing (missing)" if value is None else f"{type(value).__name__} {str(value)[:40]}"
+
+
+NUMBER = (int, float)
+
+
+def check_results(payload, path: Path) -> None:
+    """TetherEnvError naming `path` and the key unless `payload` has what the report reads."""
+    if not isinstance(payload, dict):
+        _fail(path, "(top level)", "must be a JSON object")
+    cfg = _need(payload, "config", (dict,), path, "config")
+    _need(cfg, "env_id", (str,), path, "config.env_id")
+    bench = _need(cfg, "benchmark", (dict,), path, "config.benchmark")
+    _need(bench, "representative", (int,), path, "config.benchmark.representative")
+    _need(bench, "band", NUMBER, path, "config.benchmark.band")
+    env = _need(payload, "env_settings", (dict,), path, "env_settings")
+    for key in ("episode_duration", "control_dt", "pitch_scale", "action_cost"):
+        _need(env, key, NUMBER, path, f"env_settings.{key}")
+    seeds = _need(payload, "seeds", (list,), path, "seeds")
+    if not seeds or not all(isinstance(s, int) and not isinstance(s, bool) for s in seeds):
+        _fail(path, "seeds", "must be a non-empty list of integers")
+    _need(payload, "pitch_frequency", NUMBER, path, "pitch_frequency")
+    results = _need(payload, "results", (list,), path, "results")
+    if not results:
+        raise TetherEnvError(f"{path}: no finished policy to report")
+    for i, r in enumerate(results):
+        _check_result(r, path, f"results[{i}]")
+
+
+def _check_result(r, path: Path, where: str) -> None:
+    _need(r, "policy", (str,), path, f"{where}.policy")
+    summary = _need(r, "summary", (dict,), path, f"{where}.summary")
+    for key in METRICS:
+        stats = _need(summary, key, (dict,), path, f"{where}.summary.{key}")
+        for stat in ("mean", "std"):
+            _need(stats, stat, NUMBER, path, f"{where}.summary.{key}.{stat}", nullable=True)
+    _need(summary["max_tension"], "max", NUMBER, path, f"{where}.summary.max_tension.max",
+          nullable=True)
+    _need(summary, "terminated", (int,), path, f"{where}.summary.terminated")
+    episodes = _need(r, "episodes", (list,), path, f"{where}.episodes")
+    for k, e in enumerate(episodes):
+        _need(e, "return", NUMBER, path, f"{where}.episodes[{k}].return")
+    series = _need(r, "series", (dict,), path, f"{where}.series")
+    _need(series, "seed", (int,), path, f"{where}.series.seed")
+    lengths = {len(_need(series, key, (list,), path, f"{where}.series.{key}"))
+               for key in ("time", "pitch", "damper_command")}
+    if len(lengths) != 1:
+        _fail(path, f"{where}.series", "time, pitch and damper_command differ in length")
+    for key in ("time", "pitch", "damper_command"):
+        if not all(isinstance(x, NUMBER) and not isinstance(x, bool) for x in series[key]):
+            _fail(path, f"{where}.series.{key}", "must hold numbers only")
+
+
+def read_summary(path: Path) -> dict:
+    """train_summary.json, checked for the keys the report prints."""
+    summary = read_json(path, "training summary (JSON)")
+    if not isinstance(summary, dict):
+        _fail(path, "(top level)", "must be a JSON object")
+    _need(summary, "timesteps", (int,), path, "timesteps")
+    _need(summary, "wall_time", NUMBER, path, "wall_time")
+    _need(summary, "episodes", (int,), path, "episodes")
+    for key in ("steps_per_second", "final_mean_return"):
+        if key in summary:
+            _need(summary, key, NUMBER, path, key, nullable=True)
+    return summary

@@ -275,7 +275,7 @@ def prepare_log(path: Path, timesteps: int, progress: Callable[[str], None] | No
         return
     buffer = io.StringIO()
     csv.writer(buffer).writerows([LOG_COLUMNS, *keep])
-    write_text(path, buffer.getvalue().replace("\r\n", "\n"))
+    write_text(path, buffer.getvalue())
     if progress is not None:
         progress(f"train: {path.name}: dropped {len(rows) - 1 - len(keep)} row(s) after the "
                  f"resumed step {timesteps}")
