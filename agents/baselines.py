@@ -1,6 +1,6 @@
 """Baseline policies for the damper-controlled environments.
 
-A policy maps one observation (the env's scaled vector, `tether_env.envs.core.OBSERVATIONS`)
+A policy maps one observation (the env's scaled vector, `tether_env.envs.settings.OBSERVATIONS`)
 to one action in [-1, 1], or a batch (n, obs_dim) of observations to (n, action_dim)
 actions. For the keel damper, -1 is c = 0 and +1 is c = c_max.
 """
@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tether_env.envs.core import OBSERVATIONS
+from tether_env.envs.settings import OBSERVATIONS
 
 PITCH = OBSERVATIONS.index("pitch")
 
@@ -59,14 +59,16 @@ class PitchScheduledDamper:
 
 
 def rollout(env, policy, seed: int) -> dict:
-    """One episode: total reward, mean squared pitch (rad^2) and steps."""
+    """One episode: total reward, mean squared pitch (rad^2), steps and the env's
+    episode_metrics."""
     obs, _ = env.reset(seed=seed)
-    total, pitch_sq, steps = 0.0, 0.0, 0
+    total, steps = 0.0, 0
     while True:
         obs, reward, terminated, truncated, info = env.step(policy(obs))
         total += reward
-        pitch_sq += info["pitch"] ** 2
         steps += 1
         if terminated or truncated:
             break
-    return {"return": total, "mean_square_pitch": pitch_sq / steps, "steps": steps}
+    metrics = info["episode_metrics"]
+    return {"return": total, "mean_square_pitch": metrics["rms_pitch"] ** 2, "steps": steps,
+            "metrics": metrics}

@@ -12,8 +12,9 @@ others, saying so on stderr. A killed or failing run therefore keeps every earli
 and every policy it finished (a failure is recorded before it propagates). Cells are
 computed in one batch per policy; episodes are independent of the batch they run in. The
 fingerprint holds the git revision, not uncommitted changes: benchmark a dirty tree into a
-fresh folder. Metrics: see `agents.metrics`; the pitch and damper
-series are read from the (float32, clipped) observations, scaled back to rad and N m s/rad.
+fresh folder. Metrics: the env's episode_metrics (see `agents.metrics`); the pitch and
+damper series of the report are read from the (float32) observations, scaled back to rad
+and N m s/rad.
 """
 
 from __future__ import annotations
@@ -29,10 +30,10 @@ import numpy as np
 
 from agents.baselines import ConstantDamper, Passive, PitchScheduledDamper
 from agents.config import AgentConfig, env_settings
-from agents.metrics import METRICS, UNITS, episode_metrics, summarise
+from agents.metrics import ENV_KEYS, METRICS, UNITS, action_metrics, summarise
 from tether_env.config.floater import load_floater
-from tether_env.envs.core import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.envs.floater_env import TetheredFloaterVectorEnv
+from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.errors import TetherEnvError
 from tether_env.files import make_dir, read_json, write_json
 from tether_env.jsonable import to_jsonable
@@ -63,50 +64,49 @@ def default_policies(model_path: str | Path | None = None) -> list[tuple[str, Po
 
 def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: float,
                  keep: int | None = None) -> tuple[list[dict], dict | None]:
-    """All `seeds` episodes of `policy` at once; per-episode metrics and, for episode index
-    `keep` (-1: the episode with the most sub-harmonic pitch), its time series (time s,
-    pitch rad, damper command and state N m s/rad, and its index)."""
+    """All `seeds` episodes of `policy` at once; per-episode rows (the env's episode_metrics
+    and the policy's actuator use) and, for episode index `keep` (-1: the episode with the
+    most sub-harmonic pitch), its time series (time s, pitch rad, damper command and state
+    N m s/rad, and its index). `band` is fixed by the env's metrics (+-25 % of w1); it is
+    kept in the fingerprint of the cells."""
     venv = TetheredFloaterVectorEnv(len(seeds), settings=settings)
     c_max = load_floater(settings.floater).actuators.damper_max
     damper_dims = [k for k, name in enumerate(CONTROLS[settings.control]) if name == "damper"]
     obs, _ = venv.reset(seed=list(seeds))
-    n, steps = len(seeds), int(round(settings.episode_duration / settings.control_dt))
+    described = [venv.describe(i) for i in range(len(seeds))]
+    n, steps = len(seeds), settings.max_steps
     pitch = np.zeros((n, steps))
     damper = np.zeros((n, steps))
     actions = np.zeros((n, steps, venv.single_action_space.shape[0]))
-    returns, length = np.zeros(n), np.zeros(n, int)
-    alive, ended, final = np.ones(n, bool), np.zeros(n, bool), [None] * n
+    length = np.zeros(n, int)
+    alive, final = np.ones(n, bool), [None] * n
     for k in range(steps):
         a = np.asarray(policy(obs), np.float32)
         if a.shape != (n, actions.shape[2]) or not np.all(np.isfinite(a)):
             raise ValueError(f"policy {policy!r} returned actions of shape {a.shape} "
                              f"(expected {(n, actions.shape[2])}, finite)")
         a = np.clip(a, -1, 1)
-        obs, rewards, terminated, truncated, _ = venv.step(a)
+        obs, _, terminated, truncated, _ = venv.step(a)
         actions[alive, k] = a[alive]
         pitch[alive, k] = obs[alive, PITCH] * settings.pitch_scale
         damper[alive, k] = obs[alive, DAMPER] * c_max
-        returns[alive] += rewards[alive]
         length[alive] += 1
         for i in np.flatnonzero(alive & (terminated | truncated)):
-            final[i] = venv.member_info(i)
-            ended[i] = bool(terminated[i])
+            final[i] = venv.member_metrics(i)
         alive &= ~(terminated | truncated)
         if not alive.any():
             break
     for i in np.flatnonzero(alive):  # safety: episodes cut by the step budget
-        final[i] = venv.member_info(i)
+        final[i] = venv.member_metrics(i)
     venv.close()
     episodes = []
     for i, seed in enumerate(seeds):
         m = length[i]
-        row = {"seed": int(seed), "return": float(returns[i]), "steps": int(m),
-               "terminated": bool(ended[i]),
-               **episode_metrics(pitch[i, :m], actions[i, :m], settings.control_dt,
-                                 venv.pitch_frequency, band, damper_dims),
-               "max_tension": final[i]["max_tension"], "min_tension": final[i]["min_tension"],
-               "slack_time": final[i]["slack_time"], "pretension": final[i]["pretension"],
-               "sea_state": final[i]["sea_state"]}
+        metrics = {key: final[i][key] for key in ENV_KEYS}
+        row = {"seed": int(seed), "return": float(final[i]["episode_return"]), "steps": int(m),
+               "terminated": metrics["termination"] not in ("time_limit", "running"),
+               **metrics, **action_metrics(actions[i, :m], damper_dims),
+               "pretension": described[i]["pretension"], "sea_state": described[i]["sea"]}
         episodes.append(row)
     series = None
     if keep is not None:

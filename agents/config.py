@@ -15,12 +15,12 @@ from typing import Any
 import yaml
 
 from tether_env.config.schema import build, resolve_yaml
-from tether_env.envs.core import EnvSettings
+from tether_env.envs.settings import EnvSettings
 from tether_env.errors import ConfigError, TetherEnvError
 from tether_env.files import read_text
 
 BUILTIN_DIR = Path(__file__).resolve().parent / "configs"
-ENV_NOT_OVERRIDABLE = ("floater", "control", "sea")  # given by the env id / not YAML-able
+ENV_NOT_OVERRIDABLE = ("floater", "control")  # given by the env id
 # Upper bounds, generous for real use, checked before anything is allocated.
 MAX_INT = 2**63  # any integer in the YAML
 MAX_DEPTH = 20  # nesting of the YAML
@@ -36,11 +36,6 @@ LOG_STD_BOUND = 20.0  # |log std| of the Gaussian policy (actions live in [-1, 1
 MAX_EPISODES = 65_536  # benchmark episodes, integrated together
 MAX_SERIES = 2**24  # benchmark episodes x control steps (three float64 series each)
 MAX_PRETENSION = 3.0  # env.pretension_range, fraction of the nominal pretension
-ENV_BOUNDS = {  # EnvSettings overrides: (low, high, low excluded), SI units
-    "control_dt": (0.0, 100.0, True), "episode_duration": (0.0, 1e5, True),
-    "pitch_scale": (0.0, 10.0, True), "ramp": (0.0, 1e5, False),
-    "action_cost": (0.0, 1e3, False), "initial_pitch": (0.0, 0.5, False),
-    "n_components": (1, 10_000, False)}
 COUNTS = {"total_timesteps": (1, MAX_TIMESTEPS), "n_envs": (1, MAX_ENVS), "seed": (0, MAX_SEED),
           "torch_threads": (1, MAX_THREADS), "checkpoint_every": (1, MAX_TIMESTEPS),
           "ppo.n_steps": (2, MAX_ROLLOUT), "ppo.batch_size": (2, MAX_ROLLOUT),
@@ -83,7 +78,7 @@ class BenchmarkSettings:
 class AgentConfig:
     """One training-and-benchmark job."""
 
-    env_id: str  # registered Gymnasium id, e.g. tether_env:SPMDamper-v0
+    env_id: str  # registered Gymnasium id, e.g. tether_env:SPMDamper-v1
     total_timesteps: int  # PPO environment steps (all envs together)
     n_envs: int = 16  # floaters integrated together by the batched kernel
     seed: int = 0  # PPO, torch and training-env seed
@@ -161,24 +156,22 @@ def _short(value: int) -> str:
 
 
 def _env_overrides(data: Any, source: str) -> dict:
-    """Type-checked EnvSettings overrides (only the keys given)."""
+    """EnvSettings overrides (only the keys given), checked by EnvSettings itself."""
     if not isinstance(data, dict):
         raise ConfigError(f"{source}: 'env' must be a mapping of EnvSettings fields")
     for key in ENV_NOT_OVERRIDABLE:
         if key in data:
             raise ConfigError(f"{source}: 'env.{key}' cannot be set here (the env id gives "
-                              f"floater and control; sea states are the env's default)")
-    built = build(EnvSettings, data, "env", source)
+                              f"floater and control)")
+    try:
+        built = EnvSettings().replace(**data)
+    except ConfigError as exc:
+        raise ConfigError(f"{source}: env: {exc}") from None
     out = {key: getattr(built, key) for key in data}
-    if "pretension_range" in out:
-        lo_hi = out["pretension_range"]
-        if len(lo_hi) != 2 or not 0 < lo_hi[0] <= lo_hi[1] <= MAX_PRETENSION:
-            raise ConfigError(f"{source}: 'env.pretension_range' must be [low, high] with "
-                              f"0 < low <= high <= {MAX_PRETENSION:g} (fractions of the "
-                              f"nominal pretension), got {list(lo_hi)}")
-    for key, (lo, hi, lo_open) in ENV_BOUNDS.items():
-        if key in out:
-            _within(out[key], lo, hi, source, f"env.{key}", lo_open=lo_open)
+    if "pretension_range" in out and out["pretension_range"][1] > MAX_PRETENSION:
+        raise ConfigError(f"{source}: 'env.pretension_range' must be [low, high] with "
+                          f"high <= {MAX_PRETENSION:g} (fractions of the nominal "
+                          f"pretension), got {list(out['pretension_range'])}")
     return out
 
 

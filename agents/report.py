@@ -24,7 +24,7 @@ from tether_env.files import atomic_path, read_json, read_text, write_text
 REPORT = "report.md"
 BARS = (("return", "episode return", "return (reward per episode)"),  # key, title, y label
         ("rms_pitch", "RMS pitch", "RMS pitch (rad)"),
-        ("subharmonic_pitch", "sub-harmonic pitch (RMS near w1, last half)", "pitch (rad)"),
+        ("subharmonic_pitch", "sub-harmonic pitch (amplitude near w1, last half)", "pitch (rad)"),
         ("damper_effort", "damper effort", "mean c / c_max"),
         ("max_tension", "max tension at the anchor", "tension (N)"),
         ("slack_time", "slack time per episode", "time (s)"))

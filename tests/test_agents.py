@@ -12,10 +12,10 @@ from agents.baselines import ConstantDamper, Passive, PitchScheduledDamper
 from agents.benchmark import RESULTS, baseline_policies, run_benchmark
 from agents.cli import main
 from agents.config import load_config
-from agents.metrics import METRICS, band_rms
+from agents.metrics import METRICS
 from tether_env.errors import ConfigError
 
-TINY = {"env_id": "tether_env:SPMDamper-v0", "env": {"episode_duration": 2.0},
+TINY = {"env_id": "tether_env:SPMDamper-v1", "env": {"episode_duration": 2.0},
         "n_envs": 4, "total_timesteps": 2048, "seed": 3, "checkpoint_every": 1024,
         "ppo": {"n_steps": 64, "batch_size": 128, "n_epochs": 2, "net_arch": [16, 16]},
         "benchmark": {"first_seed": 500, "episodes": 2, "representative": 1}}
@@ -41,8 +41,8 @@ def trained(tiny_yaml, tmp_path_factory):
 
 
 # --- config -------------------------------------------------------------------------------
-@pytest.mark.parametrize("name, env_id", [("spm_damper", "tether_env:SPMDamper-v0"),
-                                           ("tlspar_damper", "tether_env:TLSPARDamper-v0")])
+@pytest.mark.parametrize("name, env_id", [("spm_damper", "tether_env:SPMDamper-v1"),
+                                           ("tlspar_damper", "tether_env:TLSPARDamper-v1")])
 def test_builtin_config_loads_and_names_a_registered_env(name, env_id):
     cfg = load_config(name)
     assert cfg.env_id == env_id
@@ -60,7 +60,7 @@ def test_builtin_config_loads_and_names_a_registered_env(name, env_id):
     ({"env": {"sea": {"kind": "regular"}}}, "env.sea"),
     ({"env": {"control_dt": -0.1}}, "env.control_dt"),
     ({"n_envs": 3}, "ppo.batch_size"),  # 64 * 3 is not a multiple of 128
-    ({"env_id": "tether_env:Nope-v0"}, "env_id"),
+    ({"env_id": "tether_env:Nope-v1"}, "env_id"),
     ({"benchmark": {"episodes": 2, "representative": 2}}, "benchmark.representative"),
 ])
 def test_bad_config_names_the_key_and_the_file(tmp_path, change, names):
@@ -87,15 +87,6 @@ def test_baselines_act_on_batches_as_on_single_observations(policy):
         assert single.shape == (1,)
         np.testing.assert_array_equal(batch[i], single)
     assert np.all(np.abs(batch) <= 1)
-
-
-def test_band_rms_isolates_the_subharmonic():
-    dt, w1 = 0.05, 4.0
-    t = np.arange(0, 60, dt)
-    sub, harm = 0.02 * np.sin(w1 * t), 0.05 * np.sin(2 * w1 * t)
-    assert band_rms(sub + harm, dt, w1, 0.25 * w1) == pytest.approx(0.02 / math.sqrt(2),
-                                                                    rel=0.05)
-    assert band_rms(harm, dt, w1, 0.25 * w1) < 0.002
 
 
 # --- training ----------------------------------------------------------------------------

@@ -20,7 +20,7 @@ from tether_env.errors import ConfigError
 
 pytest.importorskip("stable_baselines3")
 
-TINY = {"env_id": "tether_env:SPMDamper-v0", "env": {"episode_duration": 2.0},
+TINY = {"env_id": "tether_env:SPMDamper-v1", "env": {"episode_duration": 2.0},
         "n_envs": 4, "total_timesteps": 2048, "seed": 3, "checkpoint_every": 512,
         "ppo": {"n_steps": 64, "batch_size": 128, "n_epochs": 2, "net_arch": [16, 16]},
         "benchmark": {"first_seed": 500, "episodes": 2, "representative": 1}}
@@ -195,7 +195,7 @@ def test_large_but_real_configs_are_accepted(tmp_path):
 
 def test_non_utf8_config_is_a_config_error(tmp_path):
     path = tmp_path / "latin1.yaml"
-    path.write_bytes("env_id: tether_env:SPMDamper-v0  # é\n".encode("latin-1"))
+    path.write_bytes("env_id: tether_env:SPMDamper-v1  # é\n".encode("latin-1"))
     with pytest.raises(ConfigError, match="not UTF-8"):
         load_config(path)
 

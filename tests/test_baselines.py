@@ -6,19 +6,13 @@ import pytest
 
 import tether_env  # noqa: F401
 from agents.baselines import ConstantDamper, Passive, PitchScheduledDamper, rollout
-from tether_env.config.floater import load_floater
-from tether_env.dynamics.model import build_model
-from tether_env.waves.sampling import SeaStateConfig
 
 
 @pytest.fixture(scope="module")
 def tongue_env():
     """SPM at 2 w1 (the tongue centre), a = 3.44 cm, nominal pretension, 150 s episodes."""
-    w1 = build_model(load_floater("spm")).pitch_frequency
-    sea = SeaStateConfig(kind="regular", omega_ratio=2.0, amplitude=0.0344,
-                         pitch_frequency=w1, depth=0.42)
-    return gym.make("tether_env:SPMDamper-v0", sea=sea, pretension_range=(1.0, 1.0),
-                    episode_duration=150.0)
+    sea = {"kind": "regular", "omega_ratio": 2.0, "amplitude": 0.0344}
+    return gym.make("tether_env:SPMDamper-v1", sea=sea, pretension=1.4, episode_duration=150.0)
 
 
 def test_keel_damper_suppresses_the_subharmonic(tongue_env):

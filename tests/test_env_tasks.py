@@ -131,20 +131,20 @@ def test_registered_horizon_and_overrides():
         assert gym.spec(env_id).max_episode_steps == 6000
     env = gym.make("tether_env:SPMDamper-v1", max_episode_steps=7)
     env.reset(seed=0)
-    for k in range(7):
+    for _ in range(7):
         _, _, term, trunc, info = env.step(np.zeros(1, np.float32))
     assert trunc and not term
     assert set(KEYS) <= set(info["episode_metrics"])
     assert info["episode_metrics"]["duration"] == pytest.approx(0.35)
     env = gym.make("tether_env:SPMDamper-v1", episode_duration=0.5)
     env.reset(seed=0)
-    for k in range(10):
+    for _ in range(10):
         _, _, _, trunc, info = env.step(np.zeros(1, np.float32))
     assert trunc and info["episode_metrics"]["termination"] == "time_limit"
     vec = gym.make_vec("tether_env:SPMDamper-v1", 2, vectorization_mode="vector_entry_point",
                        max_episode_steps=4)
     vec.reset(seed=0)
-    for k in range(4):
+    for _ in range(4):
         _, _, _, trunc, info = vec.step(np.zeros((2, 1), np.float32))
     assert trunc.all() and info["_episode_metrics"].all()
     assert info["episode_metrics"]["duration"] == pytest.approx([0.2, 0.2])

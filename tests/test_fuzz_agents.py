@@ -14,7 +14,7 @@ from hypothesis import strategies as st  # noqa: E402
 
 from agents.cli import main  # noqa: E402
 
-BASE = {"env_id": "tether_env:SPMDamper-v0", "env": {"episode_duration": 0.5},
+BASE = {"env_id": "tether_env:SPMDamper-v1", "env": {"episode_duration": 0.5},
         "n_envs": 4, "total_timesteps": 2048, "seed": 3, "checkpoint_every": 1024,
         "ppo": {"n_steps": 64, "batch_size": 128, "n_epochs": 2, "net_arch": [16, 16],
                 "log_std_init": 0.0, "learning_rate": 3e-4, "gamma": 0.99},

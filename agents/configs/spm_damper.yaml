@@ -1,7 +1,7 @@
 # PPO on the SPM buoy's semi-active keel damper, benchmarked against the baseline dampers.
 # Sized for a 2-core machine: `tether-agents run spm_damper` took 7.4 minutes there
 # (14k steps/s; PPO's own updates, not the simulator, dominate the training time).
-env_id: tether_env:SPMDamper-v0
+env_id: tether_env:SPMDamper-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 120.0  # s: 2400 control steps of 0.05 s, time for sub-harmonic growth
 n_envs: 16

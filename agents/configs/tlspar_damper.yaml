@@ -1,7 +1,7 @@
 # PPO on the TLSPAR spar's semi-active keel damper, benchmarked against the baseline dampers.
 # The project's main job. Sized like spm_damper: `tether-agents run tlspar_damper` took
 # 6.8 minutes on a 2-core machine (6 M steps at about 15k steps/s).
-env_id: tether_env:TLSPARDamper-v0
+env_id: tether_env:TLSPARDamper-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 120.0  # s: 2400 control steps of 0.05 s, time for sub-harmonic growth
 n_envs: 16

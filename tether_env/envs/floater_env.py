@@ -263,6 +263,10 @@ class TetheredFloaterVectorEnv(VectorEnv):
         self._needs_reset[i] = False
         return obs[0], b.describe(i)
 
+    def describe(self, i: int) -> dict:
+        """Member i's episode: its sea (the dict form of `tasks`) and pretension (N)."""
+        return self._batch.describe(i)
+
     def member_metrics(self, i: int) -> dict:
         """Member i's episode_metrics now (plain Python values)."""
         return member(self._batch.metrics([i]), 0)
