@@ -163,10 +163,15 @@ def _env_overrides(data: Any, source: str) -> dict:
         if key in data:
             raise ConfigError(f"{source}: 'env.{key}' cannot be set here (the env id gives "
                               f"floater and control)")
+    fields = [f.name for f in dataclasses.fields(EnvSettings)]
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise ConfigError(f"{source}: unknown key 'env.{unknown[0]}' (allowed here: "
+                          f"{', '.join(f for f in fields if f not in ENV_NOT_OVERRIDABLE)})")
     try:
         built = EnvSettings().replace(**data)
     except ConfigError as exc:
-        raise ConfigError(f"{source}: env: {exc}") from None
+        raise ConfigError(f"{source}: env.{exc}") from None
     out = {key: getattr(built, key) for key in data}
     if "pretension_range" in out and out["pretension_range"][1] > MAX_PRETENSION:
         raise ConfigError(f"{source}: 'env.pretension_range' must be [low, high] with "

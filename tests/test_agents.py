@@ -157,9 +157,10 @@ def test_automatic_representative_is_the_passive_worst_episode(tmp_path):
     assert sub[k] == max(sub)
     for r in payload["results"]:  # every policy's series is that episode, whole
         assert r["series"]["seed"] == 500 + k and len(r["series"]["pitch"]) == 40
-    rerun = passive["series"]["pitch"]
+    rerun = passive["series"]["pitch"]  # from the float32 observations; the env's metric
+    # from the float64 state
     assert np.sqrt(np.mean(np.square(rerun))) == pytest.approx(
-        passive["episodes"][k]["rms_pitch"], rel=1e-12)
+        passive["episodes"][k]["rms_pitch"], rel=1e-6)
 
 
 def test_results_of_finished_policies_survive_a_failing_policy(tiny_yaml, tmp_path):

@@ -175,7 +175,7 @@ def test_corrupt_model_files_exit_2_with_one_line(tmp_path, capsys, damage):
     ({"total_timesteps": 10**30}, "'total_timesteps' = "),
     ({"ppo": {**TINY["ppo"], "learning_rate": float("nan")}}, "'ppo.learning_rate'"),
     ({"ppo": {**TINY["ppo"], "batch_size": 100}}, "must divide n_steps * n_envs = 256"),
-    ({"env": {"control_dt": 1000.0}}, "'env.control_dt' must lie in (0, 100]"),
+    ({"env": {"control_dt": 1000.0}}, "env.control_dt must be at most 10"),
     ({"env": {"episode_duration": 2.0, "control_dt": 4.0}}, "control steps"),
     ({"benchmark": {"episodes": 10**6}}, "'benchmark.episodes' must lie in [1, 65536]"),
 ])

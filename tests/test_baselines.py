@@ -22,6 +22,10 @@ def test_keel_damper_suppresses_the_subharmonic(tongue_env):
     passive = rollout(tongue_env, Passive(), seed=0)
     damped = rollout(tongue_env, ConstantDamper(1.0), seed=0)
     scheduled = rollout(tongue_env, PitchScheduledDamper(), seed=0)
-    assert damped["mean_square_pitch"] < 0.5 * passive["mean_square_pitch"]
+    sub = {name: r["metrics"]["subharmonic_pitch"] for name, r in
+           (("passive", passive), ("damped", damped), ("scheduled", scheduled))}
+    assert sub["passive"] > 0.02  # inside the tongue
+    assert sub["damped"] < 0.1 * sub["passive"]
+    assert damped["mean_square_pitch"] < passive["mean_square_pitch"]
     assert scheduled["return"] > passive["return"]
     assert np.isfinite([passive["return"], damped["return"], scheduled["return"]]).all()

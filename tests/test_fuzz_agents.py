@@ -64,6 +64,12 @@ def test_mutated_agent_yaml_exits_0_or_2(tmp_path, capsys, mutations):
             node = node.setdefault(part, {}) if isinstance(node, dict) else {}
         if isinstance(node, dict):
             node[key[-1]] = value
+    env = data.get("env")
+    if isinstance(env, dict):  # a valid long episode is a legitimate run, not a hang
+        duration = env.get("episode_duration", 300.0)
+        if isinstance(duration, (int, float)) and not isinstance(duration, bool) and \
+                duration > 1.0:
+            env["episode_duration"] = 0.5
     path = tmp_path / "fuzz.yaml"
     path.write_text(yaml.safe_dump(data, allow_unicode=True))
     t0 = time.perf_counter()

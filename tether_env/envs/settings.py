@@ -107,9 +107,13 @@ def _check(s: EnvSettings) -> None:
     if isinstance(s.ramp, bool) or not isinstance(s.ramp, numbers.Real) or \
             not (0 <= s.ramp <= 1e4):
         raise ConfigError(f"ramp must be 0-1e4 s, got {s.ramp!r}")
-    if s.sea is not None and not isinstance(s.sea, dict):
-        raise ConfigError(f"sea must be a dict (see tether_env.envs.tasks) or None, got "
-                          f"{s.sea!r}")
+    if s.sea is not None:
+        from tether_env.envs.tasks import check_sea
+
+        try:
+            check_sea(s.sea)
+        except ValueError as exc:
+            raise ConfigError(str(exc)) from None
     _positive(s, "pretension", allow_none=True)
     r = s.pretension_range
     if not (isinstance(r, tuple) and len(r) == 2 and all(
@@ -120,13 +124,13 @@ def _check(s: EnvSettings) -> None:
     if isinstance(s.n_components, bool) or not isinstance(s.n_components, int) or \
             not 1 <= s.n_components <= 10_000:
         raise ConfigError(f"n_components must be an integer 1-10000, got {s.n_components!r}")
-    for name in ("initial_pitch", "action_cost"):
+    _positive(s, "max_pitch", 1.2)
+    for name, upper in (("initial_pitch", s.max_pitch), ("action_cost", 1e3)):
         v = getattr(s, name)
         if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v) \
-                or v < 0:
-            raise ConfigError(f"{name} must be a number >= 0, got {v!r}")
-    _positive(s, "pitch_scale")
-    _positive(s, "max_pitch", 1.2)
+                or not 0 <= v < upper:
+            raise ConfigError(f"{name} must be a number >= 0 and below {upper:g}, got {v!r}")
+    _positive(s, "pitch_scale", 10.0)
     _positive(s, "breaking_load", allow_none=True)
     if s.observations is not None:
         bad = [c for c in s.observations if c not in CHANNEL_UNITS]

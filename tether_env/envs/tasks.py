@@ -67,19 +67,26 @@ class SeaSampler:
         return self.configs[k].sample(rng)
 
 
+def check_sea(sea, where: str = "sea") -> None:
+    """ValueError if `sea` is not a well-formed sea dict (keys, kinds, numbers, ranges);
+    the floater-specific checks (breaking, database band) wait for `sea_sampler`."""
+    sea_sampler(sea, 1.0, None, (0.0, math.inf), where, physical=False)
+
+
 def sea_sampler(sea: dict, w1: float, depth: float | None, band: tuple[float, float],
-                where: str = "sea") -> SeaSampler:
+                where: str = "sea", physical: bool = True) -> SeaSampler:
     """The sampler of the sea dict `sea` for a floater with pitch frequency w1 (rad/s) at
-    `depth` (m) whose database covers `band` (rad/s)."""
+    `depth` (m) whose database covers `band` (rad/s); `physical=False` skips the breaking
+    limit."""
     configs, weights = [], []
-    for cfg, w in _configs(sea, w1, depth, band, where):
+    for cfg, w in _configs(sea, w1, depth, band, where, physical):
         configs.append(cfg)
         weights.append(w)
     total = sum(weights)
     return SeaSampler(tuple(configs), tuple(w / total for w in weights))
 
 
-def _configs(sea, w1, depth, band, where):
+def _configs(sea, w1, depth, band, where, physical=True):
     if not isinstance(sea, dict):
         raise ValueError(f"{where} must be a dict with a 'kind' ({', '.join(SEA_KINDS)}), "
                          f"got {sea!r}")
@@ -91,13 +98,13 @@ def _configs(sea, w1, depth, band, where):
         raise ValueError(f"unknown key {where}.{unknown[0]} for a {kind} sea (allowed: "
                          f"{', '.join(_SEA_KEYS[kind])})")
     if kind == "mixture":
-        return _mixture(sea, w1, depth, band, where)
+        return _mixture(sea, w1, depth, band, where, physical)
     if kind == "regular":
-        return [(_regular(sea, w1, depth, band, where), 1.0)]
-    return [(_irregular(sea, kind, depth, band, where), 1.0)]
+        return [(_regular(sea, w1, depth, band, where, physical), 1.0)]
+    return [(_irregular(sea, kind, depth, band, where, physical), 1.0)]
 
 
-def _mixture(sea, w1, depth, band, where):
+def _mixture(sea, w1, depth, band, where, physical):
     seas = sea.get("seas")
     if not isinstance(seas, (list, tuple)) or not seas:
         raise ValueError(f"{where}.seas must be a non-empty list of seas")
@@ -112,13 +119,13 @@ def _mixture(sea, w1, depth, band, where):
         if isinstance(sub, dict) and sub.get("kind") == "mixture":
             raise ValueError(f"{where}.seas[{k}]: mixtures do not nest")
         out += [(cfg, w * cw) for cfg, cw in _configs(sub, w1, depth, band,
-                                                      f"{where}.seas[{k}]")]
+                                                      f"{where}.seas[{k}]", physical)]
     if not sum(w for _, w in out) > 0:
         raise ValueError(f"{where}.weights must not all be zero")
     return out
 
 
-def _regular(sea, w1, depth, band, where):
+def _regular(sea, w1, depth, band, where, physical):
     has_omega, has_ratio = "omega" in sea, "omega_ratio" in sea
     if has_omega == has_ratio:
         raise ValueError(f"{where}: a regular sea needs exactly one of 'omega' (rad/s) and "
@@ -132,13 +139,13 @@ def _regular(sea, w1, depth, band, where):
     if lo < band[0] or hi > band[1]:
         raise ValueError(f"{where}: wave frequency {_text(_scale(ratio, w1))} rad/s lies "
                          f"outside the hydro database's {band[0]:g}-{band[1]:g} rad/s")
-    if not isinstance(ratio, tuple) and not isinstance(amplitude, tuple):
+    if physical and not isinstance(ratio, tuple) and not isinstance(amplitude, tuple):
         limits.check_regular(amplitude, ratio * w1, depth)  # WaveError is a ValueError
     return SeaStateConfig(kind="regular", omega_ratio=ratio, amplitude=amplitude,
                           pitch_frequency=w1, depth=depth)
 
 
-def _irregular(sea, kind, depth, band, where):
+def _irregular(sea, kind, depth, band, where, physical):
     for key in ("hs", "tp"):
         if key not in sea:
             raise ValueError(f"{where}: a {kind} sea needs '{key}' ({'m' if key == 'hs' else 's'})")
@@ -151,7 +158,7 @@ def _irregular(sea, kind, depth, band, where):
     gamma = 3.3
     if kind == "jonswap" and "gamma" in sea:
         gamma = _number(sea["gamma"], f"{where}.gamma")
-    if not isinstance(hs, tuple) and not isinstance(tp, tuple):
+    if physical and not isinstance(hs, tuple) and not isinstance(tp, tuple):
         limits.check_sea_state(hs, tp, depth)
     return SeaStateConfig(kind="irregular", spectrum=kind, hs=hs, tp=tp, gamma=gamma,
                           depth=depth)
