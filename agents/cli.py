@@ -12,6 +12,7 @@ from pathlib import Path
 
 from tether_env.cli.common import Parser, count, dispatch, emit
 from tether_env.errors import TetherEnvError
+from tether_env.extras import require
 
 PROG = "tether-agents"
 
@@ -30,14 +31,6 @@ def _config(args):
     if getattr(args, "episodes", None) is not None:
         cfg = cfg.with_episodes(args.episodes)
     return cfg
-
-
-def _require_sb3() -> None:
-    try:
-        import stable_baselines3  # noqa: F401
-    except ImportError:
-        raise TetherEnvError("stable-baselines3 is not installed: pip install -e "
-                             "'.[train]'") from None
 
 
 def _train_payload(result) -> dict:
@@ -91,7 +84,7 @@ def cmd_train(args) -> None:
     from agents.train import train
 
     cfg = _config(args)
-    _require_sb3()
+    require("stable_baselines3", "train", "tether-agents train")
     result = train(cfg, args.out, progress=_progress)
     emit(args, _train_payload(result),
          f"model {result.model_path}; {result.timesteps} steps in {result.wall_time:.0f} s")
@@ -104,7 +97,7 @@ def cmd_benchmark(args) -> None:
     out = Path(args.out)
     model = _model_path(args, out)
     if model is not None:
-        _require_sb3()
+        require("stable_baselines3", "train", "tether-agents benchmark of a PPO model")
     payload = run_benchmark(cfg, out, model_path=model, progress=_progress)
     emit(args, _bench_payload(payload, out), _human_table(_bench_payload(payload, out)["results"]))
 
@@ -122,7 +115,7 @@ def cmd_run(args) -> None:
     from agents.train import train
 
     cfg = _config(args)
-    _require_sb3()
+    require("stable_baselines3", "train", "tether-agents run")
     out = Path(args.out)
     trained = train(cfg, out, progress=_progress)
     payload = run_benchmark(cfg, out, model_path=trained.model_path, progress=_progress)

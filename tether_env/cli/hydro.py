@@ -16,6 +16,7 @@ from tether_env.cli.common import (
     positive,
 )
 from tether_env.errors import TetherEnvError
+from tether_env.extras import require
 from tether_env.hydro import database
 
 
@@ -48,6 +49,7 @@ def register(sub) -> None:
 
 
 def run_build(args) -> None:
+    require("capytaine", "bem", "tether-env hydro build")
     from tether_env.hydro.bem import build_database
 
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(message)s")

@@ -55,6 +55,7 @@ from pathlib import Path
 import numpy as np
 
 from tether_env.config.floater import FloaterConfig
+from tether_env.extras import require
 from tether_env.waves.synthesis import ramp_factor
 
 RAMP = 5.0  # s, half-cosine ramp of the imposed motion
@@ -208,7 +209,7 @@ def moordyn_imposed_line(cfg: FloaterConfig, omega: float, amp_x: float, amp_z: 
     is not sampled), tension_anchor N, tension_keel N, force_keel N, wall_time s (stepping
     only), dt s, props, log: path of MoorDyn's captured stdout if `workdir` was given).
     """
-    import moordyn
+    moordyn = require("moordyn", "moordyn", "the MoorDyn cross-check")
 
     props = line_properties(cfg, n_segments, ba)
     dt = float(dt or stable_dt(props))

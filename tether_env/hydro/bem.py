@@ -15,18 +15,14 @@ import numpy as np
 from tether_env.config import geometry
 from tether_env.config.floater import FloaterConfig
 from tether_env.errors import TetherEnvError
+from tether_env.extras import require
 from tether_env.hydro.database import HydroDatabase
 
 LOG = logging.getLogger(__name__)
 
 
 def _capytaine():
-    try:
-        import capytaine as cpt
-    except ImportError:
-        raise TetherEnvError("building a BEM database needs Capytaine: "
-                             "pip install 'tether_env[bem]'") from None
-    return cpt
+    return require("capytaine", "bem", "building a BEM database")
 
 
 def _segment(p0, p1, size):
