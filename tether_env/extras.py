@@ -19,8 +19,6 @@ PACKAGES = {
     "torch": ("train", "PyTorch"),
     "capytaine": ("bem", "Capytaine"),
     "moordyn": ("moordyn", "MoorDyn"),
-    "cmoordyn": ("moordyn", "MoorDyn"),
-    "hypothesis": ("dev", "Hypothesis"),
 }
 
 
