@@ -13,13 +13,9 @@ from tether_env.errors import TetherEnvError
 
 EXTRAS = ("train", "bem", "moordyn", "dev")
 
-# import name -> (extra that installs it, name to show the user)
-PACKAGES = {
-    "stable_baselines3": ("train", "stable-baselines3"),
-    "torch": ("train", "PyTorch"),
-    "capytaine": ("bem", "Capytaine"),
-    "moordyn": ("moordyn", "MoorDyn"),
-}
+# import name -> the package's name as its users know it
+NAMES = {"stable_baselines3": "stable-baselines3", "torch": "PyTorch",
+         "capytaine": "Capytaine", "moordyn": "MoorDyn"}
 
 
 class MissingExtraError(TetherEnvError, ImportError):
@@ -28,7 +24,7 @@ class MissingExtraError(TetherEnvError, ImportError):
 
 def missing_message(module: str, extra: str, feature: str, cause: str | None = None) -> str:
     """One line: "<feature> needs <Package>: pip install 'tether_env[<extra>]'" (+ cause)."""
-    name = PACKAGES.get(module, (extra, module))[1]
+    name = NAMES.get(module, module)
     line = f"{feature} needs {name}: pip install 'tether_env[{extra}]'"
     return f"{line} ({cause})" if cause else line
 
