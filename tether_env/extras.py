@@ -1,7 +1,8 @@
 """Optional dependencies: import one, or say in one line which extra installs it.
 
 The extras are those of pyproject.toml: `[train]` (stable-baselines3, torch), `[bem]`
-(Capytaine), `[moordyn]` (MoorDyn), `[dev]` (pytest, hypothesis, ruff). Everything else the
+(Capytaine), `[moordyn]` (MoorDyn), `[dev]` (pytest, hypothesis, ruff), `[video]`
+(MoviePy and pygame: MP4 clips, RecordVideo and render_mode="human"). Everything else the
 code imports is a core dependency.
 """
 
@@ -11,11 +12,11 @@ import importlib
 
 from tether_env.errors import TetherEnvError
 
-EXTRAS = ("train", "bem", "moordyn", "dev")
+EXTRAS = ("train", "bem", "moordyn", "dev", "video")
 
 # import name -> the package's name as its users know it
 NAMES = {"stable_baselines3": "stable-baselines3", "torch": "PyTorch",
-         "capytaine": "Capytaine", "moordyn": "MoorDyn"}
+         "capytaine": "Capytaine", "moordyn": "MoorDyn", "moviepy": "MoviePy"}
 
 
 class MissingExtraError(TetherEnvError, ImportError):

@@ -75,7 +75,7 @@ class FrameRenderer:
                                           zorder=1))
         self.ax, self.span = ax, span
         self.hull = ax.fill([0], [0], facecolor=HULL, edgecolor=HULL_EDGE, lw=1.2, zorder=3)[0]
-        (self.line,) = ax.plot([], [], lw=2.0, zorder=2, solid_capstyle="round")
+        (self.line,) = ax.plot([], [], lw=3.0, zorder=2, solid_capstyle="round")
         ax.plot([0], [0], marker="^", color="k", ms=7, zorder=4)
         self.caption = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", ha="left",
                                family="monospace", fontsize=8, zorder=5)
@@ -83,7 +83,7 @@ class FrameRenderer:
                               family="monospace", fontsize=8, zorder=5)
         from matplotlib import colormaps
 
-        self.cmap = colormaps["coolwarm"]
+        self.cmap = colormaps["RdYlBu_r"]
 
     def draw(self, scene: Scene) -> np.ndarray:
         """The frame of `scene`: (height, width, 3) uint8."""
