@@ -83,8 +83,11 @@ class TetheredFloaterEnv(gym.Env):
     ## Episode End
     Terminated when the floater capsizes (|pitch| > `max_pitch`, default 0.5 rad), the
     tension exceeds `breaking_load` (default 10 x the nominal pretension) or the state
-    diverges; truncated after `episode_duration` s (default 300 s, long enough for the
-    passive sub-harmonic to saturate in the default seas). The registered
+    diverges; truncated after `episode_duration` s (default 300 s: in the default TLSPAR
+    seas a third of passive episodes develop sub-harmonic pitch and reach 90 % of its final
+    amplitude after a median 65 s, 90th percentile 152 s; the default SPM seas rarely reach
+    its tongue, none of 64 episodes did: aim them with `sea`; measured by
+    `benchmarks/subharmonic_growth.py`). The registered
     `max_episode_steps` is the default episode's 6000 steps; with `gymnasium.make`, an
     episode ends at the shorter of `episode_duration` and `max_episode_steps` (-1 removes
     the latter). `episode_metrics` (`tether_env.envs.metrics`) is in every step's info,
