@@ -28,14 +28,15 @@ def _rollout(env, seed, n=30):
     return out
 
 
-@pytest.mark.parametrize("env_id", ["SPMDamper-v1", "TLSPARDamperTensioner-v1"])
-def test_gymnasium_checker_passes_without_warnings(env_id):
+@pytest.mark.parametrize("render_mode", [None, "rgb_array"])
+@pytest.mark.parametrize("env_id", list(ENVS))
+def test_gymnasium_checker_passes_without_warnings(env_id, render_mode):
     from gymnasium.utils.env_checker import check_env
 
-    env = gym.make(f"tether_env:{env_id}", **SHORT)
+    env = gym.make(f"tether_env:{env_id}", render_mode=render_mode, **SHORT)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        check_env(env.unwrapped, skip_render_check=True)
+        check_env(env.unwrapped, skip_render_check=render_mode is None)
 
 
 def test_registered_ids_and_spaces():

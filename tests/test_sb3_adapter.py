@@ -19,10 +19,13 @@ from tether_env.envs.sb3 import SB3VecEnv  # noqa: E402
 SHORT = {"floater": "spm", "control": "damper", "episode_duration": 0.5}  # 10 steps
 
 
-def test_sb3_checker_passes_on_the_scalar_env_without_warnings():
+@pytest.mark.parametrize("env_id, render_mode", [("SPMDamper-v1", None),
+                                                  ("TLSPARDamperTensioner-v1", "rgb_array"),
+                                                  ("SPMTensioner-v1", "rgb_array")])
+def test_sb3_checker_passes_on_the_scalar_env_without_warnings(env_id, render_mode):
     from stable_baselines3.common.env_checker import check_env
 
-    env = gym.make("tether_env:SPMDamper-v1", episode_duration=2.0)
+    env = gym.make(f"tether_env:{env_id}", render_mode=render_mode, episode_duration=2.0)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         check_env(env.unwrapped, warn=True)
