@@ -46,6 +46,8 @@ TETHER_ENV = [
     ("hydro-memory", ["hydro", "memory", "spm", "--plot", "memory.png"], ["memory.png"]),
     ("envs", ["envs"], []),
     ("bench", ["bench", "--num-envs", "1,4", "--seconds", "0.2"], []),
+    ("render", ["render", "SPMDamper-v1", "--out", "clip.gif", "--duration", "1"],
+     ["clip.gif"]),
 ]
 
 
@@ -129,9 +131,11 @@ def test_agents_benchmark_and_report_of_the_baselines(core):
 
 @pytest.mark.parametrize("script, argv, extra, package", [
     ("tether-env", ["hydro", "build", "spm", "--output", "spm.nc"], "bem", "Capytaine"),
+    ("tether-env", ["render", "SPMDamper-v1", "--duration", "0.2", "--out", "clip.mp4"],
+     "video", "MoviePy"),
     ("tether-agents", ["train", "spm_damper", "--out", "trained"], "train", "stable-baselines3"),
     ("tether-agents", ["run", "spm_damper", "--out", "ran"], "train", "stable-baselines3"),
-], ids=["hydro-build", "agents-train", "agents-run"])
+], ids=["hydro-build", "render-mp4", "agents-train", "agents-run"])
 def test_command_of_an_extra_names_it(core, script, argv, extra, package):
     proc = core.run(script, *argv)
     assert proc.returncode == 2

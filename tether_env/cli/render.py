@@ -50,6 +50,10 @@ def run(args) -> None:
     from tether_env.envs.registration import ENVS
     from tether_env.envs.video import write_clip
 
+    if args.out.lower().endswith(".mp4"):
+        from tether_env.extras import require
+
+        require("moviepy", "video", "tether-env render to .mp4")
     name = args.env_id.removeprefix("tether_env:")
     if name not in ENVS:
         raise TetherEnvError(f"unknown environment {args.env_id!r}; the ids are "
