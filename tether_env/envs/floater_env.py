@@ -51,9 +51,9 @@ class TetheredFloaterEnv(gym.Env):
     (-1 -> 0, +1 -> c_max) and/or ram stroke (-1 -> -s_max, +1 -> +s_max; + pays out line,
     lowering the tension). Components outside [-1, 1] are clipped (and counted in
     `episode_metrics.clipped_actions`); a non-finite action or one of another shape raises
-    ValueError. Actuator limits: SPM c_max = 0.1 N m s/rad, s_max = 5 mm; TLSPAR c_max = 1.0
-    N m s/rad, s_max = 10 mm (each floater's YAML, `actuators`). The ram is rate limited and
-    both actuators lag their commands (time constants in the YAML).
+    ValueError. Actuator limits (each floater's YAML, `actuators`): SPM c_max = 0.01
+    N m s/rad, s_max = 5 mm at up to 0.05 m/s; TLSPAR c_max = 1.0 N m s/rad, s_max = 10 mm
+    at up to 0.1 m/s; the ram lags its command by 0.05 s, the damper valve by 0.02 s.
 
     ## Observation Space
     `Box(-100, 100, (k,), float32)`: the channels `observations` (default all 11, in this
@@ -93,6 +93,13 @@ class TetheredFloaterEnv(gym.Env):
     the latter). `episode_metrics` (`tether_env.envs.metrics`) is in every step's info,
     current to that step, so the final step carries it however the episode was truncated;
     `episode_metrics.termination` names the reason.
+
+    ## Info
+    Every step: `reward_terms` {pitch, effort, terminal}, `episode_metrics` {subharmonic_pitch,
+    harmonic_pitch, rms_pitch, max_abs_pitch (rad); min_tension, max_tension (N); slack_time,
+    duration (s); damper_energy, ram_work, actuator_energy (J); clipped_actions;
+    episode_return; termination} (`tether_env.envs.metrics`) and `time` (s). Reset: `sea`
+    (the episode's sea as a dict), `pretension` (N), `time`. All strict-JSON-able.
 
     ## Arguments
     `render_mode` (None or "rgb_array"), `settings` (EnvSettings) and/or any EnvSettings
