@@ -51,9 +51,9 @@ class TetheredFloaterEnv(gym.Env):
     (-1 -> 0, +1 -> c_max) and/or ram stroke (-1 -> -s_max, +1 -> +s_max; + pays out line,
     lowering the tension). Components outside [-1, 1] are clipped (and counted in
     `episode_metrics.clipped_actions`); a non-finite action or one of another shape raises
-    ValueError. Actuator limits: SPM c_max = 0.1 N m s/rad, s_max = 5 mm; TLSPAR c_max = 1.0
-    N m s/rad, s_max = 10 mm (each floater's YAML, `actuators`). The ram is rate limited and
-    both actuators lag their commands (time constants in the YAML).
+    ValueError. Actuator limits (each floater's YAML, `actuators`): SPM c_max = 0.01
+    N m s/rad, s_max = 5 mm at up to 0.05 m/s; TLSPAR c_max = 1.0 N m s/rad, s_max = 10 mm
+    at up to 0.1 m/s; the ram lags its command by 0.05 s, the damper valve by 0.02 s.
 
     ## Observation Space
     `Box(-100, 100, (k,), float32)`: the channels `observations` (default all 11, in this
@@ -83,13 +83,23 @@ class TetheredFloaterEnv(gym.Env):
     ## Episode End
     Terminated when the floater capsizes (|pitch| > `max_pitch`, default 0.5 rad), the
     tension exceeds `breaking_load` (default 10 x the nominal pretension) or the state
-    diverges; truncated after `episode_duration` s (default 300 s, long enough for the
-    passive sub-harmonic to saturate in the default seas). The registered
+    diverges; truncated after `episode_duration` s (default 300 s: in the default TLSPAR
+    seas a third of passive episodes develop sub-harmonic pitch and reach 90 % of its final
+    amplitude after a median 65 s, 90th percentile 152 s; the default SPM seas rarely reach
+    its tongue, none of 64 episodes did: aim them with `sea`; measured by
+    `benchmarks/subharmonic_growth.py`). The registered
     `max_episode_steps` is the default episode's 6000 steps; with `gymnasium.make`, an
     episode ends at the shorter of `episode_duration` and `max_episode_steps` (-1 removes
     the latter). `episode_metrics` (`tether_env.envs.metrics`) is in every step's info,
     current to that step, so the final step carries it however the episode was truncated;
     `episode_metrics.termination` names the reason.
+
+    ## Info
+    Every step: `reward_terms` {pitch, effort, terminal}, `episode_metrics` {subharmonic_pitch,
+    harmonic_pitch, rms_pitch, max_abs_pitch (rad); min_tension, max_tension (N); slack_time,
+    duration (s); damper_energy, ram_work, actuator_energy (J); clipped_actions;
+    episode_return; termination} (`tether_env.envs.metrics`) and `time` (s). Reset: `sea`
+    (the episode's sea as a dict), `pretension` (N), `time`. All strict-JSON-able.
 
     ## Arguments
     `render_mode` (None or "rgb_array"), `settings` (EnvSettings) and/or any EnvSettings
@@ -262,6 +272,10 @@ class TetheredFloaterVectorEnv(VectorEnv):
         b.sensors.prime([i], obs)
         self._needs_reset[i] = False
         return obs[0], b.describe(i)
+
+    def describe(self, i: int) -> dict:
+        """Member i's episode: its sea (the dict form of `tasks`) and pretension (N)."""
+        return self._batch.describe(i)
 
     def member_metrics(self, i: int) -> dict:
         """Member i's episode_metrics now (plain Python values)."""
