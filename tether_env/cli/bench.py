@@ -31,16 +31,29 @@ def _bounded(name: str, least: int, most: int):
     return parse
 
 
-def _sizes(text: str) -> list[int]:
+def _size_list(name: str, text: str) -> list[int]:
+    """Distinct batch sizes, ascending, from "N,N,..." (each 1-MAX_NUM_ENVS)."""
     try:
         sizes = [int(s) for s in text.split(",") if s.strip()]
     except ValueError:
         raise argparse.ArgumentTypeError(
-            f"--num-envs must be comma-separated integers, got {text!r}") from None
+            f"{name} must be comma-separated integers, got {text!r}") from None
     if not sizes or min(sizes) < 1 or max(sizes) > MAX_NUM_ENVS:
-        raise argparse.ArgumentTypeError(
-            f"--num-envs sizes must be 1-{MAX_NUM_ENVS}, got {text!r}")
+        raise argparse.ArgumentTypeError(f"{name} sizes must be 1-{MAX_NUM_ENVS}, got "
+                                         f"{text!r}")
     return sorted(set(sizes))
+
+
+def _sizes(text: str) -> list[int]:
+    return _size_list("--num-envs", text)
+
+
+def _memory_sizes(text: str) -> tuple[int, int]:
+    sizes = _size_list("--memory-sizes", text)
+    if len(sizes) != 2:
+        raise argparse.ArgumentTypeError(
+            f"--memory-sizes must be two different sizes A,B (1-{MAX_NUM_ENVS}), got {text!r}")
+    return sizes[0], sizes[1]
 
 
 def _duration(name: str):
@@ -84,6 +97,8 @@ def register(sub) -> None:
                         "every member (default 1)")
     p.add_argument("--cartpole-envs", type=_bounded("--cartpole-envs", 1, MAX_NUM_ENVS),
                    default=4096, metavar="N", help="CartPoleVectorEnv size (default 4096)")
+    p.add_argument("--memory-sizes", type=_memory_sizes, default=(4, 32), metavar="A,B",
+                   help="the two batch sizes of the tracemalloc memory case (default 4,32)")
     p.add_argument("--ppo-steps", type=_bounded("--ppo-steps", 0, MAX_PPO_STEPS),
                    default=16_384, metavar="N",
                    help="SB3 PPO timesteps on the main job's config and on Pendulum-v1, "
@@ -129,11 +144,12 @@ def run(args) -> None:
     out = measure(ids, args.num_envs, episodes=args.episodes,
                   short_duration=args.short_episode, episode_duration=args.episode_duration,
                   vector_episodes=args.vector_episodes, cartpole_envs=args.cartpole_envs,
-                  ppo_config=args.ppo_config, ppo_steps=args.ppo_steps, seed=args.seed,
+                  ppo_config=args.ppo_config, ppo_steps=args.ppo_steps,
+                  memory_sizes=args.memory_sizes, seed=args.seed,
                   log=_logger())
     settings = {k: getattr(args, k) for k in (
         "num_envs", "episodes", "short_episode", "episode_duration", "vector_episodes",
-        "cartpole_envs", "ppo_steps", "ppo_config", "seed")}
+        "cartpole_envs", "memory_sizes", "ppo_steps", "ppo_config", "seed")}
     payload = {"units": UNITS, "settings": {"envs": ids, **settings}, **out}
     emit(args, payload, human(out))
 

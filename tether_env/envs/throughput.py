@@ -183,10 +183,12 @@ def vector_window(env, episodes: int, seed: int) -> dict:
             "rss_after_reset": rss_reset}
 
 
-def time_vector(env_id: str, num_envs: int, episodes: int, seed: int, **kwargs) -> dict:
-    """`vector_window` of the native vector env, after an untimed warm-up on a small batch;
-    with the RSS growth of building and resetting it."""
-    _warm_up(make_vec(env_id, WARMUP_MEMBERS, **kwargs), seed)
+def time_vector(env_id: str, num_envs: int, episodes: int, seed: int, warm_up: bool = True,
+                **kwargs) -> dict:
+    """`vector_window` of the native vector env, after an untimed warm-up on a small batch
+    (unless `warm_up` is False); with the RSS growth of building and resetting it."""
+    if warm_up:
+        _warm_up(make_vec(env_id, WARMUP_MEMBERS, **kwargs), seed)
     before = rss_bytes()
     row = vector_window(make_vec(env_id, num_envs, **kwargs), episodes, seed)
     after = row.pop("rss_after_reset")
@@ -217,11 +219,14 @@ def traced_bytes(env_id: str, num_envs: int, seed: int, **kwargs) -> tuple[int, 
         tracemalloc.stop()
 
 
-def memory_per_member(env_id: str, seed: int, sizes=MEMORY_SIZES, **kwargs) -> dict:
+def memory_per_member(env_id: str, seed: int, sizes=MEMORY_SIZES, warm_up: bool = True,
+                      **kwargs) -> dict:
     """Growth of the traced memory per member added between two batch sizes: held by the
-    live env after reset and steps (`bytes_per_member`), and of the peak."""
+    live env after reset and steps (`bytes_per_member`), and of the peak. `warm_up` False:
+    the env's caches are already filled (else one small env is built untraced first)."""
     small, large = sizes
-    make_vec(env_id, WARMUP_MEMBERS, **kwargs).close()  # caches filled once, untraced
+    if warm_up:
+        make_vec(env_id, WARMUP_MEMBERS, **kwargs).close()
     traced = {n: traced_bytes(env_id, n, seed, **kwargs) for n in sizes}
     per = [(traced[large][k] - traced[small][k]) / (large - small) for k in (0, 1)]
     return {"env_id": env_id, "method": "tracemalloc (Python objects and numpy buffers), "
@@ -325,7 +330,8 @@ def vector_ratios(row: dict, cartpole: dict) -> dict:
 
 def measure(env_ids, sizes, *, episodes: int, short_duration: float,
             episode_duration: float | None, vector_episodes: int, cartpole_envs: int,
-            ppo_config: str, ppo_steps: int, seed: int = 0, log=None) -> dict:
+            ppo_config: str, ppo_steps: int, memory_sizes=MEMORY_SIZES, seed: int = 0,
+            log=None) -> dict:
     """Every case of `tether-env bench` and its references, in this process (module doc).
     `episode_duration` None: the env's default episode. `ppo_steps` 0: no PPO."""
     log = log or (lambda text: None)
@@ -340,8 +346,8 @@ def measure(env_ids, sizes, *, episodes: int, short_duration: float,
         log(f"{env_id} scalar, one default episode: {full['steps_per_second']:,.0f} steps/s")
         results["scalar"][env_id] = {"short_episodes": short, "default_episode": full}
         results["vector"][env_id] = {}
-        for n in sizes:
-            row = time_vector(env_id, n, vector_episodes, seed, **default)
+        for k, n in enumerate(sizes):
+            row = time_vector(env_id, n, vector_episodes, seed, warm_up=k == 0, **default)
             results["vector"][env_id][str(n)] = row
             log(f"{env_id} vector n={n}: {row['env_steps_per_second']:,.0f} env-steps/s "
                 f"with resets, reset {1e3 * row['reset_seconds_per_member']:.2f} ms/member")
@@ -353,7 +359,8 @@ def measure(env_ids, sizes, *, episodes: int, short_duration: float,
     log(f"{CARTPOLE_NAME}({cartpole_envs}): {cartpole['env_steps_per_second']:,.0f} "
         f"env-steps/s")
     for env_id in env_ids:
-        results["memory"][env_id] = memory_per_member(env_id, seed, **default)
+        results["memory"][env_id] = memory_per_member(env_id, seed, memory_sizes,
+                                                      warm_up=False, **default)
         log(f"{env_id} memory: {results['memory'][env_id]['bytes_per_member'] / 1e3:,.0f} "
             f"kB/member (tracemalloc)")
     references = {PENDULUM: pendulum, f"{CARTPOLE_NAME}({cartpole_envs})": cartpole}
