@@ -100,6 +100,13 @@ def _warm_up(env, seed: int) -> None:
         env.step(env.action_space.sample())
 
 
+def _warm_up_vector(env_id: str, seed: int, **kwargs) -> None:
+    """`_warm_up` on a small native vector env of `env_id`, closed after."""
+    env = make_vec(env_id, WARMUP_MEMBERS, **kwargs)
+    _warm_up(env, seed)
+    env.close()
+
+
 def scalar_window(env, episodes: int, seed: int) -> dict:
     """Random actions over `episodes` whole episodes of `env`, resets timed (module doc)."""
     _warm_up(env, seed)
@@ -188,7 +195,7 @@ def time_vector(env_id: str, num_envs: int, episodes: int, seed: int, warm_up: b
     """`vector_window` of the native vector env, after an untimed warm-up on a small batch
     (unless `warm_up` is False); with the RSS growth of building and resetting it."""
     if warm_up:
-        _warm_up(make_vec(env_id, WARMUP_MEMBERS, **kwargs), seed)
+        _warm_up_vector(env_id, seed, **kwargs)
     before = rss_bytes()
     row = vector_window(make_vec(env_id, num_envs, **kwargs), episodes, seed)
     after = row.pop("rss_after_reset")
@@ -223,10 +230,10 @@ def memory_per_member(env_id: str, seed: int, sizes=MEMORY_SIZES, warm_up: bool 
                       **kwargs) -> dict:
     """Growth of the traced memory per member added between two batch sizes: held by the
     live env after reset and steps (`bytes_per_member`), and of the peak. `warm_up` False:
-    the env's caches are already filled (else one small env is built untraced first)."""
+    the env's caches are already filled (else one small env is reset untraced first)."""
     small, large = sizes
-    if warm_up:
-        make_vec(env_id, WARMUP_MEMBERS, **kwargs).close()
+    if warm_up:  # lazily filled caches (of a reset too) are not the members' memory
+        _warm_up_vector(env_id, seed, **kwargs)
     traced = {n: traced_bytes(env_id, n, seed, **kwargs) for n in sizes}
     per = [(traced[large][k] - traced[small][k]) / (large - small) for k in (0, 1)]
     return {"env_id": env_id, "method": "tracemalloc (Python objects and numpy buffers), "
@@ -335,7 +342,7 @@ def measure(env_ids, sizes, *, episodes: int, short_duration: float,
     """Every case of `tether-env bench` and its references, in this process (module doc).
     `episode_duration` None: the env's default episode. `ppo_steps` 0: no PPO."""
     log = log or (lambda text: None)
-    facts = {"load_average_at_start": load_average()}
+    facts = {**machine_facts(), "load_average_at_start": load_average()}  # before any edit
     default = {} if episode_duration is None else {"episode_duration": episode_duration}
     results: dict = {"scalar": {}, "vector": {}, "memory": {}}
     for env_id in env_ids:
@@ -353,7 +360,7 @@ def measure(env_ids, sizes, *, episodes: int, short_duration: float,
                 f"with resets, reset {1e3 * row['reset_seconds_per_member']:.2f} ms/member")
     pendulum = time_scalar(PENDULUM, episodes, seed)
     log(f"{PENDULUM}: {pendulum['steps_per_second']:,.0f} steps/s with resets")
-    _warm_up(make_vec(CARTPOLE, WARMUP_MEMBERS), seed)
+    _warm_up_vector(CARTPOLE, seed)
     cartpole = {"name": CARTPOLE_NAME, **vector_window(make_vec(CARTPOLE, cartpole_envs),
                                                        vector_episodes, seed)}
     log(f"{CARTPOLE_NAME}({cartpole_envs}): {cartpole['env_steps_per_second']:,.0f} "
@@ -385,5 +392,5 @@ def measure(env_ids, sizes, *, episodes: int, short_duration: float,
     else:
         results["ppo"] = {"config": ppo_config, "skipped": missing}
     facts["load_average_at_end"] = load_average()
-    return {"machine": {**machine_facts(), **facts}, "results": results,
+    return {"machine": facts, "results": results,
             "references": references, "ratios": ratios}
