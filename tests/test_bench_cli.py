@@ -6,6 +6,7 @@ the quotients of the reported rates, and that bad input exits 2 before anything 
 """
 
 import json
+import sys
 
 import pytest
 import yaml
@@ -105,6 +106,13 @@ def test_bench_without_ppo_says_so_in_its_table(capsys):
     text = capsys.readouterr().out
     assert "CartPoleVectorEnv(8)" in text and "Pendulum-v1" in text and "n=2" in text
     assert "PPO: skipped: --ppo-steps 0" in text
+
+
+def test_ppo_is_skipped_with_a_note_without_stable_baselines3(monkeypatch):
+    assert throughput.ppo_missing() is None  # the dev environment has the [train] extra
+    monkeypatch.setitem(sys.modules, "stable_baselines3", None)  # as if not installed
+    assert throughput.ppo_missing() == \
+        "skipped: stable_baselines3 is not installed (the [train] extra)"
 
 
 @pytest.mark.parametrize("args, names", [

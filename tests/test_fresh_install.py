@@ -45,7 +45,8 @@ TETHER_ENV = [
                    "--plot", "irregular.png"], ["irregular.png"]),
     ("hydro-memory", ["hydro", "memory", "spm", "--plot", "memory.png"], ["memory.png"]),
     ("envs", ["envs"], []),
-    ("bench", ["bench", "--num-envs", "1,4", "--seconds", "0.2"], []),
+    ("bench", ["bench", "--num-envs", "1,2", "--episodes", "1", "--short-episode", "0.5",
+               "--episode-duration", "1", "--cartpole-envs", "8", "--memory-sizes", "1,2"], []),
     ("render", ["render", "SPMDamper-v1", "--out", "clip.gif", "--duration", "1"],
      ["clip.gif"]),
 ]
