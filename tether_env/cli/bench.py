@@ -176,17 +176,22 @@ def human(out: dict) -> str:
                  f"{_f(pendulum['steps_per_second_without_resets'])}")
     for env_id, sc in res["scalar"].items():
         s, d = sc["short_episodes"], sc["default_episode"]
+        q = out["ratios"][env_id]["scalar/Pendulum-v1"]
         lines.append(f"  {env_id:22s}{_f(s['steps_per_second']):>12s}"
                      f"{_f(s['steps_per_second_without_resets']):>9s}"
-                     f"{_f(d['steps_per_second']):>17s}")
+                     f"{_f(d['steps_per_second']):>17s}   x Pendulum-v1 "
+                     f"{_f(q['with_resets'], '.3f')} / {_f(q['without_resets'], '.3f')}")
     cart = next(v for k, v in refs.items() if k.startswith("CartPoleVectorEnv"))
     lines.append(f"vector (env-steps/s)    with resets  stepping  reset ms/member  "
                  f"CartPoleVectorEnv({cart['num_envs']}) {_f(cart['env_steps_per_second'])}")
     for env_id, rows in res["vector"].items():
+        ratios = next(v for k, v in out["ratios"][env_id].items() if k.startswith("vector/"))
         for n, r in rows.items():
             lines.append(f"  {env_id + ' n=' + n:22s}{_f(r['env_steps_per_second']):>12s}"
                          f"{_f(r['env_steps_per_second_stepping_only']):>10s}"
-                         f"{_f(1e3 * r['reset_seconds_per_member'], '.2f'):>17s}")
+                         f"{_f(1e3 * r['reset_seconds_per_member'], '.2f'):>17s}"
+                         f"  x CartPole {_f(ratios[n]['with_resets'], '.4f')} / "
+                         f"{_f(ratios[n]['stepping_only'], '.4f')}")
     for env_id, mem in res["memory"].items():
         lines.append(f"memory {env_id}: {_f(mem['bytes_per_member'] / 1e3)} kB/member held, "
                      f"{_f(mem['peak_bytes_per_member'] / 1e3)} kB/member at the peak "
@@ -197,5 +202,6 @@ def human(out: dict) -> str:
     else:
         ref = refs["ppo/Pendulum-v1"]
         lines.append(f"PPO {ppo['config']}: {_f(ppo['timesteps_per_second'])} steps/s; "
-                     f"Pendulum-v1: {_f(ref['timesteps_per_second'])} steps/s")
+                     f"Pendulum-v1: {_f(ref['timesteps_per_second'])} steps/s (x "
+                     f"{_f(out['ratios']['ppo/Pendulum-v1'], '.3f')})")
     return "\n".join(lines)
