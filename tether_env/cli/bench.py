@@ -6,7 +6,8 @@ import argparse
 import dataclasses
 import sys
 
-from tether_env.cli.common import add_json_flag, count, emit, positive
+from tether_env.cli.common import add_json_flag, bounded, count, emit
+from tether_env.dynamics.budget import MAX_FLOATERS
 from tether_env.errors import ConfigError
 from tether_env.provenance import provenance
 
@@ -21,8 +22,9 @@ def _sizes(text: str) -> list[int]:
     except ValueError:
         raise argparse.ArgumentTypeError(
             f"--num-envs must be comma-separated integers, got {text!r}") from None
-    if not sizes or min(sizes) < 1:
-        raise argparse.ArgumentTypeError(f"--num-envs sizes must be >= 1, got {text!r}")
+    if not sizes or min(sizes) < 1 or max(sizes) > MAX_FLOATERS:
+        raise argparse.ArgumentTypeError(f"--num-envs sizes must be from 1 to {MAX_FLOATERS}, "
+                                         f"got {text!r}")
     return sizes
 
 
@@ -32,7 +34,7 @@ def register(sub) -> None:
                    help="environment ids to time (default tether_env:SPMDamper-v0)")
     p.add_argument("--num-envs", type=_sizes, default=[1, 16, 256], metavar="N,N,...",
                    help="vector sizes (default 1,16,256)")
-    p.add_argument("--seconds", type=positive("--seconds"), default=3.0,
+    p.add_argument("--seconds", type=bounded("--seconds", 3600.0), default=3.0,
                    help="wall time per case, s (default 3)")
     p.add_argument("--seed", type=count("--seed", least=0), default=0)
     add_json_flag(p)

@@ -28,7 +28,8 @@ def add_floater_args(parser) -> None:
     """FLOATER positional and --pretension."""
     parser.add_argument("floater", metavar="FLOATER",
                         help="built-in floater name (spm, tlspar) or path to a floater YAML")
-    parser.add_argument("--pretension", type=float, default=None, metavar="N",
+    parser.add_argument("--pretension", type=positive("--pretension"), default=None,
+                        metavar="N",
                         help="install with another pretension (N): tether length and draft "
                              "change consistently; the nominal-draft BEM database is kept")
 
@@ -66,8 +67,23 @@ def non_negative(name: str):
     return _number(name, lambda v: v >= 0, "a non-negative number")
 
 
-def count(name: str, least: int = 1):
-    """argparse type: an integer >= least, with a message naming the option."""
+def bounded(name: str, most: float, least: float = 0.0, unit: str = "s"):
+    """argparse type: a finite float in (least, most], the bound stated in the message."""
+    return _number(name, lambda v: least < v <= most,
+                   f"above {least:g} and at most {most:g} {unit}")
+
+
+def duration(name: str = "--duration"):
+    """argparse type: a run length (s), positive and at most budget.MAX_DURATION."""
+    from tether_env.dynamics.budget import MAX_DURATION
+
+    return bounded(name, MAX_DURATION)
+
+
+def count(name: str, least: int = 1, most: int | None = None):
+    """argparse type: an integer from `least` to `most` (None: 2**63 - 1, what numpy's
+    seeds and sizes take), with a message naming the option and the bounds."""
+    top = 2**63 - 1 if most is None else most
 
     def parse(text: str) -> int:
         try:
@@ -76,9 +92,38 @@ def count(name: str, least: int = 1):
             raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
         if value < least:
             raise argparse.ArgumentTypeError(f"{name} must be at least {least}, got {text}")
+        if value > top:
+            raise argparse.ArgumentTypeError(f"{name} must be at most {top}, got {text}")
         return value
 
     return parse
+
+
+def seed_arg(parser) -> None:
+    """--seed N: a non-negative integer (default 0)."""
+    parser.add_argument("--seed", type=count("--seed", 0), default=0, metavar="N",
+                        help="random seed, a non-negative integer (default 0)")
+
+
+PLOT_FORMATS = (".png", ".pdf", ".svg")
+
+
+def plot_file(text: str) -> str:
+    """argparse type of --plot FILE: a .png/.pdf/.svg file in an existing directory, not a
+    directory itself (checked before the run, so a long run does not end in an error)."""
+    import os
+
+    path = os.path.expanduser(text)
+    if os.path.isdir(path):
+        raise argparse.ArgumentTypeError(f"--plot {text!r} is a directory; give a file name "
+                                         f"such as {os.path.join(text, 'plot.png')!r}")
+    if os.path.splitext(path)[1].lower() not in PLOT_FORMATS:
+        raise argparse.ArgumentTypeError(f"--plot {text!r} must end in one of "
+                                         f"{', '.join(PLOT_FORMATS)}")
+    parent = os.path.dirname(path) or "."
+    if not os.path.isdir(parent):
+        raise argparse.ArgumentTypeError(f"--plot {text!r}: no directory {parent!r}")
+    return text
 
 
 def add_model_args(parser) -> None:

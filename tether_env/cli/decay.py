@@ -6,10 +6,12 @@ from tether_env.cli.common import (
     add_floater_args,
     add_json_flag,
     add_model_args,
+    duration,
     emit,
     events_payload,
     floater_from_args,
     model_from_args,
+    plot_file,
     positive,
 )
 
@@ -20,8 +22,8 @@ def register(sub) -> None:
     add_model_args(p)
     p.add_argument("--pitch", type=positive("--pitch"), default=0.05,
                    help="initial pitch (rad), released in the pitch mode shape")
-    p.add_argument("--duration", type=positive("--duration"), default=30.0, help="s")
-    p.add_argument("--plot", metavar="FILE.png", default=None)
+    p.add_argument("--duration", type=duration(), default=30.0, help="s")
+    p.add_argument("--plot", type=plot_file, metavar="FILE.png", default=None)
     add_json_flag(p)
     p.set_defaults(func=run)
 

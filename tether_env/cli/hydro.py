@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import logging
 import sys
 from pathlib import Path
@@ -11,8 +12,10 @@ import numpy as np
 from tether_env.cli.common import (
     add_floater_args,
     add_json_flag,
+    count,
     emit,
     floater_from_args,
+    plot_file,
     positive,
 )
 from tether_env.errors import TetherEnvError
@@ -24,9 +27,10 @@ def register(sub) -> None:
     hsub = p.add_subparsers(dest="hydro_command", required=True)
     b = hsub.add_parser("build", help="run Capytaine and write the NetCDF database")
     add_floater_args(b)
-    b.add_argument("--output", type=Path, default=None,
+    b.add_argument("--output", type=output_file, default=None,
                    help="output file (default: the packaged database of the floater)")
-    b.add_argument("--n-omega", type=int, default=None, help="number of frequencies")
+    b.add_argument("--n-omega", type=count("--n-omega", 4, MAX_N_OMEGA), default=None,
+                   help=f"number of frequencies (4 to {MAX_N_OMEGA})")
     b.add_argument("--omega-max", type=positive("--omega-max"), default=None, help="rad/s")
     b.add_argument("--panel-size", type=positive("--panel-size"), default=None, help="m")
     add_json_flag(b)
@@ -38,13 +42,29 @@ def register(sub) -> None:
                                       "(default: the floater's, spm 1-20, tlspar 0.5-12)")
     m.add_argument("--tol", type=positive("--tol"), default=0.05,
                    help="relative error allowed per term (default 0.05)")
-    m.add_argument("--max-order", type=int, default=10, help="largest SISO order per term")
+    m.add_argument("--max-order", type=count("--max-order", 1, 40), default=10,
+                   help="largest SISO order per term (1 to 40)")
     m.add_argument("--max-pole", type=positive("--max-pole"), default=1000.0,
                    help="fastest pole allowed, rad/s")
-    m.add_argument("--plot", type=Path, default=None, metavar="FILE.png",
+    m.add_argument("--plot", type=plot_file, default=None, metavar="FILE.png",
                    help="plot K(t) and the rebuilt A, B against the BEM ones")
     add_json_flag(m)
     m.set_defaults(func=run_memory)
+
+
+MAX_N_OMEGA = 4096
+
+
+def output_file(text: str) -> Path:
+    """argparse type of --output: a .nc file in an existing directory, not a directory."""
+    path = Path(text)
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"--output {text!r} is a directory; give a .nc file")
+    if path.suffix != ".nc":
+        raise argparse.ArgumentTypeError(f"--output {text!r} must end in .nc")
+    if not path.parent.is_dir():
+        raise argparse.ArgumentTypeError(f"--output {text!r}: no directory {str(path.parent)!r}")
+    return path
 
 
 def run_build(args) -> None:
@@ -53,7 +73,11 @@ def run_build(args) -> None:
     logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(message)s")
     cfg = floater_from_args(args)
     n = args.n_omega or cfg.bem.n_omega
-    omega = np.linspace(cfg.bem.omega_min, args.omega_max or cfg.bem.omega_max, n)
+    top = args.omega_max or cfg.bem.omega_max
+    if not top > cfg.bem.omega_min:
+        raise TetherEnvError(f"--omega-max {top:g} rad/s must exceed the floater's "
+                             f"bem.omega_min {cfg.bem.omega_min:g} rad/s")
+    omega = np.linspace(cfg.bem.omega_min, top, n)
     db = build_database(cfg, omega=omega, panel_size=args.panel_size, progress=not args.json)
     out = database.save(db, args.output or database.database_path(cfg))
     payload = {"path": str(out), "n_omega": n, "omega": [float(omega[0]), float(omega[-1])],
@@ -68,9 +92,9 @@ def run_memory(args) -> None:
 
     cfg = floater_from_args(args)
     db = database.load_for(cfg)
-    if args.max_order < 1:
-        raise TetherEnvError("--max-order must be at least 1")
     band = tuple(args.band) if args.band else radiation.wave_band(db)
+    if not band[0] < band[1]:
+        raise TetherEnvError(f"--band LO HI needs LO < HI, got {band[0]:g} {band[1]:g} rad/s")
     t0 = time.perf_counter()
     ss = radiation.fit_state_space(db, band, tol=args.tol, max_order=args.max_order,
                                    max_pole=args.max_pole)

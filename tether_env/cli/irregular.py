@@ -7,6 +7,7 @@ from tether_env.cli.common import (
     add_json_flag,
     add_model_args,
     count,
+    duration,
     emit,
     floater_from_args,
     model_from_args,
@@ -14,6 +15,8 @@ from tether_env.cli.common import (
     positive,
 )
 from tether_env.cli.stability import add_plot_arg, plot_path
+from tether_env.dynamics.budget import MAX_FLOATERS
+from tether_env.waves.synthesis import MAX_COMPONENTS
 
 SPECTRA = ("jonswap", "pm", "bretschneider", "issc")
 
@@ -33,11 +36,11 @@ def register(sub) -> None:
                    help="mean period (s), bretschneider/issc instead of --tp")
     p.add_argument("--gamma", type=positive("--gamma"), default=None,
                    help="JONSWAP peak enhancement (default 3.3)")
-    p.add_argument("--duration", type=positive("--duration"), default=1200.0, help="s")
+    p.add_argument("--duration", type=duration(), default=1200.0, help="s")
     p.add_argument("--seed", type=count("--seed", 0), default=0)
-    p.add_argument("--seeds", type=count("--seeds", 1), default=1, metavar="K",
+    p.add_argument("--seeds", type=count("--seeds", 1, MAX_FLOATERS), default=1, metavar="K",
                    help="realisations (seeds SEED..SEED+K-1) in one batch, spectra pooled")
-    p.add_argument("--components", type=count("--components", 1), default=800,
+    p.add_argument("--components", type=count("--components", 1, MAX_COMPONENTS), default=800,
                    help="wave components per realisation (default 800: the cross-spectral "
                         "RAO needs a dense line spectrum near sharp resonances)")
     p.add_argument("--discard", type=non_negative("--discard"), default=60.0,

@@ -6,11 +6,15 @@ from tether_env.cli.common import (
     add_floater_args,
     add_json_flag,
     add_model_args,
+    duration,
     emit,
     events_payload,
     floater_from_args,
     model_from_args,
+    non_negative,
+    plot_file,
     positive,
+    seed_arg,
 )
 
 UNITS = {"pitch": "rad", "surge": "m", "heave": "m", "tether_angle": "rad", "tension": "N",
@@ -23,11 +27,11 @@ def register(sub) -> None:
     p.add_argument("--omega", type=positive("--omega"), required=True, help="rad/s")
     p.add_argument("--amplitude", type=positive("--amplitude"), required=True,
                    help="wave amplitude (m)")
-    p.add_argument("--duration", type=positive("--duration"), default=150.0, help="s")
-    p.add_argument("--ramp", type=float, default=10.0, help="wave ramp-in (s)")
-    p.add_argument("--seed", type=int, default=0, help="seed of the initial perturbation")
+    p.add_argument("--duration", type=duration(), default=150.0, help="s")
+    p.add_argument("--ramp", type=non_negative("--ramp"), default=10.0, help="wave ramp-in (s)")
+    seed_arg(p)
     add_model_args(p)
-    p.add_argument("--plot", metavar="FILE.png", default=None)
+    p.add_argument("--plot", type=plot_file, metavar="FILE.png", default=None)
     add_json_flag(p)
     p.set_defaults(func=run)
 

@@ -12,10 +12,12 @@ from tether_env.cli.common import (
     add_floater_args,
     add_json_flag,
     add_model_args,
+    duration,
     emit,
     floater_from_args,
     model_from_args,
-    positive,
+    plot_file,
+    seed_arg,
 )
 from tether_env.errors import ConfigError
 
@@ -49,6 +51,7 @@ def parse_range(name: str):
 
 def add_plot_arg(parser, what: str) -> None:
     parser.add_argument("--plot", nargs="?", const="", default=None, metavar="FILE.png",
+                        type=lambda text: text and plot_file(text),
                         help=f"write the {what} as PNG (default name FLOATER_{what}.png)")
 
 
@@ -74,7 +77,7 @@ def register(sub) -> None:
                    help="run the paper's test table in the time domain to mark the cases "
                         "(default when plotting)")
     p.add_argument("--no-simulate", dest="simulate", action="store_false")
-    p.add_argument("--duration", type=positive("--duration"), default=300.0,
+    p.add_argument("--duration", type=duration(), default=300.0,
                    help="duration of the simulated test cases and onset runs (s)")
     p.add_argument("--onset", type=parse_range("--onset"), default=None, metavar="W1,W2,...",
                    help="also bisect the time-domain onset amplitude at these frequencies")
@@ -82,7 +85,7 @@ def register(sub) -> None:
                    help="also the exact Floquet onset about the simulated periodic orbit "
                         "(second-order effects of the harmonic response included) at these "
                         "frequencies")
-    p.add_argument("--seed", type=int, default=0, help="seed of the initial perturbations")
+    seed_arg(p)
     add_plot_arg(p, "stability")
     add_json_flag(p)
     p.set_defaults(func=run)

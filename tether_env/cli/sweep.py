@@ -6,9 +6,11 @@ from tether_env.cli.common import (
     add_floater_args,
     add_json_flag,
     add_model_args,
+    duration,
     emit,
     floater_from_args,
     positive,
+    seed_arg,
 )
 from tether_env.cli.regular import result_payload
 from tether_env.cli.stability import add_plot_arg, parse_range, plot_path
@@ -45,8 +47,8 @@ def register(sub) -> None:
                    help="wave steepness H/lambda of the grid (finite-depth wavelength)")
     p.add_argument("--ablations", type=_ablations, default=(), metavar="nc,lm,...",
                    help="further models overlaid on --model (full, nc, lm, lmnc)")
-    p.add_argument("--duration", type=positive("--duration"), default=300.0, help="s")
-    p.add_argument("--seed", type=int, default=0, help="seed of the initial perturbations")
+    p.add_argument("--duration", type=duration(), default=300.0, help="s")
+    seed_arg(p)
     p.add_argument("--no-progress", dest="progress", action="store_false",
                    help="no progress bar on stderr")
     add_model_args(p)

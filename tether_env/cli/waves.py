@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import sys
 
-from tether_env.cli.common import add_json_flag, count, emit, non_negative, positive
+from tether_env.cli.common import add_json_flag, count, emit, non_negative, plot_file, positive
 from tether_env.experiments.figures import plot_sea
-from tether_env.waves import sea
+from tether_env.waves import sea, synthesis
 
 
 def register(sub) -> None:
@@ -36,14 +36,15 @@ def register(sub) -> None:
                    help="random seed (default 0)")
     p.add_argument("--dt", type=positive("--dt"), metavar="DT",
                    help="sampling interval (s); default Tp/40 (record: its own)")
-    p.add_argument("--components", type=count("--components"), default=200, metavar="N",
+    p.add_argument("--components", type=count("--components", 1, synthesis.MAX_COMPONENTS),
+                   default=200, metavar="N",
                    help="number of wave components (default 200)")
     p.add_argument("--rayleigh", action="store_true",
                    help="Rayleigh-distributed amplitudes instead of deterministic ones")
     p.add_argument("--no-jitter", dest="jitter", action="store_false",
                    help="component frequencies at the bin centres (repeats after 2 pi/dw)")
-    p.add_argument("--plot", metavar="FILE.png", help="plot target vs estimated spectrum and "
-                                                      "the elevation series")
+    p.add_argument("--plot", type=plot_file, metavar="FILE.png",
+                   help="plot target vs estimated spectrum and the elevation series")
     add_json_flag(p)
     p.set_defaults(func=run)
 

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
 from tether_env.config import geometry
 from tether_env.config.geometry import Section
-from tether_env.config.schema import build, resolve_yaml
+from tether_env.config.schema import build, read_yaml, resolve_yaml
 from tether_env.constants import GRAVITY, RHO_WATER
 from tether_env.errors import ConfigError
 
@@ -124,19 +123,34 @@ class FloaterConfig:
         The draft changes by (T - T0)/(rho g A_w), the tether length by the opposite amount;
         the water depth stays. Raises ConfigError if the new draft leaves the hull.
         """
-        if not pretension > 0:
+        if not (math.isfinite(pretension) and pretension > 0):
             raise ConfigError(f"--pretension must be positive, got {pretension!r} N")
         delta = (pretension - self.tether.pretension) / (self.rho * self.g * self.waterplane_area)
         draft = self.draft + delta
         if not 0 < draft < self.height:
             raise ConfigError(
-                f"--pretension {pretension} N needs a draft of {draft:.4f} m, outside the hull"
+                f"--pretension {pretension:g} N needs a draft of {draft:.4f} m, outside the hull"
             )
+        if abs(delta) > DRAFT_TOLERANCE * self.draft:
+            raise ConfigError(
+                f"--pretension {pretension:g} N moves the draft from {self.draft:.4g} m to "
+                f"{draft:.4g} m, more than the {DRAFT_TOLERANCE:.0%} within which the "
+                f"floater's hydro database holds (pretension {self._pretension_band()})")
         tether = dataclasses.replace(self.tether, length=self.tether.length - delta,
                                      pretension=pretension)
         cfg = dataclasses.replace(self, draft=draft, tether=tether)
-        validate(cfg)
+        try:
+            validate(cfg)
+        except ConfigError as exc:
+            raise ConfigError(f"--pretension {pretension:g} N gives an invalid installation: "
+                              f"{exc}") from None
         return cfg
+
+    def _pretension_band(self) -> str:
+        """The pretensions (N) that keep the draft within DRAFT_TOLERANCE, as text."""
+        shift = DRAFT_TOLERANCE * self.draft * self.rho * self.g * self.waterplane_area
+        lo, hi = self.tether.pretension - shift, self.tether.pretension + shift
+        return f"{max(lo, 0.0):.4g} to {hi:.4g} N"
 
 
 _POSITIVE = {
@@ -152,6 +166,12 @@ _NON_NEGATIVE = {
     "damping.pitch_ratio",
     "damping.surge_ratio", "damping.heave_ratio", "damping.hull_drag_coefficient",
 }
+
+
+# upper bounds of the integer sizes, checked before anything is allocated from them
+_MAX_COUNT = {"tether.segments": 1000, "damping.hull_strips": 1000, "bem.n_omega": 4096,
+              "bem.n_theta": 1000}
+DRAFT_TOLERANCE = 0.10  # relative draft change within which the floater's hydro database holds
 
 
 def _get(cfg, path: str):
@@ -170,6 +190,10 @@ def validate(cfg: FloaterConfig) -> None:
     for path in sorted(_NON_NEGATIVE):
         if _get(cfg, path) < 0:
             raise ConfigError(f"{src}: '{path}' must not be negative, got {_get(cfg, path)!r}")
+    for path, most in sorted(_MAX_COUNT.items()):
+        if _get(cfg, path) > most:
+            raise ConfigError(f"{src}: '{path}' = {_get(cfg, path)} is too large "
+                              f"(at most {most})")
     if not cfg.sections:
         raise ConfigError(f"{src}: 'sections' must list at least one cylinder section")
     for i, s in enumerate(cfg.sections):
@@ -210,10 +234,7 @@ def validate(cfg: FloaterConfig) -> None:
 def load_floater(name_or_path: str | Path) -> FloaterConfig:
     """Load and validate a floater from a built-in name (`spm`, `tlspar`) or a YAML path."""
     path = resolve_yaml(str(name_or_path), BUILTIN_DIR, "floater")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    data = read_yaml(path, "floater YAML")
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: the file must hold a mapping of floater fields")
     data = dict(data)

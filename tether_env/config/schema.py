@@ -12,7 +12,11 @@ import typing
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 from tether_env.errors import ConfigError
+
+MAX_INT = 10**9  # largest integer field accepted before the field's own bound is checked
 
 
 def _type_name(tp: Any) -> str:
@@ -70,13 +74,21 @@ def _convert(tp: Any, value: Any, path: str, source: str) -> Any:
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ConfigError(f"{source}: '{path}' must be a number, got {_kind(value)} {value!r}")
-        if not math.isfinite(value):
+        try:
+            number = float(value)
+        except OverflowError:
+            raise ConfigError(f"{source}: '{path}' is too large for a number "
+                              f"(about 10^{int(value.bit_length() * 0.30103)})") from None
+        if not math.isfinite(number):
             raise ConfigError(f"{source}: '{path}' must be finite, got {value!r}")
-        return float(value)
+        return number
     if tp is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(
                 f"{source}: '{path}' must be an integer, got {_kind(value)} {value!r}")
+        if abs(value) > MAX_INT:
+            raise ConfigError(f"{source}: '{path}' = {value:.3g} is out of range "
+                              f"(|value| <= {MAX_INT:.0e})")
         return value
     if tp is bool:
         if not isinstance(value, bool):
@@ -107,3 +119,32 @@ def resolve_yaml(name_or_path: str, directory: Path, what: str) -> Path:
         return builtin
     raise ConfigError(f"unknown {what} '{name_or_path}': not a built-in "
                       f"({', '.join(builtin_names(directory))}) nor a YAML file")
+
+
+MAX_YAML_BYTES = 1 << 20  # a config larger than 1 MiB is not a config
+
+
+def read_yaml(path: Path, what: str) -> Any:
+    """Parsed YAML of the UTF-8 file `path`; ConfigError naming the file otherwise (not
+    UTF-8, too large, nested too deeply, not YAML, numbers YAML cannot hold)."""
+    try:
+        size = path.stat().st_size
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read the {what} ({exc.strerror or exc})") from None
+    if size > MAX_YAML_BYTES:
+        raise ConfigError(f"{path}: {size} bytes is too large for a {what} "
+                          f"(at most {MAX_YAML_BYTES} bytes)")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(f"{path}: the {what} is not UTF-8 text (byte {exc.start})") from None
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read the {what} ({exc.strerror or exc})") from None
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    except RecursionError:
+        raise ConfigError(f"{path}: the {what} is nested too deeply") from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits, a bad date
+        raise ConfigError(f"{path}: a value YAML cannot hold ({exc})") from None

@@ -8,6 +8,7 @@ import numpy as np
 
 from tether_env.analysis.harmonics import Decay, decay_analysis
 from tether_env.config.floater import FloaterConfig
+from tether_env.dynamics.budget import check_duration, check_run
 from tether_env.dynamics.damping import morison_equivalent_ratio
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
@@ -33,11 +34,13 @@ def run_decay(cfg: FloaterConfig, pitch: float = 0.05, duration: float = 30.0,
               tether: str = "elastic", ablation: str = "full",
               model: FloaterModel | None = None, dt: float | None = None) -> DecayResult:
     """Release from theta2 = `pitch` rad, theta1 = lambda theta2, and analyse the decay."""
+    check_duration(duration)
     model = model or build_model(cfg, tether=tether, ablation=ablation, dt=dt)
+    n_steps = max(1, check_run(duration, model.dt, 1, RECORD_DT))
     sim = BatchSimulator(model, 1)
     sim.reset([0], state=model.mode_state(pitch, cfg), params=model.params_for(cfg))
     every = max(1, int(round(RECORD_DT / model.dt)))
-    rec = sim.advance(int(round(duration / model.dt)), record_every=every)[0]
+    rec = sim.advance(n_steps, record_every=every)[0]
     events = sim.events_of(0)
     if events.diverged:
         raise SimulationError("the decay run diverged (non-finite state or capsize)")

@@ -29,6 +29,7 @@ import numpy as np
 from tether_env.analysis import spectral
 from tether_env.analysis.linear import CHANNELS, LinearModel, linear_model
 from tether_env.config.floater import FloaterConfig
+from tether_env.dynamics.budget import check_duration, check_run
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError, WaveError
@@ -78,10 +79,11 @@ def run_irregular(cfg: FloaterConfig, spectrum, duration: float = 1200.0, seeds=
     seeds = tuple(int(s) for s in np.atleast_1d(seeds))
     if not seeds or any(s < 0 for s in seeds):
         raise WaveError("irregular runs need one or more non-negative integer seeds")
-    if not (np.isfinite(duration) and duration > 0):
-        raise WaveError(f"duration must be positive (s), got {duration}")
+    check_duration(duration)
+    synthesis.check_components(n_components)
     limits.check(spectrum, cfg.water_depth, cfg.g)
     model = model or build_model(cfg, tether=tether, ablation=ablation)
+    check_run(duration, model.dt, len(seeds), RECORD_DT)
     db = database.load_for(cfg)
     every = max(1, int(round(RECORD_DT / model.dt)))
     rec_dt = every * model.dt
@@ -123,6 +125,9 @@ def analyse_irregular(run: IrregularRun, lin: LinearModel | None = None,
     ys = np.transpose(run.series[:, i0:, :], (0, 2, 1))
     span = eta.shape[1] * run.dt
     seg = segment_duration if segment_duration is not None else min(200.0, span / 5)
+    if not 16 * run.dt <= seg <= span:
+        raise WaveError(f"--segment {seg:g} s must lie between 16 samples ({16 * run.dt:.3g} s) "
+                        f"and the analysed record ({span:.4g} s)")
     cs = spectral.cross_spectra(eta, ys, run.dt, seg)
     top = omega_max or min(float(max(c.omega.max() for c in run.components)),
                            float(lin.db.omega[-1]))

@@ -16,6 +16,7 @@ import numpy as np
 from tether_env.analysis.harmonics import harmonics, steady_window
 from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics import layout as L
+from tether_env.dynamics.budget import check_duration, check_floaters, check_run
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError
@@ -67,7 +68,9 @@ class RegularResult:
 
 def excitation_table(db, omega: float, amplitude: float, duration: float, ramp: float,
                      dt: float = TABLE_DT) -> np.ndarray:
-    """(n_t, 3) wave force/moment on the floater, F = r(t) Re(a X e^{-i w t}), every dt s."""
+    """(n_t, 3) wave force/moment on the floater, F = r(t) Re(a X e^{-i w t}), every dt s;
+    WaveError if `omega` lies outside the database's band."""
+    database.check_in_band(db, omega)
     comps = regular_components(amplitude, omega, db.water_depth, db.g)
     return excitation_series(comps, db, duration + 4 * dt, dt, ramp=ramp)
 
@@ -94,10 +97,15 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
     """Run every case of `cases` (RegularCase list) together; return their analyses.
     With `progress`, the batch advances in chunks behind a progress bar on stderr."""
     cases = list(cases)
+    check_seed(seed)
+    check_floaters(len(cases), "regular-wave cases in one batch")
+    check_duration(duration)
+    db = database.load_for(cfg)
     for case in cases:
         check_regular(case.amplitude, case.omega, cfg.water_depth)
+        database.check_in_band(db, case.omega)
     model = model or build_model(cfg, tether=tether, ablation=ablation, dt=dt)
-    db = database.load_for(cfg)
+    check_run(duration, model.dt, len(cases), RECORD_DT)
     sim = BatchSimulator(model, len(cases), table_dt=TABLE_DT)
     rng = np.random.default_rng(seed)
     for i, case in enumerate(cases):
@@ -108,10 +116,17 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
                   table=excitation_table(db, case.omega, case.amplitude, duration, ramp),
                   kinematics=strip_kinematics(model, comps, duration, ramp))
     every = max(1, int(round(RECORD_DT / model.dt)))
-    n_steps = int(round(duration / model.dt))
+    n_steps = max(1, int(round(duration / model.dt)))
     rec = advance_recorded(sim, n_steps, every, progress, label)
     t = np.arange(rec.shape[1]) * every * model.dt
     return [_analyse(case, t, rec[i], sim.events_of(i), model) for i, case in enumerate(cases)]
+
+
+def check_seed(seed) -> int:
+    """`seed` if it is a non-negative integer (numpy's generators take no other)."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise SimulationError(f"seed must be a non-negative integer, got {seed!r}")
+    return int(seed)
 
 
 def _analyse(case, t, series, events, model) -> RegularResult:

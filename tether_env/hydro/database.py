@@ -9,6 +9,7 @@ Capytaine's own export does, so the scipy NetCDF3 engine suffices.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -64,6 +65,17 @@ class HydroDatabase:
         return out
 
 
+def check_in_band(db: HydroDatabase, omega: float, what: str = "regular wave") -> None:
+    """WaveError if `omega` (rad/s) lies outside the database's frequency grid (a relative
+    1e-9 of slack at the ends): the excitation is unknown there."""
+    from tether_env.errors import WaveError
+
+    lo, hi = float(db.omega[0]), float(db.omega[-1])
+    if not (math.isfinite(omega) and lo * (1 - 1e-9) <= omega <= hi * (1 + 1e-9)):
+        raise WaveError(f"{what} at {omega:g} rad/s lies outside the hydro database's band "
+                        f"{lo:g}..{hi:g} rad/s (no excitation is known there)")
+
+
 def _interp_matrix(grid, values, omega):
     flat = values.reshape(len(grid), -1)
     return np.array([np.interp(omega, grid, flat[:, k]) for k in range(flat.shape[1])]).reshape(
@@ -113,12 +125,23 @@ def save(db: HydroDatabase, path: str | Path) -> Path:
     return path
 
 
-_REQUIRED = ("added_mass", "radiation_damping", "Froude_Krylov_force", "diffraction_force",
-             "hydrostatic_stiffness")
+_DIMS = {  # variable -> its dimensions and their lengths (n = the number of frequencies)
+    "added_mass": ("omega", "influenced_dof", "radiating_dof"),
+    "radiation_damping": ("omega", "influenced_dof", "radiating_dof"),
+    "Froude_Krylov_force": ("omega", "influenced_dof", "complex"),
+    "diffraction_force": ("omega", "influenced_dof", "complex"),
+    "hydrostatic_stiffness": ("influenced_dof", "radiating_dof"),
+}
+_SIZES = {"influenced_dof": 3, "radiating_dof": 3, "complex": 2}
+_ATTRS = ("water_depth", "draft", "cog_height", "rho", "g")  # positive finite numbers
+MAX_FREQUENCIES = 100_000
+MISMATCH = 0.10  # relative difference of depth, draft or geometry beyond which a database
+# belongs to another floater
 
 
 def load(path: str | Path) -> HydroDatabase:
-    """Read and validate a database file; a truncated or foreign file raises HydroDataError."""
+    """Read and validate a database file; a truncated, malformed or foreign file raises
+    HydroDataError naming the file and what is wrong."""
     path = Path(path)
     if not path.is_file():
         raise HydroDataError(f"hydrodynamic database not found: {path} "
@@ -131,18 +154,13 @@ def load(path: str | Path) -> HydroDatabase:
     if ds.attrs.get("format") != FORMAT_TAG:
         raise HydroDataError(f"{path}: not a tether_env hydrodynamic database "
                              f"(format attribute {ds.attrs.get('format')!r})")
-    missing = [v for v in _REQUIRED if v not in ds]
-    if missing:
-        raise HydroDataError(f"{path}: missing variable(s) {', '.join(missing)}")
-    if list(ds.influenced_dof.values) != list(DOFS):
-        raise HydroDataError(f"{path}: degrees of freedom must be {DOFS}")
-    omega = ds.omega.values.astype(float)
-    if omega.size < 4 or np.any(np.diff(omega) <= 0):
-        raise HydroDataError(f"{path}: omega must hold at least 4 increasing frequencies")
-    arrays = {v: ds[v].values for v in _REQUIRED}
-    for name, arr in arrays.items():
-        if not np.all(np.isfinite(arr)):
-            raise HydroDataError(f"{path}: '{name}' holds non-finite values")
+    attrs = {name: _positive_attr(ds, name, path) for name in _ATTRS}
+    omega = _frequencies(ds, path)
+    arrays = {name: _variable(ds, name, dims, omega.size, path) for name, dims in _DIMS.items()}
+    dofs = [str(d) for d in np.asarray(ds["influenced_dof"].values).ravel()]
+    if dofs != list(DOFS):
+        raise HydroDataError(f"{path}: degrees of freedom must be {', '.join(DOFS)}, "
+                             f"got {', '.join(dofs)}")
     fk = arrays["Froude_Krylov_force"]
     dif = arrays["diffraction_force"]
     return HydroDatabase(
@@ -152,11 +170,60 @@ def load(path: str | Path) -> HydroDatabase:
         froude_krylov=fk[..., 0] + 1j * fk[..., 1],
         diffraction=dif[..., 0] + 1j * dif[..., 1],
         hydrostatic_stiffness=arrays["hydrostatic_stiffness"],
-        water_depth=float(ds.attrs["water_depth"]), draft=float(ds.attrs["draft"]),
-        cog_height=float(ds.attrs["cog_height"]), rho=float(ds.attrs["rho"]),
-        g=float(ds.attrs["g"]), floater=str(ds.attrs.get("floater", "")),
-        attrs=dict(ds.attrs),
+        floater=str(ds.attrs.get("floater", "")), attrs=dict(ds.attrs), **attrs,
     )
+
+
+def _positive_attr(ds: xr.Dataset, name: str, path: Path) -> float:
+    """Global attribute `name` as a positive finite float."""
+    if name not in ds.attrs:
+        raise HydroDataError(f"{path}: missing attribute '{name}'")
+    raw = ds.attrs[name]
+    try:
+        value = float(np.asarray(raw).item())
+    except (TypeError, ValueError):
+        raise HydroDataError(f"{path}: attribute '{name}' must be a number, got {raw!r}"
+                             ) from None
+    if not (np.isfinite(value) and value > 0):
+        raise HydroDataError(f"{path}: attribute '{name}' must be positive and finite, "
+                             f"got {value!r}")
+    return value
+
+
+def _frequencies(ds: xr.Dataset, path: Path) -> np.ndarray:
+    """The omega coordinate (rad/s): finite, positive, increasing, 4 to MAX_FREQUENCIES."""
+    if "omega" not in ds.coords or ds["omega"].dims != ("omega",):
+        raise HydroDataError(f"{path}: missing the frequency coordinate 'omega'")
+    try:
+        omega = np.asarray(ds["omega"].values, dtype=float)
+    except (TypeError, ValueError):
+        raise HydroDataError(f"{path}: 'omega' must hold numbers (rad/s)") from None
+    if not 4 <= omega.size <= MAX_FREQUENCIES:
+        raise HydroDataError(f"{path}: 'omega' holds {omega.size} frequencies, needs 4 to "
+                             f"{MAX_FREQUENCIES}")
+    if not np.all(np.isfinite(omega)) or omega[0] <= 0 or np.any(np.diff(omega) <= 0):
+        raise HydroDataError(f"{path}: 'omega' must hold finite, positive, increasing "
+                             f"frequencies (rad/s)")
+    return omega
+
+
+def _variable(ds: xr.Dataset, name: str, dims: tuple, n_omega: int, path: Path) -> np.ndarray:
+    """Data variable `name` with exactly `dims` (sizes n_omega, 3, 2), finite floats."""
+    if name not in ds.data_vars:
+        raise HydroDataError(f"{path}: missing variable '{name}'")
+    var = ds[name]
+    if var.dims != dims:
+        raise HydroDataError(f"{path}: '{name}' has dimensions {var.dims}, expected {dims}")
+    want = tuple(n_omega if d == "omega" else _SIZES[d] for d in dims)
+    if var.shape != want:
+        raise HydroDataError(f"{path}: '{name}' has shape {var.shape}, expected {want}")
+    try:
+        arr = np.asarray(var.values, dtype=float)
+    except (TypeError, ValueError):
+        raise HydroDataError(f"{path}: '{name}' must hold numbers") from None
+    if not np.all(np.isfinite(arr)):
+        raise HydroDataError(f"{path}: '{name}' holds non-finite values")
+    return arr
 
 
 def database_path(cfg) -> Path:
@@ -170,5 +237,25 @@ def database_path(cfg) -> Path:
 
 
 def load_for(cfg) -> HydroDatabase:
-    """Load the database that belongs to floater config `cfg`."""
-    return load(database_path(cfg))
+    """Load the database of floater config `cfg`, checking that it belongs to it."""
+    path = database_path(cfg)
+    db = load(path)
+    check_belongs(db, cfg, path)
+    return db
+
+
+def check_belongs(db: HydroDatabase, cfg, path) -> None:
+    """HydroDataError unless depth, draft, CoG height and waterplane area of `db` agree with
+    floater `cfg` within MISMATCH (the drafts of --pretension variants stay well inside)."""
+    area = db.hydrostatic_stiffness[1, 1] / (db.rho * db.g)
+    pairs = (("water depth", db.water_depth, cfg.water_depth, "m"),
+             ("draft", db.draft, cfg.draft, "m"),
+             ("CoG height", db.cog_height, cfg.cog_height, "m"),
+             ("waterplane area", area, cfg.waterplane_area, "m^2"))
+    for what, theirs, ours, unit in pairs:
+        if not abs(theirs - ours) <= MISMATCH * abs(ours):
+            raise HydroDataError(
+                f"{path}: the database's {what} {theirs:.4g} {unit} differs from floater "
+                f"'{cfg.name}' ({cfg.source}): {ours:.4g} {unit} by more than "
+                f"{MISMATCH:.0%}; it belongs to another floater (set 'bem.database' or run "
+                f"`tether-env hydro build`)")

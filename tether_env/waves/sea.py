@@ -93,6 +93,21 @@ def _check_dt(dt: float, components) -> None:
                         f"rad/s is below the highest component {top:.3g} rad/s")
 
 
+MAX_SAMPLES = 50_000_000  # samples of one synthesised record
+MAX_WORK = 10_000_000_000  # samples x components of one record (about a minute)
+
+
+def _check_size(duration: float, dt: float, n_components: int) -> None:
+    """WaveError if the record (duration s at dt s) or its evaluation is too large."""
+    samples = duration / dt
+    if samples > MAX_SAMPLES:
+        raise WaveError(f"--duration {duration:g} s at --dt {dt:.3g} s is {samples:.3g} "
+                        f"samples, more than {MAX_SAMPLES:.0e}")
+    if samples * n_components > MAX_WORK:
+        raise WaveError(f"{samples:.3g} samples x {n_components} components is more than "
+                        f"{MAX_WORK:.0e} evaluations: fewer --components or a shorter record")
+
+
 def make_sea(kind: str, *, hs=None, tp=None, t1=None, gamma=None, path=None,
              depth: float | None = None, duration: float | None = None, seed: int = 0,
              dt: float | None = None, n_components: int = synthesis.DEFAULT_COMPONENTS,
@@ -113,6 +128,7 @@ def make_sea(kind: str, *, hs=None, tp=None, t1=None, gamma=None, path=None,
     dt = target.tp / SAMPLES_PER_PEAK_PERIOD if dt is None else dt
     _check_dt(dt, comps)
     duration = DEFAULT_DURATION if duration is None else duration
+    _check_size(duration, dt, comps.n)
     t = np.arange(int(round(duration / dt)) + 1) * dt
     eta = comps.elevation(t)
     payload = _statistics(eta, dt, comps)
@@ -138,6 +154,7 @@ def _record_sea(path, *, hs, tp, t1, gamma, depth, duration, dt, seed, g) -> Sea
     if not (math.isfinite(dt) and dt > 0):
         raise WaveError(f"--dt must be a positive time step (s), got {dt}")
     duration = rec_duration - rec_dt if duration is None else duration
+    _check_size(duration, dt, comps.n)
     t = np.arange(int(round(duration / dt)) + 1) * dt
     eta = comps.elevation(t)
     payload = _statistics(eta, dt, comps)

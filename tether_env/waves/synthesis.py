@@ -44,6 +44,7 @@ from tether_env.waves.spectra import RegularWave, read_csv_columns, read_netcdf
 
 DEFAULT_RAMP = 10.0  # s, half-cosine ramp of the wave at the start of a run
 DEFAULT_COMPONENTS = 200
+MAX_COMPONENTS = 100_000  # components of one sea (memory and time grow with it)
 DEFAULT_TAIL = 2e-3  # fraction of m0 left outside the synthesis band (1/4 below, 3/4 above)
 _BLOCK = 256  # samples between exact phasors of the uniform-grid evaluation
 _CHUNK_ELEMENTS = 1 << 21  # bound on the size of temporary (time x component) arrays
@@ -214,6 +215,14 @@ def discretise(spectrum, n_components: int = DEFAULT_COMPONENTS, rng=None, band=
     return omega, np.full(n_components, dw)
 
 
+def check_components(n) -> int:
+    """`n` if it is an integer from 1 to MAX_COMPONENTS (WaveError naming the bound)."""
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 1 <= n <= MAX_COMPONENTS:
+        raise WaveError(f"the number of wave components must be an integer from 1 to "
+                        f"{MAX_COMPONENTS}, got {n!r}")
+    return int(n)
+
+
 def synthesise(spectrum, rng: np.random.Generator, n_components: int = DEFAULT_COMPONENTS,
                depth: float | None = None, *, rayleigh: bool = False, jitter: bool = True,
                band=None, g: float = GRAVITY) -> WaveComponents:
@@ -224,6 +233,7 @@ def synthesise(spectrum, rng: np.random.Generator, n_components: int = DEFAULT_C
     """
     if isinstance(spectrum, RegularWave):
         return regular_components(spectrum.amplitude, spectrum.omega, depth, g)
+    check_components(n_components)
     if not isinstance(rng, np.random.Generator):
         raise WaveError("synthesis needs a numpy.random.Generator (e.g. "
                         "numpy.random.default_rng(seed)), never the global RNG")
