@@ -261,7 +261,7 @@ def check_omegas(lin: LinearModel, omega) -> np.ndarray:
         raise WaveError("wave frequencies must be positive numbers (rad/s)")
     if w.min() < lo * (1 - 1e-9) or w.max() > hi * (1 + 1e-9):
         raise WaveError(f"wave frequencies {w.min():g}..{w.max():g} rad/s leave the hydro "
-                        f"database's range {lo:g}..{hi:g} rad/s")
+                        f"database's band {lo:g}..{hi:g} rad/s (no excitation is known there)")
     return w
 
 

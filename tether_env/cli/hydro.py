@@ -12,6 +12,7 @@ import numpy as np
 from tether_env.cli.common import (
     add_floater_args,
     add_json_flag,
+    bounded,
     count,
     emit,
     floater_from_args,
@@ -40,11 +41,11 @@ def register(sub) -> None:
     m.add_argument("--band", type=positive("--band"), nargs=2, metavar=("LO", "HI"),
                    default=None, help="wave band for the fit errors, rad/s "
                                       "(default: the floater's, spm 1-20, tlspar 0.5-12)")
-    m.add_argument("--tol", type=positive("--tol"), default=0.05,
+    m.add_argument("--tol", type=bounded("--tol", 1.0, unit=""), default=0.05,
                    help="relative error allowed per term (default 0.05)")
     m.add_argument("--max-order", type=count("--max-order", 1, 40), default=10,
                    help="largest SISO order per term (1 to 40)")
-    m.add_argument("--max-pole", type=positive("--max-pole"), default=1000.0,
+    m.add_argument("--max-pole", type=bounded("--max-pole", 1e6, unit="rad/s"), default=1000.0,
                    help="fastest pole allowed, rad/s")
     m.add_argument("--plot", type=plot_file, default=None, metavar="FILE.png",
                    help="plot K(t) and the rebuilt A, B against the BEM ones")

@@ -31,9 +31,11 @@ def check_run(duration: float, dt: float, n_floaters: int = 1, record_dt: float 
     """The number of steps of a run of `duration` s at step `dt` s for `n_floaters`, after
     checking every bound of this module (ConfigError naming the bound otherwise)."""
     check_duration(duration, what)
-    if not (math.isfinite(dt) and 0 < dt <= duration):
-        raise ConfigError(f"the step --dt must be positive and at most the {what} "
-                          f"{duration:g} s, got {dt!r} s")
+    if not (math.isfinite(dt) and dt > 0):
+        raise ConfigError(f"the step --dt must be positive (s), got {dt!r}")
+    if dt > duration:
+        raise ConfigError(f"the {what} {duration:g} s is shorter than one integration step "
+                          f"({dt:.3g} s)")
     steps = duration / dt
     if steps > MAX_STEPS:
         raise ConfigError(f"a {duration:g} s run at the step {dt:.3g} s takes {steps:.3g} "

@@ -36,10 +36,15 @@ from tether_env.errors import SimulationError, WaveError
 from tether_env.experiments.progress import advance_recorded
 from tether_env.hydro import database
 from tether_env.waves import limits, synthesis
-from tether_env.waves.excitation import elevation_series, excitation_series
+from tether_env.waves.excitation import (
+    elevation_series,
+    excitation_series,
+    fraction_outside,
+)
 
 TABLE_DT = 0.005  # s
 RECORD_DT = 0.005  # s, target record spacing
+MAX_DROPPED = 0.5  # largest fraction of m0 outside the database's band (dropped, reported)
 DISCARD = 60.0  # s, transient dropped before the analysis
 BAND = (0.8, 1.2)  # sub-harmonic band, fractions of the pitch natural frequency
 COHERENCE_MIN = 0.95
@@ -49,7 +54,9 @@ UNITS = {"pitch": "rad", "surge": "m", "heave": "m", "tether_angle": "rad", "ten
          "response_spectrum": "(channel unit)^2 s/rad",
          "spectral_rao": "channel unit per m of wave amplitude (pitch rad/m, tension N/m)",
          "coherence": "1", "band": "rad/s", "energy": "(channel unit)^2",
-         "duration": "s", "discard": "s", "dt": "s", "hs": "m", "tp": "s"}
+         "duration": "s", "discard": "s", "dt": "s", "hs": "m", "tp": "s",
+         "m0_dropped_fraction": "1, largest over the seeds: the sea's m0 outside the hydro "
+                                "database's band, dropped (no excitation there)"}
 
 
 @dataclass
@@ -93,6 +100,10 @@ def run_irregular(cfg: FloaterConfig, spectrum, duration: float = 1200.0, seeds=
         c = synthesis.synthesise(spectrum, np.random.default_rng(s), n_components,
                                  depth=cfg.water_depth, g=cfg.g)
         comps.append(c)
+        if fraction_outside(c, db.omega) > MAX_DROPPED:
+            raise WaveError(f"{fraction_outside(c, db.omega):.1%} of the sea's m0 (seed {s}) "
+                            f"lies outside the hydro database's band {db.omega[0]:g}.."
+                            f"{db.omega[-1]:g} rad/s; at most {MAX_DROPPED:.0%} can be dropped")
         table = excitation_series(c, db, duration + 4 * TABLE_DT, TABLE_DT, ramp=ramp)
         sim.reset([i], state=model.rest_state(), table=table)
     n_total = max(1, int(round(duration / model.dt)) // every) * every
@@ -161,6 +172,7 @@ def analyse_irregular(run: IrregularRun, lin: LinearModel | None = None,
         "tp": float(getattr(run.spectrum, "tp", np.nan)),
         "duration": float(run.time[-1] + run.dt), "discard": float(discard), "dt": run.dt,
         "hs_record": float(4 * np.std(eta)),
+        "m0_dropped_fraction": max(fraction_outside(c, lin.db.omega) for c in run.components),
         "segment_duration": cs.segment_duration, "segments": cs.n_segments,
         "statistics": stats,
         "spectra": {"omega": w, "wave": s_eta,

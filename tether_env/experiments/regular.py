@@ -102,8 +102,8 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
     check_duration(duration)
     db = database.load_for(cfg)
     for case in cases:
-        check_regular(case.amplitude, case.omega, cfg.water_depth)
         database.check_in_band(db, case.omega)
+        check_regular(case.amplitude, case.omega, cfg.water_depth)
     model = model or build_model(cfg, tether=tether, ablation=ablation, dt=dt)
     check_run(duration, model.dt, len(cases), RECORD_DT)
     sim = BatchSimulator(model, len(cases), table_dt=TABLE_DT)

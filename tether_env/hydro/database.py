@@ -252,10 +252,11 @@ def check_belongs(db: HydroDatabase, cfg, path) -> None:
              ("draft", db.draft, cfg.draft, "m"),
              ("CoG height", db.cog_height, cfg.cog_height, "m"),
              ("waterplane area", area, cfg.waterplane_area, "m^2"))
-    for what, theirs, ours, unit in pairs:
-        if not abs(theirs - ours) <= MISMATCH * abs(ours):
-            raise HydroDataError(
-                f"{path}: the database's {what} {theirs:.4g} {unit} differs from floater "
-                f"'{cfg.name}' ({cfg.source}): {ours:.4g} {unit} by more than "
-                f"{MISMATCH:.0%}; it belongs to another floater (set 'bem.database' or run "
-                f"`tether-env hydro build`)")
+    wrong = [f"{what} {theirs:.4g} {unit} against {ours:.4g} {unit}"
+             for what, theirs, ours, unit in pairs
+             if not abs(theirs - ours) <= MISMATCH * abs(ours)]
+    if wrong:
+        raise HydroDataError(
+            f"{path}: belongs to another floater than '{cfg.name}' ({cfg.source}): its "
+            f"{'; '.join(wrong)} differ by more than {MISMATCH:.0%} (set 'bem.database' or "
+            f"run `tether-env hydro build`)")

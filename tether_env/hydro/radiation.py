@@ -31,10 +31,12 @@ which removes the ripple and changes B only near w_cut. Default: no taper.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from tether_env.errors import ConfigError
 from tether_env.hydro.database import HydroDatabase
 
 DOF_NAMES = ("surge", "heave", "pitch")
@@ -503,6 +505,21 @@ def _fit_term(omega, a_rel, b, band, scale_a, scale_b, tol, max_order, max_pole,
     return best
 
 
+MAX_ORDER = 40  # largest SISO order of one term
+MAX_POLE = 1.0e6  # rad/s, fastest pole that may be asked for
+
+
+def _check_fit_options(tol: float, max_order: int, max_pole: float) -> None:
+    """ConfigError unless 0 < tol <= 1, 1 <= max_order <= MAX_ORDER, 0 < max_pole <= MAX_POLE."""
+    if not (math.isfinite(tol) and 0 < tol <= 1):
+        raise ConfigError(f"--tol must be above 0 and at most 1, got {tol!r}")
+    if not 1 <= max_order <= MAX_ORDER:
+        raise ConfigError(f"--max-order must be from 1 to {MAX_ORDER}, got {max_order!r}")
+    if not (math.isfinite(max_pole) and 0 < max_pole <= MAX_POLE):
+        raise ConfigError(f"--max-pole must be above 0 and at most {MAX_POLE:g} rad/s, "
+                          f"got {max_pole!r}")
+
+
 def fit_state_space(db: HydroDatabase, omega_band: tuple[float, float], tol: float = 0.05,
                     max_order: int = 10, max_pole: float = 1000.0,
                     omega_cut: float | str | None = "auto", a_inf: np.ndarray | None = None,
@@ -520,6 +537,7 @@ def fit_state_space(db: HydroDatabase, omega_band: tuple[float, float], tol: flo
     times its scale. Poles are kept stable (reflected) and |p| <= max_pole (rad/s).
     A(inf) defaults to the symmetrised `added_mass_infinity` value.
     """
+    _check_fit_options(tol, max_order, max_pole)
     cut = resolve_cut(db, omega_cut)
     if a_inf is None:
         a_inf = _symmetric(added_mass_infinity(db, omega_cut=cut).value)
@@ -527,8 +545,8 @@ def fit_state_space(db: HydroDatabase, omega_band: tuple[float, float], tol: flo
     omega = db.omega[keep]
     band = (omega >= omega_band[0]) & (omega <= omega_band[1])
     if band.sum() < 3:
-        raise ValueError(f"omega_band {omega_band} holds fewer than 3 database frequencies "
-                         f"below omega_cut = {cut:.3g} rad/s")
+        raise ConfigError(f"--band {omega_band[0]:g} {omega_band[1]:g} rad/s holds fewer than "
+                          f"3 database frequencies below omega_cut = {cut:.3g} rad/s")
     a_rel = _symmetric(db.added_mass[keep]) - a_inf
     b = _symmetric(db.radiation_damping[keep])
     terms, blocks, notes = [], [], []

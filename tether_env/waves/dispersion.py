@@ -44,6 +44,8 @@ def wavenumber(omega, depth: float | None = None, g: float = GRAVITY) -> np.ndar
     y = w**2 * depth / g
     with np.errstate(divide="ignore", invalid="ignore"):
         x = np.where(y > 0, y / (1.0 - np.exp(-(y**1.25))) ** 0.4, 0.0)
+    # very long waves (y below ~1e-13): 1 - exp rounds to 0; there x = sqrt(y) (shallow water)
+    x = np.where(np.isfinite(x), x, np.sqrt(y))
     for _ in range(50):
         t = np.tanh(x)
         step = (x * t - y) / (t + x * (1.0 - t * t) + (x == 0))

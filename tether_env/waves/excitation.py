@@ -55,6 +55,15 @@ def _same_depth(a, b) -> bool:
     return abs(a - b) <= 0.01 * b
 
 
+def fraction_outside(components: WaveComponents, grid) -> float:
+    """Fraction of the components' m0 outside the frequencies `grid` (rad/s) of a hydro
+    database, where they get no excitation (0 for a calm sea)."""
+    if not components.m0 > 0:
+        return 0.0
+    outside = (components.omega < grid[0]) | (components.omega > grid[-1])
+    return 0.5 * float(np.sum(components.amplitude[outside] ** 2)) / components.m0
+
+
 def excitation_coefficients(components: WaveComponents, db) -> np.ndarray:
     """Complex force amplitudes a_i X(w_i), (n, 3) in N and N m (surge, heave, pitch).
 
@@ -69,8 +78,7 @@ def excitation_coefficients(components: WaveComponents, db) -> np.ndarray:
                         f"database is for {depth} m: synthesise with depth=db.water_depth")
     grid = getattr(db, "omega", None)
     if grid is not None and components.m0 > 0:
-        outside = (components.omega < grid[0]) | (components.omega > grid[-1])
-        lost = 0.5 * float(np.sum(components.amplitude[outside] ** 2)) / components.m0
+        lost = fraction_outside(components, grid)
         if lost > 0.01:
             warnings.warn(f"{100 * lost:.1f} % of the sea's energy lies outside the hydro "
                           f"database's {grid[0]:g}-{grid[-1]:g} rad/s: no excitation there",

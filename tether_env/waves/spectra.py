@@ -53,11 +53,15 @@ class Spectrum(Protocol):
     def support(self) -> tuple[float, float]: ...  # rad/s
 
 
+MAX_PERIOD = 3600.0  # s, longest wave period accepted (swell stays below ~30 s)
+MAX_OMEGA = 1000.0  # rad/s, highest regular-wave frequency accepted
+
+
 def _check_hs_tp(hs: float, tp: float) -> None:
     if not (math.isfinite(hs) and hs >= 0):
         raise WaveError(f"Hs must be a non-negative height in m, got {hs}")
-    if not (math.isfinite(tp) and tp > 0):
-        raise WaveError(f"Tp must be a positive period in s, got {tp}")
+    if not (math.isfinite(tp) and 0 < tp <= MAX_PERIOD):
+        raise WaveError(f"Tp must be a positive period of at most {MAX_PERIOD:g} s, got {tp}")
 
 
 def _pm_density(omega, hs: float, tp: float) -> np.ndarray:
@@ -173,8 +177,9 @@ class RegularWave:
     def __post_init__(self):
         if not (math.isfinite(self.amplitude) and self.amplitude >= 0):
             raise WaveError(f"wave amplitude must be non-negative (m), got {self.amplitude}")
-        if not (math.isfinite(self.omega) and self.omega > 0):
-            raise WaveError(f"wave frequency must be positive (rad/s), got {self.omega}")
+        if not (math.isfinite(self.omega) and 2 * math.pi / MAX_PERIOD <= self.omega <= MAX_OMEGA):
+            raise WaveError(f"wave frequency must be from {2 * math.pi / MAX_PERIOD:.3g} to "
+                            f"{MAX_OMEGA:g} rad/s, got {self.omega}")
 
     @classmethod
     def from_hs_tp(cls, hs: float, tp: float) -> RegularWave:
