@@ -17,7 +17,9 @@ def emit(args, payload: dict, human: str) -> None:
     if getattr(args, "json", False):
         sys.stdout.write(json.dumps(to_jsonable(payload), allow_nan=False) + "\n")
     else:
-        sys.stdout.write(human.rstrip("\n") + "\n")
+        text = human.rstrip("\n") + "\n"
+        # file names that are not valid UTF-8 reach Python as surrogates: print them escaped
+        sys.stdout.write(text.encode("utf-8", "backslashreplace").decode("utf-8"))
 
 
 def add_json_flag(parser) -> None:

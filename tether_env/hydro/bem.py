@@ -14,7 +14,7 @@ import numpy as np
 
 from tether_env.config import geometry
 from tether_env.config.floater import FloaterConfig
-from tether_env.errors import TetherEnvError
+from tether_env.errors import ConfigError, TetherEnvError
 from tether_env.hydro.database import HydroDatabase
 
 LOG = logging.getLogger(__name__)
@@ -80,11 +80,25 @@ def _revolve(cpt, profile_rz: np.ndarray, n_theta: int):
     return cpt.RotationSymmetricMesh(wedge=wedge, n=n_theta)
 
 
+MAX_PANELS = 20_000  # hull and lid panels; the dense BEM matrices grow as their square
+
+
+def estimated_panels(cfg: FloaterConfig, panel_size: float, n_theta: int) -> int:
+    """An upper estimate of the hull and lid panels at `panel_size` (m), from the profile's
+    length (the draft plus every radius, twice), before anything is meshed."""
+    radii = sum(s.diameter / 2 for s in cfg.sections)
+    return int(np.ceil((cfg.draft + 2 * radii) / panel_size + len(cfg.sections) + 2)) * n_theta
+
+
 def make_body(cfg: FloaterConfig, panel_size: float | None = None, n_theta: int | None = None):
     """Capytaine FloatingBody of the wetted hull with Surge, Heave, Pitch about the CoG."""
-    cpt = _capytaine()
     size = panel_size or cfg.bem.panel_size
     nth = n_theta or cfg.bem.n_theta
+    n = estimated_panels(cfg, size, nth)
+    if n > MAX_PANELS:
+        raise ConfigError(f"panel size {size:g} m with {nth} panels around gives about {n} "
+                          f"panels, more than {MAX_PANELS}: use a larger --panel-size")
+    cpt = _capytaine()
     profile = wetted_profile(cfg, size)
     mesh = _revolve(cpt, profile, nth)
     r_wl = profile[0, 0]
