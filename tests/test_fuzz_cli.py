@@ -425,3 +425,18 @@ def test_valid_commands_still_succeed_with_finite_physics():
     assert waves["hs_spectrum"] == 0.02
     assert 0.015 < waves["hs_series"] < 0.025
     assert ok_json(["envs"])["envs"]
+
+
+@pytest.mark.parametrize("changes, words", [
+    ({"tether__axial_stiffness": 1e308}, "out of range"),
+    ({"damping__pitch_ratio": 1e3}, "fraction of critical"),
+    ({"pitch_inertia": 1e30}, "pitch_inertia"),
+    ({"pitch_inertia": 1e-300}, "pitch_inertia"),
+    ({"tether__segments": 1_000_000}, "at most 1000"),
+    ({"bem__n_omega": 10**12}, "out of range"),
+])
+def test_absurd_yaml_numbers_are_config_errors(floater_yaml, changes, words):
+    path = floater_yaml("spm", **changes)
+    with pytest.raises(ConfigError, match=words):
+        load_floater(path)
+    assert str(path) in error_line(["info", str(path)])

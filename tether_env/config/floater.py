@@ -181,6 +181,43 @@ def _get(cfg, path: str):
     return obj
 
 
+MAX_MAGNITUDE = 1e15  # largest magnitude of any number (SI units): products stay finite
+MAX_DAMPING_RATIO = 10.0  # fractions of critical (1 is already critically damped)
+
+
+def _numbers(obj, prefix: str = ""):
+    """(dotted path, value) of every number of a config dataclass, nested ones included."""
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        path = f"{prefix}{f.name}"
+        if dataclasses.is_dataclass(value):
+            yield from _numbers(value, path + ".")
+        elif isinstance(value, tuple):
+            for i, item in enumerate(value):
+                yield from _numbers(item, f"{path}[{i}].")
+        elif isinstance(value, (int, float)) and not isinstance(value, bool):
+            yield path, value
+
+
+def _check_magnitudes(cfg: FloaterConfig) -> None:
+    """ConfigError for numbers beyond MAX_MAGNITUDE, damping ratios beyond
+    MAX_DAMPING_RATIO and a pitch inertia outside what the hull's size allows."""
+    src = cfg.source
+    for path, value in _numbers(cfg):
+        if abs(value) > MAX_MAGNITUDE:
+            raise ConfigError(f"{src}: '{path}' = {value:.3g} is out of range "
+                              f"(|value| <= {MAX_MAGNITUDE:.0e} in SI units)")
+        if path.endswith("_ratio") and value > MAX_DAMPING_RATIO:
+            raise ConfigError(f"{src}: '{path}' = {value:.3g} is out of range (a fraction of "
+                              f"critical, at most {MAX_DAMPING_RATIO:g})")
+    size = max(s.diameter for s in cfg.sections) ** 2 + geometry.total_height(cfg.sections) ** 2
+    lo, hi = 1e-6 * cfg.mass * size, 10.0 * cfg.mass * size
+    if not lo <= cfg.pitch_inertia <= hi:
+        raise ConfigError(f"{src}: 'pitch_inertia' {cfg.pitch_inertia:.4g} kg m^2 is not "
+                          f"possible for {cfg.mass:.4g} kg in this hull (allowed {lo:.3g} to "
+                          f"{hi:.3g} kg m^2: 1e-6 to 10 times mass x (D^2 + H^2))")
+
+
 def validate(cfg: FloaterConfig) -> None:
     """Raise ConfigError naming the field and file if `cfg` is not a physical floater."""
     src = cfg.source
@@ -201,6 +238,7 @@ def validate(cfg: FloaterConfig) -> None:
             if not getattr(s, name) > 0:
                 raise ConfigError(f"{src}: 'sections[{i}].{name}' must be positive, "
                                   f"got {getattr(s, name)!r}")
+    _check_magnitudes(cfg)
     if cfg.damping.model not in ("linear", "morison"):
         raise ConfigError(f"{src}: 'damping.model' must be 'linear' or 'morison', "
                           f"got {cfg.damping.model!r}")
