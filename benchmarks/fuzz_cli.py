@@ -338,6 +338,20 @@ def run_case(argv: list[str], work: Path, limit: float) -> dict:
     return row
 
 
+def warm_up() -> None:
+    """Import and load (numba cache) what the commands use, once, before forking: each
+    child then starts warm. Only serial kernels run here, so no threads are forked."""
+    import contextlib
+    import io
+
+    for argv in (["info", "spm"], ["rao", "spm", "--omegas", "5:6:1"],
+                 ["regular", "spm", "--omega", "8", "--amplitude", "0.005", "--duration", "1"],
+                 ["waves", "--spectrum", "jonswap", "--hs", "0.02", "--tp", "1",
+                  "--duration", "10"]):
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            main(argv)
+
+
 def main_fuzz() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cases", type=int, default=300)
@@ -345,8 +359,10 @@ def main_fuzz() -> None:
     ap.add_argument("--limit", type=float, default=20.0, help="seconds per case")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--show", action="store_true", help="print every failing case")
+    ap.add_argument("--log", help="append one JSON line per case to this file as it runs")
     opts = ap.parse_args()
     rng = random.Random(opts.seed)
+    warm_up()
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
         cases = make_cases(rng, tmp, opts.cases)
@@ -357,6 +373,10 @@ def main_fuzz() -> None:
         for i, argv in enumerate(cases):
             rows.append(run_case(argv, work, opts.limit))
             r = rows[-1]
+            if opts.log:
+                with open(opts.log, "a") as log:
+                    log.write(json.dumps({k: r.get(k) for k in ("outcome", "cause", "wall",
+                                                                "argv")}) + "\n")
             if r["outcome"] != "ok" and opts.show:
                 print(f"[{i}] {r['outcome']} {r.get('cause')} :: {argv}\n   "
                       f"{r['stderr'].strip().splitlines()[-1:] }", file=sys.stderr)

@@ -73,7 +73,7 @@ def error_line(argv: list[str]) -> str:
 
 
 # --- generated values ---------------------------------------------------------------------
-NOT_NUMBERS = st.sampled_from(["nan", "inf", "-inf", "abc", "", "1e400", "0x10", "1,2", "--"])
+NOT_NUMBERS = st.sampled_from(["nan", "inf", "-inf", "abc", "", "1e400", "0x10", "1;2", "--"])
 HUGE = st.sampled_from(["1e308", "1e30", "99999999999999999999999", "1" * 400])
 NEGATIVE = st.floats(max_value=0.0, allow_nan=False, allow_infinity=False).map(repr)
 ANY_NUMBER = st.one_of(NOT_NUMBERS, HUGE, NEGATIVE,
