@@ -317,7 +317,9 @@ def test_mutated_hydro_database(paths, data, base, kind):
 # --- the known faults of issue 10, and what valid input still gives ------------------------
 @pytest.mark.parametrize("argv, words", [
     (["regular", "spm", "--omega", "0.5", "--amplitude", "0.001"], "band"),
-    (["regular", "spm", "--omega", "8", "--amplitude", "0.005", "--dt", "1e-12"], "steps"),
+    (["regular", "spm", "--omega", "8", "--amplitude", "0.005", "--dt", "1e-12"], "--dt"),
+    (["irregular", "spm", "--spectrum", "jonswap", "--hs", "0.01", "--tp", "1", "--duration",
+      "30", "--dt", "1e-6", "--no-progress"], "default step"),
     (["regular", "spm", "--omega", "8", "--amplitude", "0.005", "--duration", "1e9"], "20000"),
     (["regular", "spm", "--omega", "8", "--amplitude", "0.005", "--duration", "1e-6"],
      "shorter than one"),

@@ -29,6 +29,7 @@ ABLATIONS = {  # name -> (hydrostatics follow the floater, linear mooring)
 }
 TETHERS = {"rigid": L.TETHER_RIGID, "elastic": L.TETHER_ELASTIC, "lumped": L.TETHER_LUMPED}
 RADIATION = ("memory", "constant")
+MIN_DT_FRACTION = 1e-3  # smallest --dt accepted, as a fraction of the model's default step
 HYDROSTATICS = {"pitched": L.HYDRO_PITCHED, "heave": L.HYDRO_HEAVE}  # of the following models
 
 
@@ -311,9 +312,13 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
         matrix = np.diag([0.0, damping.matrix[1, 1], 0.0]) + extra
     damping = dataclasses.replace(damping, matrix=matrix)
     axial = tether != "rigid" or ABLATIONS[ablation][1]
-    dt = dt or default_dt(cfg, mass, fastest, axial)
+    auto = default_dt(cfg, mass, fastest, axial)
     if tether == "lumped":
-        dt = min(dt, lumped_dt(cfg))
+        auto = min(auto, lumped_dt(cfg))
+    if dt and not dt >= MIN_DT_FRACTION * auto:
+        raise ConfigError(f"--dt {dt:.3g} s is below {MIN_DT_FRACTION:g} of the default step "
+                          f"{auto:.3g} s of this model: it would only cost time")
+    dt = min(dt, lumped_dt(cfg)) if dt and tether == "lumped" else (dt or auto)
     bounds = geometry.section_bounds(cfg.sections)
     dia = np.array([s.diameter for s in cfg.sections])
     return FloaterModel(
