@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import yaml
-
 from tether_env.config import geometry
 from tether_env.config.geometry import Section
-from tether_env.config.schema import build, resolve_yaml
+from tether_env.config.schema import build, read_yaml, resolve_yaml
 from tether_env.constants import GRAVITY, RHO_WATER
 from tether_env.errors import ConfigError
 
@@ -124,19 +123,34 @@ class FloaterConfig:
         The draft changes by (T - T0)/(rho g A_w), the tether length by the opposite amount;
         the water depth stays. Raises ConfigError if the new draft leaves the hull.
         """
-        if not pretension > 0:
+        if not (math.isfinite(pretension) and pretension > 0):
             raise ConfigError(f"--pretension must be positive, got {pretension!r} N")
         delta = (pretension - self.tether.pretension) / (self.rho * self.g * self.waterplane_area)
         draft = self.draft + delta
         if not 0 < draft < self.height:
             raise ConfigError(
-                f"--pretension {pretension} N needs a draft of {draft:.4f} m, outside the hull"
+                f"--pretension {pretension:g} N needs a draft of {draft:.4f} m, outside the hull"
             )
+        if abs(delta) > DRAFT_TOLERANCE * self.draft:
+            raise ConfigError(
+                f"--pretension {pretension:g} N moves the draft from {self.draft:.4g} m to "
+                f"{draft:.4g} m, more than the {DRAFT_TOLERANCE:.0%} within which the "
+                f"floater's hydro database holds (pretension {self._pretension_band()})")
         tether = dataclasses.replace(self.tether, length=self.tether.length - delta,
                                      pretension=pretension)
         cfg = dataclasses.replace(self, draft=draft, tether=tether)
-        validate(cfg)
+        try:
+            validate(cfg)
+        except ConfigError as exc:
+            raise ConfigError(f"--pretension {pretension:g} N gives an invalid installation: "
+                              f"{exc}") from None
         return cfg
+
+    def _pretension_band(self) -> str:
+        """The pretensions (N) that keep the draft within DRAFT_TOLERANCE, as text."""
+        shift = DRAFT_TOLERANCE * self.draft * self.rho * self.g * self.waterplane_area
+        lo, hi = self.tether.pretension - shift, self.tether.pretension + shift
+        return f"{max(lo, 0.0):.4g} to {hi:.4g} N"
 
 
 _POSITIVE = {
@@ -154,11 +168,54 @@ _NON_NEGATIVE = {
 }
 
 
+# upper bounds of the integer sizes, checked before anything is allocated from them
+_MAX_COUNT = {"tether.segments": 1000, "damping.hull_strips": 1000, "bem.n_omega": 4096,
+              "bem.n_theta": 1000}
+DRAFT_TOLERANCE = 0.10  # relative draft change within which the floater's hydro database holds
+
+
 def _get(cfg, path: str):
     obj = cfg
     for part in path.split("."):
         obj = getattr(obj, part)
     return obj
+
+
+MAX_MAGNITUDE = 1e15  # largest magnitude of any number (SI units): products stay finite
+MAX_DAMPING_RATIO = 10.0  # fractions of critical (1 is already critically damped)
+
+
+def _numbers(obj, prefix: str = ""):
+    """(dotted path, value) of every number of a config dataclass, nested ones included."""
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        path = f"{prefix}{f.name}"
+        if dataclasses.is_dataclass(value):
+            yield from _numbers(value, path + ".")
+        elif isinstance(value, tuple):
+            for i, item in enumerate(value):
+                yield from _numbers(item, f"{path}[{i}].")
+        elif isinstance(value, (int, float)) and not isinstance(value, bool):
+            yield path, value
+
+
+def _check_magnitudes(cfg: FloaterConfig) -> None:
+    """ConfigError for numbers beyond MAX_MAGNITUDE, damping ratios beyond
+    MAX_DAMPING_RATIO and a pitch inertia outside what the hull's size allows."""
+    src = cfg.source
+    for path, value in _numbers(cfg):
+        if abs(value) > MAX_MAGNITUDE:
+            raise ConfigError(f"{src}: '{path}' = {value:.3g} is out of range "
+                              f"(|value| <= {MAX_MAGNITUDE:.0e} in SI units)")
+        if path.endswith("_ratio") and value > MAX_DAMPING_RATIO:
+            raise ConfigError(f"{src}: '{path}' = {value:.3g} is out of range (a fraction of "
+                              f"critical, at most {MAX_DAMPING_RATIO:g})")
+    size = max(s.diameter for s in cfg.sections) ** 2 + geometry.total_height(cfg.sections) ** 2
+    lo, hi = 1e-6 * cfg.mass * size, 10.0 * cfg.mass * size
+    if not lo <= cfg.pitch_inertia <= hi:
+        raise ConfigError(f"{src}: 'pitch_inertia' {cfg.pitch_inertia:.4g} kg m^2 is not "
+                          f"possible for {cfg.mass:.4g} kg in this hull (allowed {lo:.3g} to "
+                          f"{hi:.3g} kg m^2: 1e-6 to 10 times mass x (D^2 + H^2))")
 
 
 def validate(cfg: FloaterConfig) -> None:
@@ -170,6 +227,10 @@ def validate(cfg: FloaterConfig) -> None:
     for path in sorted(_NON_NEGATIVE):
         if _get(cfg, path) < 0:
             raise ConfigError(f"{src}: '{path}' must not be negative, got {_get(cfg, path)!r}")
+    for path, most in sorted(_MAX_COUNT.items()):
+        if _get(cfg, path) > most:
+            raise ConfigError(f"{src}: '{path}' = {_get(cfg, path)} is too large "
+                              f"(at most {most})")
     if not cfg.sections:
         raise ConfigError(f"{src}: 'sections' must list at least one cylinder section")
     for i, s in enumerate(cfg.sections):
@@ -177,6 +238,7 @@ def validate(cfg: FloaterConfig) -> None:
             if not getattr(s, name) > 0:
                 raise ConfigError(f"{src}: 'sections[{i}].{name}' must be positive, "
                                   f"got {getattr(s, name)!r}")
+    _check_magnitudes(cfg)
     if cfg.damping.model not in ("linear", "morison"):
         raise ConfigError(f"{src}: 'damping.model' must be 'linear' or 'morison', "
                           f"got {cfg.damping.model!r}")
@@ -210,10 +272,7 @@ def validate(cfg: FloaterConfig) -> None:
 def load_floater(name_or_path: str | Path) -> FloaterConfig:
     """Load and validate a floater from a built-in name (`spm`, `tlspar`) or a YAML path."""
     path = resolve_yaml(str(name_or_path), BUILTIN_DIR, "floater")
-    try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    data = read_yaml(path, "floater YAML")
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: the file must hold a mapping of floater fields")
     data = dict(data)

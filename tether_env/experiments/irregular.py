@@ -30,6 +30,7 @@ import numpy as np
 from tether_env.analysis import spectral
 from tether_env.analysis.linear import CHANNELS, LinearModel, linear_model
 from tether_env.config.floater import FloaterConfig
+from tether_env.dynamics.budget import check_duration, check_run
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError, WaveError
@@ -37,10 +38,15 @@ from tether_env.experiments.journal import Journal, pack_array, unpack_array
 from tether_env.experiments.progress import advance_recorded
 from tether_env.hydro import database
 from tether_env.waves import limits, synthesis
-from tether_env.waves.excitation import elevation_series, excitation_series
+from tether_env.waves.excitation import (
+    elevation_series,
+    excitation_series,
+    fraction_outside,
+)
 
 TABLE_DT = 0.005  # s
 RECORD_DT = 0.005  # s, target record spacing
+MAX_DROPPED = 0.5  # largest fraction of m0 outside the database's band (dropped, reported)
 DISCARD = 60.0  # s, transient dropped before the analysis
 BAND = (0.8, 1.2)  # sub-harmonic band, fractions of the pitch natural frequency
 COHERENCE_MIN = 0.95
@@ -50,7 +56,9 @@ UNITS = {"pitch": "rad", "surge": "m", "heave": "m", "tether_angle": "rad", "ten
          "response_spectrum": "(channel unit)^2 s/rad",
          "spectral_rao": "channel unit per m of wave amplitude (pitch rad/m, tension N/m)",
          "coherence": "1", "band": "rad/s", "energy": "(channel unit)^2",
-         "duration": "s", "discard": "s", "dt": "s", "hs": "m", "tp": "s"}
+         "duration": "s", "discard": "s", "dt": "s", "hs": "m", "tp": "s",
+         "m0_dropped_fraction": "1, largest over the seeds: the sea's m0 outside the hydro "
+                                "database's band, dropped (no excitation there)"}
 
 
 @dataclass
@@ -86,16 +94,25 @@ def run_irregular(cfg: FloaterConfig, spectrum, duration: float = 1200.0, seeds=
     seeds = tuple(int(s) for s in np.atleast_1d(seeds))
     if not seeds or any(s < 0 for s in seeds):
         raise WaveError("irregular runs need one or more non-negative integer seeds")
-    if not (np.isfinite(duration) and duration > 0):
-        raise WaveError(f"duration must be positive (s), got {duration}")
+    check_duration(duration)
+    synthesis.check_components(n_components)
     limits.check(spectrum, cfg.water_depth, cfg.g)
     model = model or build_model(cfg, tether=tether, ablation=ablation)
+    check_run(duration, model.dt, len(seeds), RECORD_DT)
+    db = database.load_for(cfg)
     every = max(1, int(round(RECORD_DT / model.dt)))
     rec_dt = every * model.dt
-    comps = [synthesis.synthesise(spectrum, np.random.default_rng(s), n_components,
-                                  depth=cfg.water_depth, g=cfg.g) for s in seeds]
+    comps = []
+    for s in seeds:
+        c = synthesis.synthesise(spectrum, np.random.default_rng(s), n_components,
+                                 depth=cfg.water_depth, g=cfg.g)
+        if fraction_outside(c, db.omega) > MAX_DROPPED:
+            raise WaveError(f"{fraction_outside(c, db.omega):.1%} of the sea's m0 (seed {s}) "
+                            f"lies outside the hydro database's band {db.omega[0]:g}.."
+                            f"{db.omega[-1]:g} rad/s; at most {MAX_DROPPED:.0%} can be dropped")
+        comps.append(c)
     n_total = max(1, int(round(duration / model.dt)) // every) * every
-    sea = dict(model=model, db=database.load_for(cfg), duration=duration, ramp=ramp,
+    sea = dict(model=model, db=db, duration=duration, ramp=ramp,
                n_total=n_total, every=every, progress=progress)
     if journal is None:
         series, events = _simulate(comps, label="irregular run", **sea)
@@ -156,6 +173,9 @@ def analyse_irregular(run: IrregularRun, lin: LinearModel | None = None,
     ys = np.transpose(run.series[:, i0:, :], (0, 2, 1))
     span = eta.shape[1] * run.dt
     seg = segment_duration if segment_duration is not None else min(200.0, span / 5)
+    if not 16 * run.dt <= seg <= span:
+        raise WaveError(f"--segment {seg:g} s must lie between 16 samples ({16 * run.dt:.3g} s) "
+                        f"and the analysed record ({span:.4g} s)")
     cs = spectral.cross_spectra(eta, ys, run.dt, seg)
     top = omega_max or min(float(max(c.omega.max() for c in run.components)),
                            float(lin.db.omega[-1]))
@@ -189,6 +209,7 @@ def analyse_irregular(run: IrregularRun, lin: LinearModel | None = None,
         "tp": float(getattr(run.spectrum, "tp", np.nan)),
         "duration": float(run.time[-1] + run.dt), "discard": float(discard), "dt": run.dt,
         "hs_record": float(4 * np.std(eta)),
+        "m0_dropped_fraction": max(fraction_outside(c, lin.db.omega) for c in run.components),
         "segment_duration": cs.segment_duration, "segments": cs.n_segments,
         "statistics": stats,
         "spectra": {"omega": w, "wave": s_eta,
