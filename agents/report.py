@@ -24,7 +24,7 @@ from tether_env.files import atomic_path, read_json, read_text, write_text
 REPORT = "report.md"
 BARS = (("return", "episode return", "return (reward per episode)"),  # key, title, y label
         ("rms_pitch", "RMS pitch", "RMS pitch (rad)"),
-        ("subharmonic_pitch", "sub-harmonic pitch (amplitude near w1, last half)", "pitch (rad)"),
+        ("subharmonic_pitch", "sub-harmonic pitch amplitude", "pitch (rad)"),
         ("damper_effort", "damper effort", "mean c / c_max"),
         ("max_tension", "max tension at the anchor", "tension (N)"),
         ("slack_time", "slack time per episode", "time (s)"))
@@ -195,8 +195,8 @@ def _markdown(payload: dict, summary: dict | None, figures: list[str]) -> str:
     lines += ["", _comparison(payload), "",
               "Δ is the paired difference of episode returns over the same seeds (mean and "
               "its standard error). RMS pitch over the whole episode; sub-harmonic pitch = "
-              "RMS of the last-half pitch within ±"
-              f"{cfg['benchmark']['band'] * 100:g} % of w1 (the waves are at 1.85–2.15 w1); "
+              "the env's episode_metrics.subharmonic_pitch: amplitude (√2 × RMS) of the "
+              "last-half pitch within ±25 % of w1 (the waves are at 1.85–2.15 w1); "
               "damper effort = mean commanded c / c_max; max tension over all episodes "
               "(anchor); slack time = mean time per episode with a slack tether.", ""]
     lines += [f"![{f}]({f})" for f in figures]
