@@ -22,14 +22,72 @@ ORDER = 8  # Butterworth order of each band-pass (2 ORDER poles, ORDER sections)
 def bandpass_sections(centre: float, half_width: float, dt: float) -> np.ndarray:
     """(ORDER, 6) second-order sections of the band-pass centre +- half_width (rad/s), at
     sampling step dt (s). The band must lie below the Nyquist frequency pi / dt."""
-    from scipy.signal import butter
+    return bandpass_sections_batch(np.array([centre]), np.array([half_width]), dt)[0]
 
-    lo, hi = centre - half_width, centre + half_width
+
+def bandpass_sections_batch(centres: np.ndarray, half_widths: np.ndarray,
+                            dt: float) -> np.ndarray:
+    """(n, ORDER, 6) sections of n band-passes centres +- half_widths (rad/s) at step dt (s).
+
+    The digital Butterworth band-pass of scipy.signal.butter(ORDER, band, "bandpass",
+    output="sos") in closed form, for many bands at once: the analogue prototype's poles,
+    prewarped, moved to the band and through the bilinear transform; each section holds one
+    conjugate pole pair and the zeros +1 and -1, the gain sits in the first, and the poles
+    nearest the unit circle come last (as scipy orders them). Equal to scipy's design to
+    round-off (tests/test_env_shell.py).
+    """
+    centres = np.asarray(centres, float).reshape(-1)
+    half_widths = np.asarray(half_widths, float).reshape(-1)
+    lo, hi = centres - half_widths, centres + half_widths
     nyquist = math.pi / dt
-    if not (0 < lo < hi < nyquist):
-        raise ValueError(f"band {lo:.4g}-{hi:.4g} rad/s must lie within 0-{nyquist:.4g} rad/s "
-                         f"(the Nyquist frequency of a {dt:g} s step)")
-    return butter(ORDER, [lo / nyquist, hi / nyquist], btype="bandpass", output="sos")
+    bad = ~((lo > 0) & (lo < hi) & (hi < nyquist))
+    if bad.any():
+        j = int(np.flatnonzero(bad)[0])
+        raise ValueError(f"band {lo[j]:.4g}-{hi[j]:.4g} rad/s must lie within "
+                         f"0-{nyquist:.4g} rad/s (the Nyquist frequency of a {dt:g} s step)")
+    w_lo = 4.0 * np.tan(0.5 * np.pi * lo / nyquist)  # prewarped, scipy's fs = 2
+    w_hi = 4.0 * np.tan(0.5 * np.pi * hi / nyquist)
+    wo, bw = np.sqrt(w_lo * w_hi)[:, None], (w_hi - w_lo)[:, None]
+    proto = -np.exp(1j * np.pi * np.arange(-ORDER + 1, ORDER, 2) / (2 * ORDER))
+    p_lp = proto[None, :] * bw / 2
+    root = np.sqrt(p_lp**2 - wo**2)
+    p_bp = np.concatenate([p_lp + root, p_lp - root], axis=1)  # (n, 2 ORDER)
+    gain = bw[:, 0] ** ORDER
+    p_z = (4.0 + p_bp) / (4.0 - p_bp)
+    gain = gain * np.real(4.0**ORDER / np.prod(4.0 - p_bp, axis=1))
+    upper = np.where(p_z.imag > 0, p_z, np.nan + 0j)  # one pole of each conjugate pair
+    order = np.argsort(np.where(np.isnan(upper.real), np.inf, np.abs(upper)), axis=1)
+    upper = np.take_along_axis(upper, order[:, :ORDER], axis=1)
+    sos = np.zeros((centres.size, ORDER, 6))
+    sos[:, :, 0], sos[:, :, 2] = 1.0, -1.0
+    sos[:, :, 3] = 1.0
+    sos[:, :, 4] = -2.0 * upper.real
+    sos[:, :, 5] = np.abs(upper) ** 2
+    sos[:, 0, :3] *= gain[:, None]
+    return sos
+
+
+@njit(cache=True)
+def track_one(e, v, sections, state, squares, sums, counts, sum_sq, max_abs):
+    """Add sample v to member e (the arrays as in `track`)."""
+    n_band, n_sec = sections.shape[1], sections.shape[2]
+    k = counts[e]
+    sum_sq[e] += v * v
+    max_abs[e] = max(max_abs[e], abs(v))
+    for b in range(n_band):
+        y = v
+        for s in range(n_sec):
+            c = sections[e, b, s]
+            z = state[e, b, s]
+            out = c[0] * y + z[0]
+            z[0] = c[1] * y - c[4] * out + z[1]
+            z[1] = c[2] * y - c[5] * out
+            y = out
+        squares[e, b, k] = y * y
+        sums[e, b] += squares[e, b, k]  # as stored, so that removing it is exact
+        if (k + 1) // 2 > k // 2:  # the window [k' // 2, k') gained a start sample
+            sums[e, b] -= squares[e, b, k // 2]
+    counts[e] = k + 1
 
 
 @njit(cache=True)
@@ -41,26 +99,8 @@ def track(x, sections, state, squares, sums, counts, sum_sq, max_abs):
     sum of squares over the second half; counts (n,) samples so far; sum_sq (n,) and
     max_abs (n,) of x itself. The caller grows `squares` before counts reach its capacity.
     """
-    n, n_band, n_sec = sections.shape[0], sections.shape[1], sections.shape[2]
-    for e in range(n):
-        k = counts[e]
-        v = x[e]
-        sum_sq[e] += v * v
-        max_abs[e] = max(max_abs[e], abs(v))
-        for b in range(n_band):
-            y = v
-            for s in range(n_sec):
-                c = sections[e, b, s]
-                z = state[e, b, s]
-                out = c[0] * y + z[0]
-                z[0] = c[1] * y - c[4] * out + z[1]
-                z[1] = c[2] * y - c[5] * out
-                y = out
-            squares[e, b, k] = y * y
-            sums[e, b] += squares[e, b, k]  # as stored, so that removing it is exact
-            if (k + 1) // 2 > k // 2:  # the window [k' // 2, k') gained a start sample
-                sums[e, b] -= squares[e, b, k // 2]
-        counts[e] = k + 1
+    for e in range(sections.shape[0]):
+        track_one(e, x[e], sections, state, squares, sums, counts, sum_sq, max_abs)
 
 
 def band_amplitudes(sums: np.ndarray, counts: np.ndarray) -> np.ndarray:

@@ -14,11 +14,11 @@ import math
 import numpy as np
 
 from tether_env.config.floater import load_floater
-from tether_env.dynamics import layout as L
 from tether_env.dynamics.forcing import wave_forcing
 from tether_env.dynamics.model import build_model, dividing_step
 from tether_env.dynamics.simulator import BatchSimulator
-from tether_env.envs.metrics import TERMINATIONS, EpisodeTracker
+from tether_env.envs import shell
+from tether_env.envs.metrics import KEYS, TERMINATIONS, EpisodeTracker
 from tether_env.envs.sensing import Sensors
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.envs.tasks import EpisodeOptions, SeaSampler, episode_options, sea_sampler
@@ -29,9 +29,6 @@ from tether_env.waves.synthesis import ramp_factor, uniform_harmonic_sum
 TABLE_DT = 0.005  # s, excitation tables
 RATE_DT = 0.005  # s, backward difference of the elevation rate channel
 BREAKING_FACTOR = 10.0  # default breaking load, times the nominal pretension
-CAPSIZE, BREAKING, DIVERGED = (TERMINATIONS.index(k) for k in ("capsize", "breaking",
-                                                               "diverged"))
-TIME_LIMIT = TERMINATIONS.index("time_limit")
 
 
 def check_actions(actions, shape: tuple[int, ...]) -> np.ndarray:
@@ -104,6 +101,12 @@ class FloaterBatch:
         act = self.cfg.actuators
         self._command_scale = np.array([act.damper_max if a == "damper" else
                                         act.tensioner_stroke for a in self.actuators])
+        self._kinds = np.array([shell.DAMPER if a == "damper" else shell.TENSIONER
+                                for a in self.actuators], np.int64)
+        self._effort = np.zeros((n, len(self.actuators)))
+        self._clipped = np.zeros(n, bool)
+        self._raw = np.zeros((n, shell.N_RAW))
+        self._row = np.zeros(len(KEYS) - 1)
         worst = (s.max_pitch / s.pitch_scale) ** 2 + s.action_cost * len(self.actuators)
         self.worst_step = worst  # the largest cost one step can have
 
@@ -170,61 +173,49 @@ class FloaterBatch:
 
         Returns (rewards (n,), reward terms {name: (n,)}, terminated (n,), truncated (n,)).
         """
-        clipped = np.any(np.abs(a) > 1.0, axis=1)
-        u = np.clip(a, -1.0, 1.0)
-        effort = u.copy()
-        for k, name in enumerate(self.actuators):
-            if name == "damper":
-                effort[:, k] = 0.5 * (u[:, k] + 1.0)
-                self.sim.command(damper=effort[:, k] * self._command_scale[k])
-            else:
-                self.sim.command(stroke=u[:, k] * self._command_scale[k])
+        shell.apply_actions(a, self._kinds, self._command_scale, self.sim.cmd, self._effort,
+                            self._clipped)
         self.sim.advance(self.substeps)
-        self.steps += 1
-        terminated = self._failures()
-        truncated = (self.steps >= self.horizon) & ~terminated
-        self.termination[truncated] = TIME_LIMIT
-        s = self.settings
-        pitch = np.nan_to_num(self.sim.y[:, L.Y_TH], nan=s.max_pitch)
-        pitch = np.clip(pitch, -s.max_pitch, s.max_pitch)
-        terms = {"pitch": -(pitch / s.pitch_scale) ** 2,
-                 "effort": -s.action_cost * np.sum(effort**2, axis=1),
-                 "terminal": np.where(terminated, -self.worst_step
-                                      * np.maximum(self.horizon - self.steps, 0), 0.0)}
-        rewards = terms["pitch"] + terms["effort"] + terms["terminal"]
-        self.tracker.add(pitch, rewards, clipped)
-        return rewards, terms, terminated, truncated
-
-    def _failures(self) -> np.ndarray:
-        """Members whose episode fails now; their reason goes into `termination`."""
-        y, ev = self.sim.y, self.sim.events
-        flagged = ev[:, L.E_NONFINITE] > 0
-        finite = np.isfinite(y).all(axis=1)
-        capsized = (np.abs(np.nan_to_num(y[:, L.Y_TH])) > self.settings.max_pitch) | \
-            (flagged & finite)
-        broken = ev[:, L.E_TMAX] > self.breaking_load
-        reason = np.where(~finite, DIVERGED, np.where(broken, BREAKING,
-                                                      np.where(capsized, CAPSIZE, 0)))
-        failed = (reason > 0) & (self.termination == 0)
-        self.termination[failed] = reason[failed]
-        return failed
+        n, s, t = self.n, self.settings, self.tracker
+        rewards, terms = np.empty(n), np.empty((3, n))
+        terminated, truncated = np.empty(n, bool), np.empty(n, bool)
+        most = shell.finish_step(
+            self.sim.y, self.sim.events, self._effort, self._clipped, self.steps,
+            self.horizon, self.termination, s.max_pitch, s.pitch_scale, s.action_cost,
+            self.worst_step, self.breaking_load, rewards, terms, terminated, truncated,
+            t.sections, t.state, t.squares, t.sums, t.counts, t.sum_sq, t.max_abs, t.clipped,
+            t.returns)
+        if most >= t.squares.shape[2]:
+            t.grow()
+        named = dict(zip(("pitch", "effort", "terminal"), terms, strict=True))
+        return rewards, named, terminated, truncated
 
     # --- what the agent sees ----------------------------------------------------------------
     def raw_channels(self) -> np.ndarray:
         """(n, 11) channels of OBSERVATIONS in their physical units."""
-        y = self.sim.y
-        ch = self.sim.observe()
-        k = np.minimum(self.steps, self._eta.shape[2] - 1)
-        rows = np.arange(self.n)
-        eta, before = self._eta[rows, 0, k], self._eta[rows, 1, k]
-        return np.column_stack([
-            y[:, L.Y_TH], y[:, L.Y_VTH], y[:, L.Y_X], y[:, L.Y_VX], y[:, L.Y_Z],
-            ch[:, L.C_TENSION], ch[:, L.C_ANGLE], y[:, L.Y_STROKE], y[:, L.Y_DAMPER],
-            eta, (eta - before) / RATE_DT])
+        shell.raw_channels(self.sim.y, self.sim.observe(), self._eta, self.steps, RATE_DT,
+                           self._raw)
+        return self._raw
+
+    def observe(self, rng) -> np.ndarray:
+        """What every member's sensors measure now, (n, k) float32, before latency."""
+        return self.sensors.measure(self.raw_channels(), self.pretension, rng)
 
     def metrics(self, idx) -> dict:
         """episode_metrics of members idx, dict of arrays."""
         return self.tracker.metrics(idx, self.sim.events, self.sim.t, self.termination)
+
+    def member_metrics(self, i: int) -> dict:
+        """Member i's episode_metrics as plain Python values (metrics.member of `metrics`),
+        from one compiled call."""
+        t = self.tracker
+        shell.metric_values(i, t.sums, t.counts, t.sum_sq, t.max_abs, self.sim.events[i],
+                            self.sim.t, t.clipped, t.returns, self._row)
+        values = self._row.tolist()
+        out = {k: v if math.isfinite(v) else None for k, v in zip(KEYS[:-1], values, strict=True)}
+        out["clipped_actions"] = int(values[10])
+        out["termination"] = TERMINATIONS[self.termination[i]]
+        return out
 
     def describe(self, i: int) -> dict:
         """Member i's episode: its sea and installation (strict-JSON-able)."""

@@ -9,7 +9,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from tether_env.envs.core import FloaterBatch, check_actions
-from tether_env.envs.metrics import KEYS, member
+from tether_env.envs.metrics import KEYS
 from tether_env.envs.sensing import OBS_LIMIT
 from tether_env.envs.settings import EnvSettings
 
@@ -132,7 +132,7 @@ class TetheredFloaterEnv(gym.Env):
         super().reset(seed=seed)
         b = self._batch
         b.reset(0, self.np_random, b.options(options))
-        obs = b.sensors.measure(b.raw_channels(), b.pretension, self.np_random)
+        obs = b.observe(self.np_random)
         b.sensors.prime([0], obs)
         return obs[0], b.describe(0)
 
@@ -140,9 +140,9 @@ class TetheredFloaterEnv(gym.Env):
         b = self._batch
         a = check_actions(action, self._shape).reshape(1, -1)
         rewards, terms, terminated, truncated = b.step(a)
-        obs = b.sensors.push(b.sensors.measure(b.raw_channels(), b.pretension, self.np_random))
+        obs = b.sensors.push(b.observe(self.np_random))
         info = {"reward_terms": {k: float(v[0]) for k, v in terms.items()},
-                "episode_metrics": member(b.metrics([0]), 0), "time": float(b.sim.t[0])}
+                "episode_metrics": b.member_metrics(0), "time": float(b.sim.t[0])}
         return obs[0], float(rewards[0]), bool(terminated[0]), bool(truncated[0]), info
 
     def render(self):
@@ -252,7 +252,7 @@ class TetheredFloaterVectorEnv(VectorEnv):
         b = self._batch
         for i in np.flatnonzero(mask):
             b.reset(i, self._rngs[i], opts[i])
-        obs = b.sensors.measure(b.raw_channels(), b.pretension, self._noise_rng)
+        obs = b.observe(self._noise_rng)
         b.sensors.prime(np.flatnonzero(mask), obs[mask])
         self._needs_reset[mask] = False
         return obs, {}
@@ -279,7 +279,7 @@ class TetheredFloaterVectorEnv(VectorEnv):
 
     def member_metrics(self, i: int) -> dict:
         """Member i's episode_metrics now (plain Python values)."""
-        return member(self._batch.metrics([i]), 0)
+        return self._batch.member_metrics(i)
 
     def step(self, actions):
         b = self._batch
@@ -294,8 +294,7 @@ class TetheredFloaterVectorEnv(VectorEnv):
             info.update(self._ended_info(ended))
         for i in restart:
             b.reset(i, self._rngs[i], b.options(None))
-        obs = b.sensors.push(b.sensors.measure(b.raw_channels(), b.pretension,
-                                               self._noise_rng))
+        obs = b.sensors.push(b.observe(self._noise_rng))
         if len(restart):
             b.sensors.prime(restart, obs[restart])
             rewards[restart] = 0.0

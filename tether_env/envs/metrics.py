@@ -65,12 +65,16 @@ class EpisodeTracker:
         self.clipped[i] = 0
         self.returns[i] = 0.0
 
+    def grow(self) -> None:
+        """Double the capacity of `squares` (episodes longer than foreseen)."""
+        grown = np.zeros(self.squares.shape[:2] + (2 * self.squares.shape[2],), np.float32)
+        grown[:, :, :self.squares.shape[2]] = self.squares
+        self.squares = grown
+
     def add(self, pitch: np.ndarray, rewards: np.ndarray, clipped: np.ndarray) -> None:
         """One control step of every member: pitch (n,) rad, rewards (n,), clipped (n,)."""
         if self.counts.max() >= self.squares.shape[2]:
-            grown = np.zeros(self.squares.shape[:2] + (2 * self.squares.shape[2],), np.float32)
-            grown[:, :, :self.squares.shape[2]] = self.squares
-            self.squares = grown
+            self.grow()
         track(np.ascontiguousarray(pitch, float), self.sections, self.state, self.squares,
               self.sums, self.counts, self.sum_sq, self.max_abs)
         self.returns += rewards

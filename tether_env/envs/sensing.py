@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from tether_env.envs.settings import CHANNEL_UNITS, OBSERVATIONS, EnvSettings
+from tether_env.envs.shell import measure
 
 OBS_LIMIT = 100.0
 
@@ -57,9 +58,11 @@ class Sensors:
                 rng: np.random.Generator | None) -> np.ndarray:
         """Scaled, noisy, selected and clipped channels (n, k) float32 of `raw` (n, 11, in
         the units of CHANNEL_UNITS), before latency."""
-        x = raw
-        if self.noisy and rng is not None:
-            x = raw + rng.standard_normal(raw.shape) * self.noise
+        if not (self.noisy and rng is not None):
+            out = np.empty((raw.shape[0], self.size), np.float32)
+            measure(raw, pretension, self.scale, self.select, self.tension, OBS_LIMIT, out)
+            return out
+        x = raw + rng.standard_normal(raw.shape) * self.noise
         x = x / self.scale
         x[:, self.tension] = x[:, self.tension] / pretension - 1.0
         x = np.nan_to_num(x[:, self.select], nan=0.0, posinf=OBS_LIMIT, neginf=-OBS_LIMIT)
