@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit, prange
 
 from tether_env.config.floater import load_floater
 from tether_env.dynamics.forcing import wave_forcing
@@ -23,8 +24,9 @@ from tether_env.envs.sensing import Sensors
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.envs.tasks import EpisodeOptions, SeaSampler, episode_options, sea_sampler
 from tether_env.hydro import database
+from tether_env.waves.excitation import excitation_coefficients, n_samples
 from tether_env.waves.sampling import Choice, SeaStateConfig
-from tether_env.waves.synthesis import ramp_factor, uniform_harmonic_sum
+from tether_env.waves.synthesis import _BLOCK, _rotating_sum, ramp_factor
 
 TABLE_DT = 0.005  # s, excitation tables
 RATE_DT = 0.005  # s, backward difference of the elevation rate channel
@@ -134,6 +136,54 @@ class FloaterBatch:
     # --- episodes -----------------------------------------------------------------------
     def reset(self, i: int, rng: np.random.Generator, opts: EpisodeOptions) -> None:
         """New episode for member i: what `opts` leaves open is drawn from `rng`."""
+        self.reset_many([i], [rng], [opts])
+
+    def reset_many(self, idx, rngs, opts) -> None:
+        """New episodes for members idx, member idx[q] drawing from rngs[q] what opts[q]
+        leaves open (the same draws, in the same order, as one `reset` each); their force
+        and elevation tables are synthesised together, the members in parallel."""
+        idx = np.asarray(idx, np.int64).reshape(-1)
+        if not idx.size:
+            return
+        s = self.settings
+        draws = [self._draw(rng, o) for rng, o in zip(rngs, opts, strict=True)]
+        comps = [d[1] for d in draws]
+        variants = [d[2] for d in draws]
+        duration = self.horizon * s.control_dt
+        states = np.array([self.model.mode_state(d[3], v)
+                           for d, v in zip(draws, variants, strict=True)])
+        params = np.array([self.model.params_for(v) for v in variants])
+        if self.model.n_strips:  # Morison strips need the kinematics: one member at a time
+            for q, i in enumerate(idx):
+                forcing = wave_forcing(self.model, self.db, comps[q], duration, s.ramp,
+                                       TABLE_DT, elevation=False)
+                self.sim.reset([i], state=states[q], params=params[q],
+                               table=forcing.excitation, kinematics=forcing.kinematics)
+        else:
+            n_t = n_samples(duration + 4 * TABLE_DT, TABLE_DT)
+            size = None if self.sim.tables.shape[1] == n_t else np.zeros((n_t, 3))
+            self.sim.reset(idx, state=states, params=params, table=size)
+            coeffs = [excitation_coefficients(c, self.db) for c in comps]
+            _series(comps, coeffs, 0.0, TABLE_DT, s.ramp, self.sim.tables, idx)
+        n_eta = self.horizon + 2
+        if self._eta.shape[2] < n_eta:
+            self._eta = np.zeros((self.n, 2, n_eta))
+        eta = [c.amplitude[:, None].astype(complex) for c in comps]
+        for row, t0 in enumerate((0.0, -RATE_DT)):
+            _series(comps, eta, t0, s.control_dt, s.ramp, self._eta[:, row:row + 1, :n_eta]
+                    .transpose(0, 2, 1), idx)
+        self.steps[idx] = 0
+        self.termination[idx] = 0
+        self.pretension[idx] = [v.tether.pretension for v in variants]
+        for q, i in enumerate(idx):
+            self.sea_states[i] = draws[q][0]
+            self.components[i] = comps[q]
+        self.tracker.start_many(idx, [sea.omega if sea.kind == "regular" else 2 * math.pi
+                                      / sea.tp for sea, *_ in draws])
+
+    def _draw(self, rng: np.random.Generator, opts: EpisodeOptions) -> tuple:
+        """(sea state, its components, the installation, initial pitch rad) of one episode,
+        drawn from rng in this order: the sea, its components, the pretension, the pitch."""
         s = self.settings
         sea = (opts.sea or self.sea).sample(rng)
         comps = sea.components(rng, s.n_components) if sea.kind == "irregular" else \
@@ -150,22 +200,7 @@ class FloaterBatch:
         variant = self.cfg.with_pretension(pretension)
         pitch = opts.initial_pitch if opts.initial_pitch is not None else \
             s.initial_pitch * rng.standard_normal()
-        duration = self.horizon * s.control_dt
-        forcing = wave_forcing(self.model, self.db, comps, duration, s.ramp, TABLE_DT,
-                               elevation=False)
-        self.sim.reset([i], state=self.model.mode_state(pitch, variant),
-                       params=self.model.params_for(variant), table=forcing.excitation,
-                       kinematics=forcing.kinematics)
-        n_eta = self.horizon + 2
-        if self._eta.shape[2] < n_eta:
-            self._eta = np.zeros((self.n, 2, n_eta))
-        self._eta[i, :, :n_eta] = _elevations(comps, n_eta, s.control_dt, s.ramp)
-        self.steps[i] = 0
-        self.termination[i] = 0
-        self.pretension[i] = variant.tether.pretension
-        self.sea_states[i] = sea
-        self.components[i] = comps
-        self.tracker.start(i, sea.omega if sea.kind == "regular" else 2 * math.pi / sea.tp)
+        return sea, comps, variant, pitch
 
     # --- stepping -------------------------------------------------------------------------
     def step(self, a: np.ndarray) -> tuple:
@@ -224,14 +259,34 @@ class FloaterBatch:
                 "pretension": float(self.pretension[i]), "time": float(self.sim.t[i])}
 
 
-def _elevations(comps, n: int, dt: float, ramp: float) -> np.ndarray:
-    """(2, n) ramped elevation (m) at the control times k dt and RATE_DT s before them."""
-    out = np.empty((2, n))
-    for row, t0 in enumerate((0.0, -RATE_DT)):
-        eta = uniform_harmonic_sum(comps.omega, comps.phase, comps.amplitude.astype(complex),
-                                   t0, dt, n)[:, 0]
-        out[row] = eta * ramp_factor(t0 + np.arange(n) * dt, ramp)
-    return out
+def _series(comps, coeffs, t0: float, dt: float, ramp: float, out: np.ndarray, idx) -> None:
+    """Ramped harmonic sums of members idx: out[idx[q], k, :] = r(t_k) Re sum_i
+    coeffs[q][i, :] e^{-i (w_i t_k + phi_i)} on t_k = t0 + k dt, k < out.shape[1], the
+    members in parallel (`synthesis.uniform_harmonic_sum`'s arithmetic, so the same values)."""
+    n_t, m = out.shape[1], out.shape[2]
+    width = max(c.n for c in comps)
+    omega, phase = np.zeros((len(comps), width)), np.zeros((len(comps), width))
+    c_re, c_im = np.zeros((len(comps), m, width)), np.zeros((len(comps), m, width))
+    sizes = np.array([c.n for c in comps], np.int64)
+    for q, (c, k) in enumerate(zip(comps, coeffs, strict=True)):
+        omega[q, :c.n], phase[q, :c.n] = c.omega, c.phase
+        c_re[q, :, :c.n], c_im[q, :, :c.n] = k.real.T, k.imag.T
+    r = ramp_factor(t0 + np.arange(n_t) * dt, ramp)
+    _ramped_sums(omega, phase, c_re, c_im, sizes, float(t0), float(dt), r, out, idx)
+
+
+@njit(cache=True, parallel=True)
+def _ramped_sums(omega, phase, c_re, c_im, sizes, t0, dt, r, out, idx):
+    """`_series` compiled: member q's sum into out[idx[q]] times the ramp r (n_t,)."""
+    for q in prange(idx.shape[0]):
+        n = sizes[q]
+        table = out[idx[q]]
+        sums = np.empty((table.shape[0], table.shape[1]))
+        _rotating_sum(omega[q, :n], phase[q, :n], c_re[q, :, :n], c_im[q, :, :n], t0, dt,
+                      _BLOCK, sums)
+        for k in range(table.shape[0]):
+            for j in range(table.shape[1]):
+                table[k, j] = sums[k, j] * r[k]
 
 
 def _sea_dict(sea) -> dict:

@@ -250,8 +250,8 @@ class TetheredFloaterVectorEnv(VectorEnv):
             first = seed if not isinstance(seed, (list, tuple, np.ndarray)) else seeds[0]
             self._noise_rng = np.random.default_rng([int(first), 1])
         b = self._batch
-        for i in np.flatnonzero(mask):
-            b.reset(i, self._rngs[i], opts[i])
+        members = np.flatnonzero(mask)
+        b.reset_many(members, [self._rngs[i] for i in members], [opts[i] for i in members])
         obs = b.observe(self._noise_rng)
         b.sensors.prime(np.flatnonzero(mask), obs[mask])
         self._needs_reset[mask] = False
@@ -292,8 +292,9 @@ class TetheredFloaterVectorEnv(VectorEnv):
                 "_reward_terms": ~self._needs_reset}
         if len(ended):
             info.update(self._ended_info(ended))
-        for i in restart:
-            b.reset(i, self._rngs[i], b.options(None))
+        if len(restart):
+            b.reset_many(restart, [self._rngs[i] for i in restart],
+                         [b.options(None)] * len(restart))
         obs = b.sensors.push(b.observe(self._noise_rng))
         if len(restart):
             b.sensors.prime(restart, obs[restart])

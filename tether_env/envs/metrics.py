@@ -22,7 +22,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from tether_env.analysis.online import ORDER, band_amplitudes, bandpass_sections, track
+from tether_env.analysis.online import (
+    ORDER,
+    band_amplitudes,
+    bandpass_sections,
+    bandpass_sections_batch,
+    track,
+)
 from tether_env.dynamics import layout as L
 
 BAND = 0.25  # half-width of each band, fraction of its centre
@@ -55,9 +61,14 @@ class EpisodeTracker:
 
     def start(self, i: int, wave_frequency: float) -> None:
         """Member i starts an episode in a sea of `wave_frequency` (rad/s)."""
+        self.start_many([i], [wave_frequency])
+
+    def start_many(self, idx, wave_frequencies) -> None:
+        """Members idx start episodes in seas of `wave_frequencies` (rad/s), one each."""
+        i = np.asarray(idx, np.int64)
         nyquist = np.pi / self.dt
-        centre = min(wave_frequency, nyquist / (1 + BAND) * 0.999)
-        self.sections[i, 1] = bandpass_sections(centre, BAND * centre, self.dt)
+        centre = np.minimum(np.asarray(wave_frequencies, float), nyquist / (1 + BAND) * 0.999)
+        self.sections[i, 1] = bandpass_sections_batch(centre, BAND * centre, self.dt)
         self.state[i] = 0.0
         self.sums[i] = 0.0
         self.counts[i] = 0
