@@ -12,21 +12,19 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
 
 from tether_env.config.floater import load_floater
 from tether_env.dynamics.forcing import wave_forcing
 from tether_env.dynamics.model import build_model, dividing_step
 from tether_env.dynamics.simulator import BatchSimulator
-from tether_env.envs import shell
+from tether_env.envs import shell, tables
 from tether_env.envs.metrics import KEYS, TERMINATIONS, EpisodeTracker
 from tether_env.envs.sensing import Sensors
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.envs.tasks import EpisodeOptions, SeaSampler, episode_options, sea_sampler
 from tether_env.hydro import database
-from tether_env.waves.excitation import excitation_coefficients, n_samples
+from tether_env.waves.excitation import excitation_coefficients
 from tether_env.waves.sampling import Choice, SeaStateConfig
-from tether_env.waves.synthesis import _BLOCK, _rotating_sum, ramp_factor
 
 TABLE_DT = 0.005  # s, excitation tables
 RATE_DT = 0.005  # s, backward difference of the elevation rate channel
@@ -98,8 +96,15 @@ class FloaterBatch:
         self.termination = np.zeros(n, dtype=np.int64)
         self.sea_states: list = [None] * n
         self.components: list = [None] * n
-        self._eta = np.zeros((n, 2, self.horizon + 2))  # elevation at control steps, and
-        # RATE_DT earlier
+        # wave tables in blocks (envs.tables): the force table's first global row, the
+        # elevation block (at control steps and RATE_DT earlier) and its first step
+        self._rows = None if self.model.n_strips else tables.table_rows(s.control_dt,
+                                                                         TABLE_DT)
+        self._g0 = np.zeros(n, np.int64)
+        self._eta = np.zeros((n, 2, tables.BLOCK))
+        self._k0 = np.zeros(n, np.int64)
+        self._due = np.zeros((2, n), bool)
+        self._sea = _SeaArrays(n, 1)
         act = self.cfg.actuators
         self._command_scale = np.array([act.damper_max if a == "damper" else
                                         act.tensioner_stroke for a in self.actuators])
@@ -149,7 +154,7 @@ class FloaterBatch:
         draws = [self._draw(rng, o) for rng, o in zip(rngs, opts, strict=True)]
         comps = [d[1] for d in draws]
         variants = [d[2] for d in draws]
-        duration = self.horizon * s.control_dt
+        duration = self.horizon * s.control_dt  # the Morison strips' whole-episode tables
         states = np.array([self.model.mode_state(d[3], v)
                            for d, v in zip(draws, variants, strict=True)])
         params = np.array([self.model.params_for(v) for v in variants])
@@ -160,18 +165,16 @@ class FloaterBatch:
                 self.sim.reset([i], state=states[q], params=params[q],
                                table=forcing.excitation, kinematics=forcing.kinematics)
         else:
-            n_t = n_samples(duration + 4 * TABLE_DT, TABLE_DT)
-            size = None if self.sim.tables.shape[1] == n_t else np.zeros((n_t, 3))
+            size = None if self.sim.tables.shape[1] == self._rows else \
+                np.zeros((self._rows, 3))
             self.sim.reset(idx, state=states, params=params, table=size)
-            coeffs = [excitation_coefficients(c, self.db) for c in comps]
-            _series(comps, coeffs, 0.0, TABLE_DT, s.ramp, self.sim.tables, idx)
-        n_eta = self.horizon + 2
-        if self._eta.shape[2] < n_eta:
-            self._eta = np.zeros((self.n, 2, n_eta))
-        eta = [c.amplitude[:, None].astype(complex) for c in comps]
-        for row, t0 in enumerate((0.0, -RATE_DT)):
-            _series(comps, eta, t0, s.control_dt, s.ramp, self._eta[:, row:row + 1, :n_eta]
-                    .transpose(0, 2, 1), idx)
+        self._sea.store(idx, comps, [excitation_coefficients(c, self.db) for c in comps])
+        self._g0[idx] = 0
+        self._k0[idx] = 0
+        zero = np.zeros(idx.size, np.int64)
+        if self._rows is not None:
+            self._fill_forces(idx, zero)
+        self._fill_elevations(idx)
         self.steps[idx] = 0
         self.termination[idx] = 0
         self.pretension[idx] = [v.tether.pretension for v in variants]
@@ -210,6 +213,7 @@ class FloaterBatch:
         """
         shell.apply_actions(a, self._kinds, self._command_scale, self.sim.cmd, self._effort,
                             self._clipped)
+        self._refill()
         self.sim.advance(self.substeps)
         n, s, t = self.n, self.settings, self.tracker
         rewards, terms = np.empty(n), np.empty((3, n))
@@ -225,11 +229,48 @@ class FloaterBatch:
         named = dict(zip(("pitch", "effort", "terminal"), terms, strict=True))
         return rewards, named, terminated, truncated
 
+    def _refill(self) -> None:
+        """New table rows for the members whose next control step (or the observation
+        after it) would run past their blocks (envs.tables)."""
+        forces, elevations = self._due
+        if not tables.due(self.sim.t, self.steps, self._k0, self.horizon,
+                          self.settings.control_dt, TABLE_DT, self._rows or 1 << 62, forces,
+                          elevations):
+            return
+        if forces.any():
+            idx = np.flatnonzero(forces)
+            start = tables.shift(idx, self.sim.t, self._g0, TABLE_DT, self.sim.tables)
+            self._fill_forces(idx, start)
+        if elevations.any():
+            idx = np.flatnonzero(elevations)
+            last = np.minimum(self.steps[idx] + 1, self.horizon + 1)
+            self._k0[idx] = last // tables.BLOCK * tables.BLOCK
+            self._fill_elevations(idx)
+
+    def _fill_forces(self, idx, start) -> None:
+        """Force-table rows start.. of members idx (from their global row g0)."""
+        a = self._sea
+        tables.fill(idx, a.omega, a.phase, a.c_re, a.c_im, a.sizes, 0.0, TABLE_DT,
+                    float(self.settings.ramp), self._g0, start, self.sim.tables)
+
+    def _fill_elevations(self, idx) -> None:
+        """The elevation blocks of members idx from their step k0."""
+        a, s = self._sea, self.settings
+        zero = np.zeros(len(idx), np.int64)
+        for row, t0 in enumerate((0.0, -RATE_DT)):
+            tables.fill(idx, a.omega, a.phase, a.amplitude, a.zeros, a.sizes, t0,
+                        s.control_dt, float(s.ramp), self._k0, zero,
+                        self._eta[:, row:row + 1, :].transpose(0, 2, 1))
+
+    def time(self) -> np.ndarray:
+        """(n,) s: every member's episode time."""
+        return self.sim.t + self._g0 * TABLE_DT
+
     # --- what the agent sees ----------------------------------------------------------------
     def raw_channels(self) -> np.ndarray:
         """(n, 11) channels of OBSERVATIONS in their physical units."""
-        shell.raw_channels(self.sim.y, self.sim.observe(), self._eta, self.steps, RATE_DT,
-                           self._raw)
+        shell.raw_channels(self.sim.y, self.sim.observe(), self._eta, self.steps, self._k0,
+                           self.horizon + 1, RATE_DT, self._raw)
         return self._raw
 
     def observe(self, rng) -> np.ndarray:
@@ -238,14 +279,14 @@ class FloaterBatch:
 
     def metrics(self, idx) -> dict:
         """episode_metrics of members idx, dict of arrays."""
-        return self.tracker.metrics(idx, self.sim.events, self.sim.t, self.termination)
+        return self.tracker.metrics(idx, self.sim.events, self.time(), self.termination)
 
     def member_metrics(self, i: int) -> dict:
         """Member i's episode_metrics as plain Python values (metrics.member of `metrics`),
         from one compiled call."""
         t = self.tracker
         shell.metric_values(i, t.sums, t.counts, t.sum_sq, t.max_abs, self.sim.events[i],
-                            self.sim.t, t.clipped, t.returns, self._row)
+                            self.time(), t.clipped, t.returns, self._row)
         values = self._row.tolist()
         out = {k: v if math.isfinite(v) else None for k, v in zip(KEYS[:-1], values, strict=True)}
         out["clipped_actions"] = int(values[10])
@@ -256,37 +297,40 @@ class FloaterBatch:
         """Member i's episode: its sea and installation (strict-JSON-able)."""
         sea = self.sea_states[i]
         return {"sea": None if sea is None else _sea_dict(sea),
-                "pretension": float(self.pretension[i]), "time": float(self.sim.t[i])}
+                "pretension": float(self.pretension[i]), "time": float(self.time()[i])}
 
 
-def _series(comps, coeffs, t0: float, dt: float, ramp: float, out: np.ndarray, idx) -> None:
-    """Ramped harmonic sums of members idx: out[idx[q], k, :] = r(t_k) Re sum_i
-    coeffs[q][i, :] e^{-i (w_i t_k + phi_i)} on t_k = t0 + k dt, k < out.shape[1], the
-    members in parallel (`synthesis.uniform_harmonic_sum`'s arithmetic, so the same values)."""
-    n_t, m = out.shape[1], out.shape[2]
-    width = max(c.n for c in comps)
-    omega, phase = np.zeros((len(comps), width)), np.zeros((len(comps), width))
-    c_re, c_im = np.zeros((len(comps), m, width)), np.zeros((len(comps), m, width))
-    sizes = np.array([c.n for c in comps], np.int64)
-    for q, (c, k) in enumerate(zip(comps, coeffs, strict=True)):
-        omega[q, :c.n], phase[q, :c.n] = c.omega, c.phase
-        c_re[q, :, :c.n], c_im[q, :, :c.n] = k.real.T, k.imag.T
-    r = ramp_factor(t0 + np.arange(n_t) * dt, ramp)
-    _ramped_sums(omega, phase, c_re, c_im, sizes, float(t0), float(dt), r, out, idx)
+class _SeaArrays:
+    """Every member's sea as padded arrays for `tables.fill`: frequencies (rad/s) and
+    phases (rad) (n, W), force coefficients a X(w) (n, 3, W) real and imaginary (N, N m),
+    amplitudes (n, 1, W) m, component counts (n,)."""
 
+    def __init__(self, n: int, width: int):
+        self.omega, self.phase = np.zeros((n, width)), np.zeros((n, width))
+        self.c_re, self.c_im = np.zeros((n, 3, width)), np.zeros((n, 3, width))
+        self.amplitude, self.zeros = np.zeros((n, 1, width)), np.zeros((n, 1, width))
+        self.sizes = np.zeros(n, np.int64)
 
-@njit(cache=True, parallel=True)
-def _ramped_sums(omega, phase, c_re, c_im, sizes, t0, dt, r, out, idx):
-    """`_series` compiled: member q's sum into out[idx[q]] times the ramp r (n_t,)."""
-    for q in prange(idx.shape[0]):
-        n = sizes[q]
-        table = out[idx[q]]
-        sums = np.empty((table.shape[0], table.shape[1]))
-        _rotating_sum(omega[q, :n], phase[q, :n], c_re[q, :, :n], c_im[q, :, :n], t0, dt,
-                      _BLOCK, sums)
-        for k in range(table.shape[0]):
-            for j in range(table.shape[1]):
-                table[k, j] = sums[k, j] * r[k]
+    def store(self, idx, comps, coeffs) -> None:
+        """Members idx get the seas comps with force coefficients coeffs ((n_i, 3) each)."""
+        width = max(c.n for c in comps)
+        if width > self.omega.shape[1]:
+            grown = _SeaArrays(self.omega.shape[0], width)
+            grown.store_rows(np.arange(self.sizes.size), self)
+            self.__dict__.update(grown.__dict__)
+        for e, c, k in zip(idx, comps, coeffs, strict=True):
+            m = c.n
+            self.omega[e, :m], self.phase[e, :m] = c.omega, c.phase
+            self.c_re[e, :, :m], self.c_im[e, :, :m] = k.real.T, k.imag.T
+            self.amplitude[e, 0, :m] = c.amplitude
+            self.sizes[e] = m
+
+    def store_rows(self, idx, other) -> None:
+        """Copy other's arrays (narrower) into these rows idx."""
+        w = other.omega.shape[1]
+        for name in ("omega", "phase", "c_re", "c_im", "amplitude"):
+            getattr(self, name)[idx, ..., :w] = getattr(other, name)[idx]
+        self.sizes[idx] = other.sizes[idx]
 
 
 def _sea_dict(sea) -> dict:

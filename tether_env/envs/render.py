@@ -153,7 +153,7 @@ def scene_of(batch, i: int) -> Scene:
     renderer_span = 0.6 * (cfg.water_depth + max(cfg.height - cfg.draft, 0.0)
                            + 0.35 * cfg.water_depth)
     xs = np.linspace(-renderer_span, renderer_span, 160)
-    t = float(sim.t[i])
+    t = float(batch.time()[i])
     comps = batch.components[i]
     eta = surface_profile(comps, xs, t, batch.settings.ramp) if comps is not None else 0 * xs
     tension = float(sim.observe()[i, L.C_TENSION])

@@ -113,13 +113,13 @@ def finish_step(y, ev, effort, clipped, steps, horizon, termination, max_pitch, 
 
 
 @njit(cache=True)
-def raw_channels(y, ch, eta, steps, rate_dt, out):
+def raw_channels(y, ch, eta, steps, k0, last, rate_dt, out):
     """(n, 11) channels of settings.OBSERVATIONS in their physical units: the state y, the
-    kernel's channels ch (tension, tether angle) and the elevation table eta (n, 2, m) at
-    step `steps` (clamped to m - 1) and rate_dt s before it, whose difference is the rate."""
-    last = eta.shape[2] - 1
+    kernel's channels ch (tension, tether angle) and the elevation block eta (n, 2, m) from
+    step k0 (n,) on, at step `steps` (at most `last`) and rate_dt s before it, whose
+    difference is the rate."""
     for e in range(y.shape[0]):
-        k = min(steps[e], last)
+        k = min(steps[e], last) - k0[e]
         out[e, 0] = y[e, Y_TH]
         out[e, 1] = y[e, Y_VTH]
         out[e, 2] = y[e, Y_X]

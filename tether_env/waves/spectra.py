@@ -149,9 +149,14 @@ class Jonswap:
 
     def density(self, omega) -> np.ndarray:
         """S(w), m^2 s/rad."""
-        x = np.asarray(omega, dtype=float) * self.tp / (2.0 * np.pi)
         c = jonswap_normalisation(float(self.gamma), float(self.sigma_a), float(self.sigma_b))
-        return (c * _pm_density(omega, self.hs, self.tp)
+        return c * self.shape(omega)
+
+    def shape(self, omega) -> np.ndarray:
+        """S(w) / C(gamma), m^2 s/rad: the density up to its constant, enough where it is
+        renormalised (synthesis), without the quadrature of C for every new gamma."""
+        x = np.asarray(omega, dtype=float) * self.tp / (2.0 * np.pi)
+        return (_pm_density(omega, self.hs, self.tp)
                 * _peak_enhancement(x, self.gamma, self.sigma_a, self.sigma_b))
 
     def support(self) -> tuple[float, float]:

@@ -184,13 +184,20 @@ def spectral_band(spectrum, tail: float = DEFAULT_TAIL, n_grid: int = 8192):
         raise WaveError(f"spectral tail fraction must be in (0, 0.5), got {tail}")
     lo, hi = spectrum.support()
     w = np.linspace(lo, hi, n_grid)
-    cum = integrate.cumulative_trapezoid(spectrum.density(w), w, initial=0.0)
+    cum = integrate.cumulative_trapezoid(_shape(spectrum, w), w, initial=0.0)
     if not cum[-1] > 0:
         return float(lo), float(hi)
     cum /= cum[-1]
     w_lo = float(np.interp(0.25 * tail, cum, w))
     w_hi = float(np.interp(1.0 - 0.75 * tail, cum, w))
     return w_lo, w_hi
+
+
+def _shape(spectrum, omega) -> np.ndarray:
+    """The spectrum's density at omega up to a constant factor (its `shape` if it has one:
+    JONSWAP without C(gamma)); synthesis and the band renormalise it."""
+    shape = getattr(spectrum, "shape", None)
+    return shape(omega) if shape is not None else spectrum.density(omega)
 
 
 def discretise(spectrum, n_components: int = DEFAULT_COMPONENTS, rng=None, band=None,
@@ -229,7 +236,7 @@ def synthesise(spectrum, rng: np.random.Generator, n_components: int = DEFAULT_C
                         "numpy.random.default_rng(seed)), never the global RNG")
     omega, dw = discretise(spectrum, n_components, rng, band, jitter)
     phase = rng.uniform(0.0, 2.0 * np.pi, omega.size)
-    variance = spectrum.density(omega) * dw  # a_i^2 / 2
+    variance = _shape(spectrum, omega) * dw  # a_i^2 / 2, up to the renormalisation below
     target = spectrum.hs**2 / 16.0
     total = float(np.sum(variance))
     if target > 0 and not total > 0:
