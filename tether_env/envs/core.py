@@ -266,6 +266,10 @@ class FloaterBatch:
         """(n,) s: every member's episode time."""
         return self.sim.t + self._g0 * TABLE_DT
 
+    def time_of(self, i: int) -> float:
+        """Member i's episode time (s), as `time`."""
+        return float(self.sim.t[i] + self._g0[i] * TABLE_DT)
+
     # --- what the agent sees ----------------------------------------------------------------
     def raw_channels(self) -> np.ndarray:
         """(n, 11) channels of OBSERVATIONS in their physical units."""
@@ -286,7 +290,7 @@ class FloaterBatch:
         from one compiled call."""
         t = self.tracker
         shell.metric_values(i, t.sums, t.counts, t.sum_sq, t.max_abs, self.sim.events[i],
-                            self.time(), t.clipped, t.returns, self._row)
+                            self.sim.t, self._g0, TABLE_DT, t.clipped, t.returns, self._row)
         values = self._row.tolist()
         out = {k: v if math.isfinite(v) else None for k, v in zip(KEYS[:-1], values, strict=True)}
         out["clipped_actions"] = int(values[10])
@@ -297,7 +301,7 @@ class FloaterBatch:
         """Member i's episode: its sea and installation (strict-JSON-able)."""
         sea = self.sea_states[i]
         return {"sea": None if sea is None else _sea_dict(sea),
-                "pretension": float(self.pretension[i]), "time": float(self.time()[i])}
+                "pretension": float(self.pretension[i]), "time": self.time_of(i)}
 
 
 class _SeaArrays:

@@ -142,7 +142,7 @@ class TetheredFloaterEnv(gym.Env):
         rewards, terms, terminated, truncated = b.step(a)
         obs = b.sensors.push(b.observe(self.np_random))
         info = {"reward_terms": {k: float(v[0]) for k, v in terms.items()},
-                "episode_metrics": b.member_metrics(0), "time": float(b.time()[0])}
+                "episode_metrics": b.member_metrics(0), "time": b.time_of(0)}
         return obs[0], float(rewards[0]), bool(terminated[0]), bool(truncated[0]), info
 
     def render(self):

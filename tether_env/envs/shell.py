@@ -150,9 +150,11 @@ def measure(raw, pretension, scale, select, tension, limit, out):
 
 
 @njit(cache=True)
-def metric_values(e, sums, counts, sum_sq, max_abs, ev, time, n_clipped, returns, out):
+def metric_values(e, sums, counts, sum_sq, max_abs, ev, clock, g0, table_dt, n_clipped,
+                  returns, out):
     """Member e's numeric episode metrics into out (13,), in the order of metrics.KEYS
-    without `termination` (metrics.EpisodeTracker.metrics for one member)."""
+    without `termination` (metrics.EpisodeTracker.metrics for one member); its episode time
+    is clock[e] + g0[e] table_dt (s, core.FloaterBatch.time)."""
     k = counts[e]
     width = k - k // 2
     for b in range(2):
@@ -167,4 +169,4 @@ def metric_values(e, sums, counts, sum_sq, max_abs, ev, time, n_clipped, returns
     out[9] = ev[E_DAMPER_ENERGY] + ev[E_RAM_WORK]
     out[10] = n_clipped[e]
     out[11] = returns[e]
-    out[12] = time[e]
+    out[12] = clock[e] + g0[e] * table_dt

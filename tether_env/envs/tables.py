@@ -70,16 +70,36 @@ def _block(omega, phase, c_re, c_im, n, t0, dt, g0, ramp, out):
             zr[i] = re
 
 
+@njit(cache=True)
+def _fill_one(q, members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out):
+    e = members[q]
+    n = sizes[e]
+    _block(omega[e, :n], phase[e, :n], c_re[e, :, :n], c_im[e, :, :n], n, t0, dt,
+           g0[e] + start[q], ramp, out[e, start[q]:])
+
+
+@njit(cache=True)
+def _fill_serial(members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out):
+    for q in range(members.shape[0]):
+        _fill_one(q, members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out)
+
+
 @njit(cache=True, parallel=True)
+def _fill_parallel(members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out):
+    for q in prange(members.shape[0]):
+        _fill_one(q, members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out)
+
+
+PARALLEL_MEMBERS = 8  # members per fill above which both threads work (a lone member's
+# refill would wait longer for the thread pool than it takes)
+
+
 def fill(members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out):
     """Rows start[q]: of out[e], e = members[q], as global rows g0[e] + start[q] on (whole
-    blocks), members in parallel; out (n, rows, m), the sea of member e in omega, phase
-    (n, W), c_re, c_im (n, m, W), sizes (n,); times t0 + g dt (s), ramp (s)."""
-    for q in prange(members.shape[0]):
-        e = members[q]
-        n = sizes[e]
-        _block(omega[e, :n], phase[e, :n], c_re[e, :, :n], c_im[e, :, :n], n, t0, dt,
-               g0[e] + start[q], ramp, out[e, start[q]:])
+    blocks); out (n, rows, m), the sea of member e in omega, phase (n, W), c_re, c_im
+    (n, m, W), sizes (n,); times t0 + g dt (s), ramp (s)."""
+    run = _fill_parallel if len(members) >= PARALLEL_MEMBERS else _fill_serial
+    run(members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out)
 
 
 @njit(cache=True)
