@@ -38,6 +38,9 @@ def check_actions(actions, shape: tuple[int, ...]) -> np.ndarray:
     As Gymnasium's `Box.contains`, the shape must match exactly (a bare scalar is not an
     action of a `Box` of shape (1,)); unlike it, any real dtype is accepted (float64 too).
     """
+    if type(actions) is np.ndarray and actions.shape == shape and actions.dtype.kind == "f" \
+            and np.isfinite(actions).all():  # the common case, checked at once
+        return actions.astype(np.float64, copy=False)
     try:
         a = np.asarray(actions)
     except (ValueError, TypeError) as exc:
@@ -114,6 +117,7 @@ class FloaterBatch:
         self._clipped = np.zeros(n, bool)
         self._raw = np.zeros((n, shell.N_RAW))
         self._row = np.zeros(len(KEYS) - 1)
+        self._outputs = (np.empty(n), np.empty((3, n)), np.empty(n, bool), np.empty(n, bool))
         worst = (s.max_pitch / s.pitch_scale) ** 2 + s.action_cost * len(self.actuators)
         self.worst_step = worst  # the largest cost one step can have
 
@@ -206,18 +210,23 @@ class FloaterBatch:
         return sea, comps, variant, pitch
 
     # --- stepping -------------------------------------------------------------------------
-    def step(self, a: np.ndarray) -> tuple:
+    def step(self, a: np.ndarray, reuse: bool = False) -> tuple:
         """Advance every member one control step with checked actions a (n, k).
 
-        Returns (rewards (n,), reward terms {name: (n,)}, terminated (n,), truncated (n,)).
+        Returns (rewards (n,), reward terms {name: (n,)}, terminated (n,), truncated (n,)):
+        new arrays, or with `reuse` the same ones every step (for callers that read them at
+        once, as the scalar env).
         """
         shell.apply_actions(a, self._kinds, self._command_scale, self.sim.cmd, self._effort,
                             self._clipped)
         self._refill()
         self.sim.advance(self.substeps)
         n, s, t = self.n, self.settings, self.tracker
-        rewards, terms = np.empty(n), np.empty((3, n))
-        terminated, truncated = np.empty(n, bool), np.empty(n, bool)
+        if reuse:
+            rewards, terms, terminated, truncated = self._outputs
+        else:
+            rewards, terms = np.empty(n), np.empty((3, n))
+            terminated, truncated = np.empty(n, bool), np.empty(n, bool)
         most = shell.finish_step(
             self.sim.y, self.sim.events, self._effort, self._clipped, self.steps,
             self.horizon, self.termination, s.max_pitch, s.pitch_scale, s.action_cost,
@@ -289,10 +298,13 @@ class FloaterBatch:
         """Member i's episode_metrics as plain Python values (metrics.member of `metrics`),
         from one compiled call."""
         t = self.tracker
-        shell.metric_values(i, t.sums, t.counts, t.sum_sq, t.max_abs, self.sim.events[i],
-                            self.sim.t, self._g0, TABLE_DT, t.clipped, t.returns, self._row)
+        finite = shell.metric_values(i, t.sums, t.counts, t.sum_sq, t.max_abs,
+                                     self.sim.events[i], self.sim.t, self._g0, TABLE_DT,
+                                     t.clipped, t.returns, self._row)
         values = self._row.tolist()
-        out = {k: v if math.isfinite(v) else None for k, v in zip(KEYS[:-1], values, strict=True)}
+        out = dict(zip(KEYS[:-1], values, strict=True))
+        if not finite:
+            out = {k: v if math.isfinite(v) else None for k, v in out.items()}
         out["clipped_actions"] = int(values[10])
         out["termination"] = TERMINATIONS[self.termination[i]]
         return out

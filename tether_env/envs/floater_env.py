@@ -139,10 +139,13 @@ class TetheredFloaterEnv(gym.Env):
     def step(self, action):
         b = self._batch
         a = check_actions(action, self._shape).reshape(1, -1)
-        rewards, terms, terminated, truncated = b.step(a)
+        rewards, terms, terminated, truncated = b.step(a, reuse=True)
         obs = b.sensors.push(b.observe(self.np_random))
-        info = {"reward_terms": {k: float(v[0]) for k, v in terms.items()},
-                "episode_metrics": b.member_metrics(0), "time": b.time_of(0)}
+        metrics = b.member_metrics(0)
+        pitch, effort, terminal = terms.values()
+        info = {"reward_terms": {"pitch": float(pitch[0]), "effort": float(effort[0]),
+                                 "terminal": float(terminal[0])},
+                "episode_metrics": metrics, "time": metrics["duration"]}
         return obs[0], float(rewards[0]), bool(terminated[0]), bool(truncated[0]), info
 
     def render(self):

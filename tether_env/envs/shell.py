@@ -154,7 +154,8 @@ def metric_values(e, sums, counts, sum_sq, max_abs, ev, clock, g0, table_dt, n_c
                   returns, out):
     """Member e's numeric episode metrics into out (13,), in the order of metrics.KEYS
     without `termination` (metrics.EpisodeTracker.metrics for one member); its episode time
-    is clock[e] + g0[e] table_dt (s, core.FloaterBatch.time)."""
+    is clock[e] + g0[e] table_dt (s, core.FloaterBatch.time). Returns whether all are
+    finite."""
     k = counts[e]
     width = k - k // 2
     for b in range(2):
@@ -170,3 +171,7 @@ def metric_values(e, sums, counts, sum_sq, max_abs, ev, clock, g0, table_dt, n_c
     out[10] = n_clipped[e]
     out[11] = returns[e]
     out[12] = clock[e] + g0[e] * table_dt
+    finite = True
+    for k in range(out.shape[0]):
+        finite = finite and math.isfinite(out[k])
+    return finite
