@@ -43,31 +43,53 @@ def _ramp(t, ramp):
 @njit(cache=True)
 def _block(omega, phase, c_re, c_im, n, t0, dt, g0, ramp, out):
     """out[k, j] = r(t_g) Re sum_{i < n} (c_re + i c_im)[j, i] e^{-i (omega_i t_g + phase_i)}
-    for t_g = t0 + g dt, g = g0 + k; g0 a multiple of BLOCK."""
-    zr = np.empty(n)
-    zi = np.empty(n)
+    for t_g = t0 + g dt, g = g0 + k.
+
+    The phasors of up to BLOCK rows at a time are rotated first, then the rows are summed
+    together (so the loops run over components, or rows, as vector instructions); each
+    row's sum still runs over the components in order, so the values are those of the row
+    by row evaluation."""
+    zr = np.empty((n, BLOCK))
+    zi = np.empty((n, BLOCK))
     wr = np.empty(n)
     wi = np.empty(n)
+    cr = np.empty(n)
+    ci = np.empty(n)
     for i in range(n):
         wr[i] = math.cos(omega[i] * dt)
         wi[i] = -math.sin(omega[i] * dt)
-    for k in range(out.shape[0]):
+    m = out.shape[1]
+    acc = np.empty((m, BLOCK))
+    r = np.empty(BLOCK)
+    k = 0
+    while k < out.shape[0]:
         g = g0 + k
-        if g % BLOCK == 0 or k == 0:
-            for i in range(n):
-                a = omega[i] * (t0 + g * dt) + phase[i]
-                zr[i] = math.cos(a)
-                zi[i] = -math.sin(a)
-        r = _ramp(t0 + g * dt, ramp)
-        for j in range(out.shape[1]):
-            acc = 0.0
-            for i in range(n):
-                acc += c_re[j, i] * zr[i] - c_im[j, i] * zi[i]
-            out[k, j] = acc * r
+        rows = min(BLOCK - g % BLOCK, out.shape[0] - k)  # up to the next exact phasor
         for i in range(n):
-            re = zr[i] * wr[i] - zi[i] * wi[i]
-            zi[i] = zr[i] * wi[i] + zi[i] * wr[i]
-            zr[i] = re
+            if g % BLOCK == 0 or k == 0:
+                a = omega[i] * (t0 + g * dt) + phase[i]
+                cr[i] = math.cos(a)
+                ci[i] = -math.sin(a)
+            zr[i, 0], zi[i, 0] = cr[i], ci[i]
+            for q in range(1, rows):
+                zr[i, q] = zr[i, q - 1] * wr[i] - zi[i, q - 1] * wi[i]
+                zi[i, q] = zr[i, q - 1] * wi[i] + zi[i, q - 1] * wr[i]
+            last_r, last_i = zr[i, rows - 1], zi[i, rows - 1]
+            cr[i] = last_r * wr[i] - last_i * wi[i]  # the next row's phasor
+            ci[i] = last_r * wi[i] + last_i * wr[i]
+        for j in range(m):
+            for q in range(rows):
+                acc[j, q] = 0.0
+            for i in range(n):
+                a_re, a_im = c_re[j, i], c_im[j, i]
+                for q in range(rows):
+                    acc[j, q] += a_re * zr[i, q] - a_im * zi[i, q]
+        for q in range(rows):
+            r[q] = _ramp(t0 + (g + q) * dt, ramp)
+        for q in range(rows):
+            for j in range(m):
+                out[k + q, j] = acc[j, q] * r[q]
+        k += rows
 
 
 @njit(cache=True)
