@@ -14,24 +14,21 @@ import math
 import numpy as np
 
 from tether_env.config.floater import load_floater
-from tether_env.dynamics import layout as L
 from tether_env.dynamics.forcing import wave_forcing
 from tether_env.dynamics.model import build_model, dividing_step
 from tether_env.dynamics.simulator import BatchSimulator
-from tether_env.envs.metrics import TERMINATIONS, EpisodeTracker
+from tether_env.envs import shell, tables
+from tether_env.envs.metrics import KEYS, TERMINATIONS, EpisodeTracker
 from tether_env.envs.sensing import Sensors
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.envs.tasks import EpisodeOptions, SeaSampler, episode_options, sea_sampler
 from tether_env.hydro import database
+from tether_env.waves.excitation import excitation_coefficients
 from tether_env.waves.sampling import Choice, SeaStateConfig
-from tether_env.waves.synthesis import ramp_factor, uniform_harmonic_sum
 
 TABLE_DT = 0.005  # s, excitation tables
 RATE_DT = 0.005  # s, backward difference of the elevation rate channel
 BREAKING_FACTOR = 10.0  # default breaking load, times the nominal pretension
-CAPSIZE, BREAKING, DIVERGED = (TERMINATIONS.index(k) for k in ("capsize", "breaking",
-                                                               "diverged"))
-TIME_LIMIT = TERMINATIONS.index("time_limit")
 
 
 def check_actions(actions, shape: tuple[int, ...]) -> np.ndarray:
@@ -41,6 +38,9 @@ def check_actions(actions, shape: tuple[int, ...]) -> np.ndarray:
     As Gymnasium's `Box.contains`, the shape must match exactly (a bare scalar is not an
     action of a `Box` of shape (1,)); unlike it, any real dtype is accepted (float64 too).
     """
+    if type(actions) is np.ndarray and actions.shape == shape and actions.dtype.kind == "f" \
+            and np.isfinite(actions).all():  # the common case, checked at once
+        return actions.astype(np.float64, copy=False)
     try:
         a = np.asarray(actions)
     except (ValueError, TypeError) as exc:
@@ -99,11 +99,25 @@ class FloaterBatch:
         self.termination = np.zeros(n, dtype=np.int64)
         self.sea_states: list = [None] * n
         self.components: list = [None] * n
-        self._eta = np.zeros((n, 2, self.horizon + 2))  # elevation at control steps, and
-        # RATE_DT earlier
+        # wave tables in blocks (envs.tables): the force table's first global row, the
+        # elevation block (at control steps and RATE_DT earlier) and its first step
+        self._rows = None if self.model.n_strips else tables.table_rows(s.control_dt,
+                                                                         TABLE_DT)
+        self._g0 = np.zeros(n, np.int64)
+        self._eta = np.zeros((n, 2, tables.BLOCK))
+        self._k0 = np.zeros(n, np.int64)
+        self._due = np.zeros((2, n), bool)
+        self._sea = _SeaArrays(n, 1)
         act = self.cfg.actuators
         self._command_scale = np.array([act.damper_max if a == "damper" else
                                         act.tensioner_stroke for a in self.actuators])
+        self._kinds = np.array([shell.DAMPER if a == "damper" else shell.TENSIONER
+                                for a in self.actuators], np.int64)
+        self._effort = np.zeros((n, len(self.actuators)))
+        self._clipped = np.zeros(n, bool)
+        self._raw = np.zeros((n, shell.N_RAW))
+        self._row = np.zeros(len(KEYS) - 1)
+        self._outputs = (np.empty(n), np.empty((3, n)), np.empty(n, bool), np.empty(n, bool))
         worst = (s.max_pitch / s.pitch_scale) ** 2 + s.action_cost * len(self.actuators)
         self.worst_step = worst  # the largest cost one step can have
 
@@ -131,6 +145,52 @@ class FloaterBatch:
     # --- episodes -----------------------------------------------------------------------
     def reset(self, i: int, rng: np.random.Generator, opts: EpisodeOptions) -> None:
         """New episode for member i: what `opts` leaves open is drawn from `rng`."""
+        self.reset_many([i], [rng], [opts])
+
+    def reset_many(self, idx, rngs, opts) -> None:
+        """New episodes for members idx, member idx[q] drawing from rngs[q] what opts[q]
+        leaves open (the same draws, in the same order, as one `reset` each); their force
+        and elevation tables are synthesised together, the members in parallel."""
+        idx = np.asarray(idx, np.int64).reshape(-1)
+        if not idx.size:
+            return
+        s = self.settings
+        draws = [self._draw(rng, o) for rng, o in zip(rngs, opts, strict=True)]
+        comps = [d[1] for d in draws]
+        variants = [d[2] for d in draws]
+        duration = self.horizon * s.control_dt  # the Morison strips' whole-episode tables
+        states = np.array([self.model.mode_state(d[3], v)
+                           for d, v in zip(draws, variants, strict=True)])
+        params = np.array([self.model.params_for(v) for v in variants])
+        if self.model.n_strips:  # Morison strips need the kinematics: one member at a time
+            for q, i in enumerate(idx):
+                forcing = wave_forcing(self.model, self.db, comps[q], duration, s.ramp,
+                                       TABLE_DT, elevation=False)
+                self.sim.reset([i], state=states[q], params=params[q],
+                               table=forcing.excitation, kinematics=forcing.kinematics)
+        else:
+            size = None if self.sim.tables.shape[1] == self._rows else \
+                np.zeros((self._rows, 3))
+            self.sim.reset(idx, state=states, params=params, table=size)
+        self._sea.store(idx, comps, [excitation_coefficients(c, self.db) for c in comps])
+        self._g0[idx] = 0
+        self._k0[idx] = 0
+        zero = np.zeros(idx.size, np.int64)
+        if self._rows is not None:
+            self._fill_forces(idx, zero)
+        self._fill_elevations(idx)
+        self.steps[idx] = 0
+        self.termination[idx] = 0
+        self.pretension[idx] = [v.tether.pretension for v in variants]
+        for q, i in enumerate(idx):
+            self.sea_states[i] = draws[q][0]
+            self.components[i] = comps[q]
+        self.tracker.start_many(idx, [sea.omega if sea.kind == "regular" else 2 * math.pi
+                                      / sea.tp for sea, *_ in draws])
+
+    def _draw(self, rng: np.random.Generator, opts: EpisodeOptions) -> tuple:
+        """(sea state, its components, the installation, initial pitch rad) of one episode,
+        drawn from rng in this order: the sea, its components, the pretension, the pitch."""
         s = self.settings
         sea = (opts.sea or self.sea).sample(rng)
         comps = sea.components(rng, s.n_components) if sea.kind == "irregular" else \
@@ -147,100 +207,146 @@ class FloaterBatch:
         variant = self.cfg.with_pretension(pretension)
         pitch = opts.initial_pitch if opts.initial_pitch is not None else \
             s.initial_pitch * rng.standard_normal()
-        duration = self.horizon * s.control_dt
-        forcing = wave_forcing(self.model, self.db, comps, duration, s.ramp, TABLE_DT,
-                               elevation=False)
-        self.sim.reset([i], state=self.model.mode_state(pitch, variant),
-                       params=self.model.params_for(variant), table=forcing.excitation,
-                       kinematics=forcing.kinematics)
-        n_eta = self.horizon + 2
-        if self._eta.shape[2] < n_eta:
-            self._eta = np.zeros((self.n, 2, n_eta))
-        self._eta[i, :, :n_eta] = _elevations(comps, n_eta, s.control_dt, s.ramp)
-        self.steps[i] = 0
-        self.termination[i] = 0
-        self.pretension[i] = variant.tether.pretension
-        self.sea_states[i] = sea
-        self.components[i] = comps
-        self.tracker.start(i, sea.omega if sea.kind == "regular" else 2 * math.pi / sea.tp)
+        return sea, comps, variant, pitch
 
     # --- stepping -------------------------------------------------------------------------
-    def step(self, a: np.ndarray) -> tuple:
+    def step(self, a: np.ndarray, reuse: bool = False) -> tuple:
         """Advance every member one control step with checked actions a (n, k).
 
-        Returns (rewards (n,), reward terms {name: (n,)}, terminated (n,), truncated (n,)).
+        Returns (rewards (n,), reward terms {name: (n,)}, terminated (n,), truncated (n,)):
+        new arrays, or with `reuse` the same ones every step (for callers that read them at
+        once, as the scalar env).
         """
-        clipped = np.any(np.abs(a) > 1.0, axis=1)
-        u = np.clip(a, -1.0, 1.0)
-        effort = u.copy()
-        for k, name in enumerate(self.actuators):
-            if name == "damper":
-                effort[:, k] = 0.5 * (u[:, k] + 1.0)
-                self.sim.command(damper=effort[:, k] * self._command_scale[k])
-            else:
-                self.sim.command(stroke=u[:, k] * self._command_scale[k])
+        shell.apply_actions(a, self._kinds, self._command_scale, self.sim.cmd, self._effort,
+                            self._clipped)
+        self._refill()
         self.sim.advance(self.substeps)
-        self.steps += 1
-        terminated = self._failures()
-        truncated = (self.steps >= self.horizon) & ~terminated
-        self.termination[truncated] = TIME_LIMIT
-        s = self.settings
-        pitch = np.nan_to_num(self.sim.y[:, L.Y_TH], nan=s.max_pitch)
-        pitch = np.clip(pitch, -s.max_pitch, s.max_pitch)
-        terms = {"pitch": -(pitch / s.pitch_scale) ** 2,
-                 "effort": -s.action_cost * np.sum(effort**2, axis=1),
-                 "terminal": np.where(terminated, -self.worst_step
-                                      * np.maximum(self.horizon - self.steps, 0), 0.0)}
-        rewards = terms["pitch"] + terms["effort"] + terms["terminal"]
-        self.tracker.add(pitch, rewards, clipped)
-        return rewards, terms, terminated, truncated
+        n, s, t = self.n, self.settings, self.tracker
+        if reuse:
+            rewards, terms, terminated, truncated = self._outputs
+        else:
+            rewards, terms = np.empty(n), np.empty((3, n))
+            terminated, truncated = np.empty(n, bool), np.empty(n, bool)
+        most = shell.finish_step(
+            self.sim.y, self.sim.events, self._effort, self._clipped, self.steps,
+            self.horizon, self.termination, s.max_pitch, s.pitch_scale, s.action_cost,
+            self.worst_step, self.breaking_load, rewards, terms, terminated, truncated,
+            t.sections, t.state, t.squares, t.sums, t.counts, t.sum_sq, t.max_abs, t.clipped,
+            t.returns)
+        if most >= t.squares.shape[2]:
+            t.grow()
+        named = dict(zip(("pitch", "effort", "terminal"), terms, strict=True))
+        return rewards, named, terminated, truncated
 
-    def _failures(self) -> np.ndarray:
-        """Members whose episode fails now; their reason goes into `termination`."""
-        y, ev = self.sim.y, self.sim.events
-        flagged = ev[:, L.E_NONFINITE] > 0
-        finite = np.isfinite(y).all(axis=1)
-        capsized = (np.abs(np.nan_to_num(y[:, L.Y_TH])) > self.settings.max_pitch) | \
-            (flagged & finite)
-        broken = ev[:, L.E_TMAX] > self.breaking_load
-        reason = np.where(~finite, DIVERGED, np.where(broken, BREAKING,
-                                                      np.where(capsized, CAPSIZE, 0)))
-        failed = (reason > 0) & (self.termination == 0)
-        self.termination[failed] = reason[failed]
-        return failed
+    def _refill(self) -> None:
+        """New table rows for the members whose next control step (or the observation
+        after it) would run past their blocks (envs.tables)."""
+        forces, elevations = self._due
+        if not tables.due(self.sim.t, self.steps, self._k0, self.horizon,
+                          self.settings.control_dt, TABLE_DT, self._rows or 1 << 62, forces,
+                          elevations):
+            return
+        if forces.any():
+            idx = np.flatnonzero(forces)
+            start = tables.shift(idx, self.sim.t, self._g0, TABLE_DT, self.sim.tables)
+            self._fill_forces(idx, start)
+        if elevations.any():
+            idx = np.flatnonzero(elevations)
+            last = np.minimum(self.steps[idx] + 1, self.horizon + 1)
+            self._k0[idx] = last // tables.BLOCK * tables.BLOCK
+            self._fill_elevations(idx)
+
+    def _fill_forces(self, idx, start) -> None:
+        """Force-table rows start.. of members idx (from their global row g0)."""
+        a = self._sea
+        tables.fill(idx, a.omega, a.phase, a.c_re, a.c_im, a.sizes, 0.0, TABLE_DT,
+                    float(self.settings.ramp), self._g0, start, self.sim.tables)
+
+    def _fill_elevations(self, idx) -> None:
+        """The elevation blocks of members idx from their step k0."""
+        a, s = self._sea, self.settings
+        zero = np.zeros(len(idx), np.int64)
+        for row, t0 in enumerate((0.0, -RATE_DT)):
+            tables.fill(idx, a.omega, a.phase, a.amplitude, a.zeros, a.sizes, t0,
+                        s.control_dt, float(s.ramp), self._k0, zero,
+                        self._eta[:, row:row + 1, :].transpose(0, 2, 1))
+
+    def time(self) -> np.ndarray:
+        """(n,) s: every member's episode time."""
+        return self.sim.t + self._g0 * TABLE_DT
+
+    def time_of(self, i: int) -> float:
+        """Member i's episode time (s), as `time`."""
+        return float(self.sim.t[i] + self._g0[i] * TABLE_DT)
 
     # --- what the agent sees ----------------------------------------------------------------
     def raw_channels(self) -> np.ndarray:
         """(n, 11) channels of OBSERVATIONS in their physical units."""
-        y = self.sim.y
-        ch = self.sim.observe()
-        k = np.minimum(self.steps, self._eta.shape[2] - 1)
-        rows = np.arange(self.n)
-        eta, before = self._eta[rows, 0, k], self._eta[rows, 1, k]
-        return np.column_stack([
-            y[:, L.Y_TH], y[:, L.Y_VTH], y[:, L.Y_X], y[:, L.Y_VX], y[:, L.Y_Z],
-            ch[:, L.C_TENSION], ch[:, L.C_ANGLE], y[:, L.Y_STROKE], y[:, L.Y_DAMPER],
-            eta, (eta - before) / RATE_DT])
+        shell.raw_channels(self.sim.y, self.sim.observe(), self._eta, self.steps, self._k0,
+                           self.horizon + 1, RATE_DT, self._raw)
+        return self._raw
+
+    def observe(self, rng) -> np.ndarray:
+        """What every member's sensors measure now, (n, k) float32, before latency."""
+        return self.sensors.measure(self.raw_channels(), self.pretension, rng)
 
     def metrics(self, idx) -> dict:
         """episode_metrics of members idx, dict of arrays."""
-        return self.tracker.metrics(idx, self.sim.events, self.sim.t, self.termination)
+        return self.tracker.metrics(idx, self.sim.events, self.time(), self.termination)
+
+    def member_metrics(self, i: int) -> dict:
+        """Member i's episode_metrics as plain Python values (metrics.member of `metrics`),
+        from one compiled call."""
+        t = self.tracker
+        finite = shell.metric_values(i, t.sums, t.counts, t.sum_sq, t.max_abs,
+                                     self.sim.events[i], self.sim.t, self._g0, TABLE_DT,
+                                     t.clipped, t.returns, self._row)
+        values = self._row.tolist()
+        out = dict(zip(KEYS[:-1], values, strict=True))
+        if not finite:
+            out = {k: v if math.isfinite(v) else None for k, v in out.items()}
+        out["clipped_actions"] = int(values[10])
+        out["termination"] = TERMINATIONS[self.termination[i]]
+        return out
 
     def describe(self, i: int) -> dict:
         """Member i's episode: its sea and installation (strict-JSON-able)."""
         sea = self.sea_states[i]
         return {"sea": None if sea is None else _sea_dict(sea),
-                "pretension": float(self.pretension[i]), "time": float(self.sim.t[i])}
+                "pretension": float(self.pretension[i]), "time": self.time_of(i)}
 
 
-def _elevations(comps, n: int, dt: float, ramp: float) -> np.ndarray:
-    """(2, n) ramped elevation (m) at the control times k dt and RATE_DT s before them."""
-    out = np.empty((2, n))
-    for row, t0 in enumerate((0.0, -RATE_DT)):
-        eta = uniform_harmonic_sum(comps.omega, comps.phase, comps.amplitude.astype(complex),
-                                   t0, dt, n)[:, 0]
-        out[row] = eta * ramp_factor(t0 + np.arange(n) * dt, ramp)
-    return out
+class _SeaArrays:
+    """Every member's sea as padded arrays for `tables.fill`: frequencies (rad/s) and
+    phases (rad) (n, W), force coefficients a X(w) (n, 3, W) real and imaginary (N, N m),
+    amplitudes (n, 1, W) m, component counts (n,)."""
+
+    def __init__(self, n: int, width: int):
+        self.omega, self.phase = np.zeros((n, width)), np.zeros((n, width))
+        self.c_re, self.c_im = np.zeros((n, 3, width)), np.zeros((n, 3, width))
+        self.amplitude, self.zeros = np.zeros((n, 1, width)), np.zeros((n, 1, width))
+        self.sizes = np.zeros(n, np.int64)
+
+    def store(self, idx, comps, coeffs) -> None:
+        """Members idx get the seas comps with force coefficients coeffs ((n_i, 3) each)."""
+        width = max(c.n for c in comps)
+        if width > self.omega.shape[1]:
+            grown = _SeaArrays(self.omega.shape[0], width)
+            grown.store_rows(np.arange(self.sizes.size), self)
+            self.__dict__.update(grown.__dict__)
+        for e, c, k in zip(idx, comps, coeffs, strict=True):
+            m = c.n
+            self.omega[e, :m], self.phase[e, :m] = c.omega, c.phase
+            self.c_re[e, :, :m], self.c_im[e, :, :m] = k.real.T, k.imag.T
+            self.amplitude[e, 0, :m] = c.amplitude
+            self.sizes[e] = m
+
+    def store_rows(self, idx, other) -> None:
+        """Copy other's arrays (narrower) into these rows idx."""
+        w = other.omega.shape[1]
+        for name in ("omega", "phase", "c_re", "c_im", "amplitude"):
+            getattr(self, name)[idx, ..., :w] = getattr(other, name)[idx]
+        self.sizes[idx] = other.sizes[idx]
 
 
 def _sea_dict(sea) -> dict:

@@ -22,7 +22,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from tether_env.analysis.online import ORDER, band_amplitudes, bandpass_sections, track
+from tether_env.analysis.online import (
+    ORDER,
+    band_amplitudes,
+    bandpass_sections,
+    bandpass_sections_batch,
+    track,
+)
 from tether_env.dynamics import layout as L
 
 BAND = 0.25  # half-width of each band, fraction of its centre
@@ -55,9 +61,14 @@ class EpisodeTracker:
 
     def start(self, i: int, wave_frequency: float) -> None:
         """Member i starts an episode in a sea of `wave_frequency` (rad/s)."""
+        self.start_many([i], [wave_frequency])
+
+    def start_many(self, idx, wave_frequencies) -> None:
+        """Members idx start episodes in seas of `wave_frequencies` (rad/s), one each."""
+        i = np.asarray(idx, np.int64)
         nyquist = np.pi / self.dt
-        centre = min(wave_frequency, nyquist / (1 + BAND) * 0.999)
-        self.sections[i, 1] = bandpass_sections(centre, BAND * centre, self.dt)
+        centre = np.minimum(np.asarray(wave_frequencies, float), nyquist / (1 + BAND) * 0.999)
+        self.sections[i, 1] = bandpass_sections_batch(centre, BAND * centre, self.dt)
         self.state[i] = 0.0
         self.sums[i] = 0.0
         self.counts[i] = 0
@@ -65,12 +76,16 @@ class EpisodeTracker:
         self.clipped[i] = 0
         self.returns[i] = 0.0
 
+    def grow(self) -> None:
+        """Double the capacity of `squares` (episodes longer than foreseen)."""
+        grown = np.zeros(self.squares.shape[:2] + (2 * self.squares.shape[2],), np.float32)
+        grown[:, :, :self.squares.shape[2]] = self.squares
+        self.squares = grown
+
     def add(self, pitch: np.ndarray, rewards: np.ndarray, clipped: np.ndarray) -> None:
         """One control step of every member: pitch (n,) rad, rewards (n,), clipped (n,)."""
         if self.counts.max() >= self.squares.shape[2]:
-            grown = np.zeros(self.squares.shape[:2] + (2 * self.squares.shape[2],), np.float32)
-            grown[:, :, :self.squares.shape[2]] = self.squares
-            self.squares = grown
+            self.grow()
         track(np.ascontiguousarray(pitch, float), self.sections, self.state, self.squares,
               self.sums, self.counts, self.sum_sq, self.max_abs)
         self.returns += rewards
