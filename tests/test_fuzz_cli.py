@@ -29,7 +29,10 @@ from tether_env.errors import ConfigError, HydroDataError, TetherEnvError, WaveE
 from tether_env.hydro import database
 from tether_env.hydro.database import PACKAGED_DIR
 
-SECONDS = 20.0  # wall-time bound of one example (a loaded 2-core machine)
+# wall-time bound of one example: it catches hangs and unbounded runs. A valid Floquet search
+# can be slow (`stability spm --omegas 8:9:0.5 --no-simulate --pretension 0.625` takes 21 s
+# on an idle 2-core machine, the nominal pretension 3 s), and CI shares its cores.
+SECONDS = 90.0
 FUZZ = settings(max_examples=40, deadline=None, derandomize=True,
                 suppress_health_check=[HealthCheck.too_slow])
 
