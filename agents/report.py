@@ -19,7 +19,7 @@ from agents.metrics import METRICS, UNITS
 from agents.train import LOG, LOG_COLUMNS, SUMMARY
 from tether_env.errors import TetherEnvError
 from tether_env.experiments.plots import pyplot, save_figure
-from tether_env.files import atomic_path, read_json, read_text, write_text
+from tether_env.files import read_json, read_text, write_text
 
 REPORT = "report.md"
 BARS = (("return", "episode return", "return (reward per episode)"),  # key, title, y label
@@ -66,13 +66,6 @@ def _cell(text: str, path: Path, line: int, column: str) -> float:
     return value
 
 
-def _save_png(fig, path: Path) -> Path:
-    """The figure as PNG, written atomically (the temporary file keeps the .png suffix)."""
-    with atomic_path(path) as tmp:
-        save_figure(fig, tmp)
-    return path
-
-
 def plot_training(log: dict, path: Path) -> Path:
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 4.2), constrained_layout=True)
@@ -86,7 +79,7 @@ def plot_training(log: dict, path: Path) -> Path:
     ax.set(xlabel="timesteps (control steps, all envs)", ylabel="episode return (reward)",
            title="PPO training (stochastic policy)")
     ax.legend()
-    return _save_png(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_metrics(payload: dict, path: Path) -> Path:
@@ -102,7 +95,7 @@ def plot_metrics(payload: dict, path: Path) -> Path:
         ax.set_xticks(range(len(names)), names, rotation=30, ha="right")
         ax.set(ylabel=ylabel, title=title)
     fig.suptitle(f"benchmark: mean ± std over {len(payload['seeds'])} seeded episodes")
-    return _save_png(fig, path)
+    return save_figure(fig, path)
 
 
 def _nan(x) -> float:
@@ -132,7 +125,7 @@ def plot_episode(payload: dict, path: Path) -> Path:
     ax2.set(xlabel="time t (s)", ylabel="damper command c (N m s/rad)")
     ax1.legend(loc="upper left")
     ax2.legend(loc="upper left")
-    return _save_png(fig, path)
+    return save_figure(fig, path)
 
 
 def _fmt(x, digits: int = 4) -> str:
