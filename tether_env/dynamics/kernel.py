@@ -20,6 +20,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from tether_env.dynamics.lanes import LANE_BLOCK, N_SCRATCH, stage
 from tether_env.dynamics.layout import (
     C_ANGLE,
     C_HEAVE,
@@ -62,6 +63,7 @@ from tether_env.dynamics.layout import (
     LN_WREL,
     LUMPED_BLOCK,
     N_LANE,
+    N_PARAM,
     P_AW,
     P_BAUM,
     P_CAX,
@@ -84,6 +86,7 @@ from tether_env.dynamics.layout import (
     P_TAU_S,
     P_TEQ,
     P_WEIGHT,
+    TETHER_ELASTIC,
     TETHER_LUMPED,
     TETHER_RIGID,
     Y_DAMPER,
@@ -738,6 +741,123 @@ def _write_back(ys, times, e, y_all, t_all, f):
     t_all[f] = times[e]
 
 
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps,
+                   rec, rec_every, events, ys, acc, tmp, k, pc, lanes):
+    """RK4 steps of the floaters e0 .. e0 + W - 1 on an elastic massless tether without
+    hull strips, together in SIMD lanes (`lanes.stage`; W = ys.shape[1]): the steps of
+    `_advance_one`, with the states held by column (ys, acc, tmp, k (ny, W)), the
+    parameter rows in pc (N_PARAM, W) and per-floater scratch in lanes (N_SCRATCH, W). A
+    floater whose state turns non-finite or capsizes is written back, flagged and left
+    behind."""
+    ny, w = ys.shape
+    n_rec = rec.shape[1]
+    hydro = flags[1]
+    times, alive, mid, tension, w2, decay_s, decay_c = (lanes[0], lanes[1], lanes[2],
+                                                        lanes[3], lanes[4], lanes[5],
+                                                        lanes[6])
+    half, end, sc, q, s = lanes[7:9], lanes[9:11], lanes[11:13], lanes[13:16], lanes[16:23]
+    for e in range(w):
+        f = e0 + e
+        for i in range(ny):
+            ys[i, e] = y_all[f, i]
+        for i in range(N_PARAM):
+            pc[i, e] = p_all[f, i]
+        times[e] = t_all[f]
+        alive[e] = 0.0 if events[f, E_NONFINITE] > 0.0 else 1.0
+        decay_s[e] = math.exp(-0.5 * dt / p_all[f, P_TAU_S])
+        decay_c[e] = math.exp(-0.5 * dt / p_all[f, P_TAU_C])
+    n_alive = 0
+    for e in range(w):
+        n_alive += int(alive[e])
+    for step in range(n_steps):
+        if n_alive == 0:
+            break
+        record = rec_every > 0 and step % rec_every == 0 and step // rec_every < n_rec
+        stage(ys, times, e0, tables, dte, cmd, pc, shared, hydro, k, sc, q, s, tension, w2,
+              w)
+        for e in range(w):
+            if alive[e] == 0.0:
+                continue
+            f = e0 + e
+            p = p_all[f]
+            if record:
+                l2 = p[P_L2]
+                angle = math.atan2(ys[0, e] - l2 * sc[0, e],
+                                   p[P_L1] + l2 + ys[1, e] - l2 * sc[1, e])
+                _record(rec, f, step // rec_every, ys[:, e], tension[e], angle)
+            _update_events(events[f], tension[e], dt, False)
+            ds, dc = decay_s[e], decay_c[e]
+            _actuators_at(ys[:, e], cmd[f, 0], cmd[f, 1], p, 0.5 * dt, ds, dc, half[:, e])
+            _actuators_at(ys[:, e], cmd[f, 0], cmd[f, 1], p, dt, ds * ds, dc * dc, end[:, e])
+            _add_energy(events[f], p, cmd[f, 1], ys[Y_DAMPER, e], end[1, e], w2[e],
+                        tension[e], end[0, e] - ys[Y_STROKE, e], dt)
+        for i in range(ny):
+            for e in range(w):
+                acc[i, e] = k[i, e]
+                tmp[i, e] = ys[i, e] + 0.5 * dt * k[i, e]
+        for e in range(w):
+            tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = half[0, e], half[1, e]
+            mid[e] = times[e] + 0.5 * dt
+        stage(tmp, mid, e0, tables, dte, cmd, pc, shared, hydro, k, sc, q, s, tension, w2,
+              w)
+        for i in range(ny):
+            for e in range(w):
+                acc[i, e] = acc[i, e] + 2.0 * k[i, e]
+                tmp[i, e] = ys[i, e] + 0.5 * dt * k[i, e]
+        for e in range(w):
+            tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = half[0, e], half[1, e]
+        stage(tmp, mid, e0, tables, dte, cmd, pc, shared, hydro, k, sc, q, s, tension, w2,
+              w)
+        for i in range(ny):
+            for e in range(w):
+                acc[i, e] = acc[i, e] + 2.0 * k[i, e]
+                tmp[i, e] = ys[i, e] + dt * k[i, e]
+        for e in range(w):
+            tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = end[0, e], end[1, e]
+            mid[e] = times[e] + dt
+        stage(tmp, mid, e0, tables, dte, cmd, pc, shared, hydro, k, sc, q, s, tension, w2,
+              w)
+        for e in range(w):
+            mid[e] = 0.0  # the sum of the new states: finite or not
+        for i in range(ny):
+            for e in range(w):
+                ys[i, e] += dt / 6.0 * (acc[i, e] + k[i, e])
+                mid[e] += ys[i, e]
+        for e in range(w):
+            if alive[e] == 0.0:
+                continue
+            ys[Y_STROKE, e], ys[Y_DAMPER, e] = end[0, e], end[1, e]
+            times[e] += dt
+            if not math.isfinite(mid[e]) or abs(ys[2, e]) > MAX_PITCH:
+                events[e0 + e, E_NONFINITE] = 1.0
+                alive[e] = 0.0
+                n_alive -= 1
+                _write_back(ys, times, e, y_all, t_all, e0 + e)
+    for e in range(w):
+        if alive[e] > 0.0:
+            _write_back(ys, times, e, y_all, t_all, e0 + e)
+
+
+@njit(cache=True)
+def _run_lanes(b, width, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps,
+               rec, rec_every, events):
+    """Block b (floaters b * width ..) of an elastic-tether batch, with its own scratch."""
+    n, ny = y_all.shape
+    e0 = b * width
+    w = min(width, n - e0)
+    _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps,
+                   rec, rec_every, events, np.empty((ny, w)), np.empty((ny, w)),
+                   np.empty((ny, w)), np.empty((ny, w)), np.empty((N_PARAM, w)),
+                   np.empty((N_SCRATCH, w)))
+
+
+@njit(cache=True)
+def _on_lanes(flags, shared):
+    """Whether `advance` steps this batch in SIMD lanes: elastic tether, no hull strips."""
+    return flags[0] == TETHER_ELASTIC and not flags[2] and shared[3].shape[0] == 0
+
+
 @njit(cache=True)
 def _run_block(b, width, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
                n_steps, rec, rec_every, events):
@@ -770,6 +890,12 @@ def advance(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_st
             _run_block(b, width, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags,
                        dt, n_steps, rec, rec_every, events)
         return
+    if _on_lanes(flags, shared):
+        width = max(1, min(LANE_BLOCK, (n + 1) // 2))
+        for b in prange((n + width - 1) // width):
+            _run_lanes(b, width, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
+                       n_steps, rec, rec_every, events)
+        return
     for e in prange(n):
         work = np.empty((8, max(y_all.shape[1], 4)))
         _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
@@ -785,6 +911,11 @@ def advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, d
         for b in range((n + LUMPED_BLOCK - 1) // LUMPED_BLOCK):
             _run_block(b, LUMPED_BLOCK, y_all, t_all, p_all, tables, kins, dte, cmd, shared,
                        flags, dt, n_steps, rec, rec_every, events)
+        return
+    if _on_lanes(flags, shared):
+        for b in range((n + LANE_BLOCK - 1) // LANE_BLOCK):
+            _run_lanes(b, LANE_BLOCK, y_all, t_all, p_all, tables, dte, cmd, shared, flags,
+                       dt, n_steps, rec, rec_every, events)
         return
     work = np.empty((8, max(y_all.shape[1], 4)))
     for e in range(n):
