@@ -95,3 +95,17 @@ def test_parallel_blocks_equal_the_serial_ones():
                           sim.events)
     assert np.array_equal(par[0], sim.y)
     assert np.array_equal(par[1], sim.events)
+
+
+def test_observe_on_lanes_equals_the_one_floater_rhs():
+    sim = _batch("spm", LANE_BLOCK + 3)
+    sim.advance(7)
+    out = sim.observe()
+    p, tables, kins, dte, cmd, shared, flags = sim._args()
+    dy, aux, work = np.empty(sim.y.shape[1]), np.empty(2), np.empty(0)
+    for e in range(sim.n):
+        kernel.rhs(sim.y[e], sim.t[e], tables[e], kins[e], dte, cmd[e, 0], cmd[e, 1], p[e],
+                   shared, flags, dy, aux, work)
+        assert out[e, 2] == sim.y[e, 1] and out[e, 0] == sim.y[e, 2]
+        assert abs(out[e, 4] - aux[0]) <= 1e-12 * abs(aux[0])
+        assert abs(out[e, 3] - aux[1]) <= 1e-12 * abs(aux[1]) + 1e-15

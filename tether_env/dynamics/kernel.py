@@ -927,6 +927,11 @@ def advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, d
 def observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out):
     """Channels (pitch, surge, heave, tether angle, tension) of every floater now -> out (n, 5)."""
     n, ny = y_all.shape
+    if _on_lanes(flags, shared):
+        for b in range((n + LANE_BLOCK - 1) // LANE_BLOCK):
+            _observe_lanes(b * LANE_BLOCK, min(LANE_BLOCK, n - b * LANE_BLOCK), y_all, t_all,
+                           p_all, tables, dte, cmd, shared, flags, out)
+        return
     dy = np.empty(ny)
     aux = np.empty(2)
     work = np.empty(rhs_work_size(ny))
@@ -939,3 +944,29 @@ def observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out):
         out[e, C_HEAVE] = y[1]
         out[e, C_ANGLE] = aux[1]
         out[e, C_TENSION] = aux[0]
+
+
+@njit(cache=True)
+def _observe_lanes(e0, w, y_all, t_all, p_all, tables, dte, cmd, shared, flags, out):
+    """`observe` of the floaters e0 .. e0 + w - 1 on lanes (`lanes.stage`)."""
+    ny = y_all.shape[1]
+    ys, dys, pc = np.empty((ny, w)), np.empty((ny, w)), np.empty((N_PARAM, w))
+    lanes = np.empty((N_SCRATCH, w))
+    for e in range(w):
+        for i in range(ny):
+            ys[i, e] = y_all[e0 + e, i]
+        for i in range(N_PARAM):
+            pc[i, e] = p_all[e0 + e, i]
+        lanes[0, e] = t_all[e0 + e]
+    sc = lanes[11:13]
+    stage(ys, lanes[0], e0, tables, dte, cmd, pc, shared, flags[1], dys, sc, lanes[13:16],
+          lanes[16:23], lanes[3], lanes[4], w)
+    for e in range(w):
+        f = e0 + e
+        l2 = pc[P_L2, e]
+        out[f, C_PITCH] = ys[2, e]
+        out[f, C_SURGE] = ys[0, e]
+        out[f, C_HEAVE] = ys[1, e]
+        out[f, C_ANGLE] = math.atan2(ys[0, e] - l2 * sc[0, e],
+                                     pc[P_L1, e] + l2 + ys[1, e] - l2 * sc[1, e])
+        out[f, C_TENSION] = lanes[3, e]

@@ -23,6 +23,8 @@ from numba import njit, prange
 
 from tether_env.waves.synthesis import _BLOCK as BLOCK
 
+CHUNK = 32  # rows synthesised at a time: their phasors stay in the L1/L2 caches
+
 
 def table_rows(control_dt: float, table_dt: float) -> int:
     """Rows of a member's force table: a control step's reach plus 3 for the interpolation,
@@ -49,8 +51,10 @@ def _block(omega, phase, c_re, c_im, n, t0, dt, g0, ramp, out):
     together (so the loops run over components, or rows, as vector instructions); each
     row's sum still runs over the components in order, so the values are those of the row
     by row evaluation."""
-    zr = np.empty((n, BLOCK))
-    zi = np.empty((n, BLOCK))
+    zr = np.empty((n, CHUNK))
+    zi = np.empty((n, CHUNK))
+    rot_r = np.empty((CHUNK, n))  # the phasors row by row: rotated as vectors over components
+    rot_i = np.empty((CHUNK, n))
     wr = np.empty(n)
     wi = np.empty(n)
     cr = np.empty(n)
@@ -59,24 +63,31 @@ def _block(omega, phase, c_re, c_im, n, t0, dt, g0, ramp, out):
         wr[i] = math.cos(omega[i] * dt)
         wi[i] = -math.sin(omega[i] * dt)
     m = out.shape[1]
-    acc = np.empty((m, BLOCK))
-    r = np.empty(BLOCK)
+    acc = np.empty((m, CHUNK))
+    r = np.empty(CHUNK)
     k = 0
     while k < out.shape[0]:
         g = g0 + k
-        rows = min(BLOCK - g % BLOCK, out.shape[0] - k)  # up to the next exact phasor
-        for i in range(n):
-            if g % BLOCK == 0 or k == 0:
+        rows = min(BLOCK - g % BLOCK, out.shape[0] - k, CHUNK)  # not past an exact phasor
+        if g % BLOCK == 0 or k == 0:
+            for i in range(n):
                 a = omega[i] * (t0 + g * dt) + phase[i]
                 cr[i] = math.cos(a)
                 ci[i] = -math.sin(a)
-            zr[i, 0], zi[i, 0] = cr[i], ci[i]
-            for q in range(1, rows):
-                zr[i, q] = zr[i, q - 1] * wr[i] - zi[i, q - 1] * wi[i]
-                zi[i, q] = zr[i, q - 1] * wi[i] + zi[i, q - 1] * wr[i]
-            last_r, last_i = zr[i, rows - 1], zi[i, rows - 1]
+        for i in range(n):
+            rot_r[0, i], rot_i[0, i] = cr[i], ci[i]
+        for q in range(1, rows):
+            for i in range(n):
+                rot_r[q, i] = rot_r[q - 1, i] * wr[i] - rot_i[q - 1, i] * wi[i]
+                rot_i[q, i] = rot_r[q - 1, i] * wi[i] + rot_i[q - 1, i] * wr[i]
+        for i in range(n):
+            last_r, last_i = rot_r[rows - 1, i], rot_i[rows - 1, i]
             cr[i] = last_r * wr[i] - last_i * wi[i]  # the next row's phasor
             ci[i] = last_r * wi[i] + last_i * wr[i]
+        for i in range(n):
+            for q in range(rows):
+                zr[i, q] = rot_r[q, i]
+                zi[i, q] = rot_i[q, i]
         for j in range(m):
             for q in range(rows):
                 acc[j, q] = 0.0
