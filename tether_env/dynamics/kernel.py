@@ -20,7 +20,23 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from tether_env.dynamics.lanes import LANE_BLOCK, N_SCRATCH, stage
+from tether_env.dynamics.lanes import (
+    LANE_BLOCK,
+    N_SCRATCH,
+    R_ALIVE,
+    R_CS,
+    R_DECAY_C,
+    R_DECAY_S,
+    R_END,
+    R_HALF,
+    R_MID,
+    R_SN,
+    R_TARGET,
+    R_TENSION,
+    R_TIME,
+    R_W2,
+    stage,
+)
 from tether_env.dynamics.layout import (
     C_ANGLE,
     C_HEAVE,
@@ -743,100 +759,108 @@ def _write_back(ys, times, e, y_all, t_all, f):
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps,
-                   rec, rec_every, events, ys, acc, tmp, k, pc, lanes):
+                   rec, rec_every, events, ys, acc, tmp, k, pc, lane):
     """RK4 steps of the floaters e0 .. e0 + W - 1 on an elastic massless tether without
     hull strips, together in SIMD lanes (`lanes.stage`; W = ys.shape[1]): the steps of
     `_advance_one`, with the states held by column (ys, acc, tmp, k (ny, W)), the
-    parameter rows in pc (N_PARAM, W) and per-floater scratch in lanes (N_SCRATCH, W). A
-    floater whose state turns non-finite or capsizes is written back, flagged and left
-    behind."""
+    parameter rows in pc (N_PARAM, W) and per-floater scratch in lane (N_SCRATCH, W, rows
+    lanes.R_*). A floater whose state turns non-finite or capsizes is written back, flagged
+    and left behind."""
     ny, w = ys.shape
     n_rec = rec.shape[1]
     hydro = flags[1]
-    times, alive, mid, tension, w2, decay_s, decay_c = (lanes[0], lanes[1], lanes[2],
-                                                        lanes[3], lanes[4], lanes[5],
-                                                        lanes[6])
-    half, end, sc, q, s = lanes[7:9], lanes[9:11], lanes[11:13], lanes[13:16], lanes[16:23]
-    for e in range(w):
-        f = e0 + e
-        for i in range(ny):
-            ys[i, e] = y_all[f, i]
-        for i in range(N_PARAM):
-            pc[i, e] = p_all[f, i]
-        times[e] = t_all[f]
-        alive[e] = 0.0 if events[f, E_NONFINITE] > 0.0 else 1.0
-        decay_s[e] = math.exp(-0.5 * dt / p_all[f, P_TAU_S])
-        decay_c[e] = math.exp(-0.5 * dt / p_all[f, P_TAU_C])
+    half, end = lane[R_HALF:R_HALF + 2], lane[R_END:R_END + 2]
+    _load_lanes(e0, y_all, t_all, p_all, cmd, dt, ys, pc, lane)
     n_alive = 0
     for e in range(w):
-        n_alive += int(alive[e])
+        lane[R_ALIVE, e] = 0.0 if events[e0 + e, E_NONFINITE] > 0.0 else 1.0
+        n_alive += int(lane[R_ALIVE, e])
     for step in range(n_steps):
         if n_alive == 0:
             break
         record = rec_every > 0 and step % rec_every == 0 and step // rec_every < n_rec
-        stage(ys, times, e0, tables, dte, cmd, pc, shared, hydro, k, sc, q, s, tension, w2,
-              w)
+        stage(ys, R_TIME, e0, tables, dte, pc, shared, hydro, k, lane, w)
         for e in range(w):
-            if alive[e] == 0.0:
+            if lane[R_ALIVE, e] == 0.0:
                 continue
             f = e0 + e
             p = p_all[f]
+            tension = lane[R_TENSION, e]
             if record:
-                l2 = p[P_L2]
-                angle = math.atan2(ys[0, e] - l2 * sc[0, e],
-                                   p[P_L1] + l2 + ys[1, e] - l2 * sc[1, e])
-                _record(rec, f, step // rec_every, ys[:, e], tension[e], angle)
-            _update_events(events[f], tension[e], dt, False)
-            ds, dc = decay_s[e], decay_c[e]
+                _record(rec, f, step // rec_every, ys[:, e], tension, _lane_angle(ys, pc, lane, e))
+            _update_events(events[f], tension, dt, False)
+            ds, dc = lane[R_DECAY_S, e], lane[R_DECAY_C, e]
             _actuators_at(ys[:, e], cmd[f, 0], cmd[f, 1], p, 0.5 * dt, ds, dc, half[:, e])
             _actuators_at(ys[:, e], cmd[f, 0], cmd[f, 1], p, dt, ds * ds, dc * dc, end[:, e])
-            _add_energy(events[f], p, cmd[f, 1], ys[Y_DAMPER, e], end[1, e], w2[e],
-                        tension[e], end[0, e] - ys[Y_STROKE, e], dt)
+            _add_energy(events[f], p, cmd[f, 1], ys[Y_DAMPER, e], end[1, e], lane[R_W2, e],
+                        tension, end[0, e] - ys[Y_STROKE, e], dt)
         for i in range(ny):
             for e in range(w):
                 acc[i, e] = k[i, e]
                 tmp[i, e] = ys[i, e] + 0.5 * dt * k[i, e]
         for e in range(w):
             tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = half[0, e], half[1, e]
-            mid[e] = times[e] + 0.5 * dt
-        stage(tmp, mid, e0, tables, dte, cmd, pc, shared, hydro, k, sc, q, s, tension, w2,
-              w)
+            lane[R_MID, e] = lane[R_TIME, e] + 0.5 * dt
+        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w)
         for i in range(ny):
             for e in range(w):
                 acc[i, e] = acc[i, e] + 2.0 * k[i, e]
                 tmp[i, e] = ys[i, e] + 0.5 * dt * k[i, e]
         for e in range(w):
             tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = half[0, e], half[1, e]
-        stage(tmp, mid, e0, tables, dte, cmd, pc, shared, hydro, k, sc, q, s, tension, w2,
-              w)
+        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w)
         for i in range(ny):
             for e in range(w):
                 acc[i, e] = acc[i, e] + 2.0 * k[i, e]
                 tmp[i, e] = ys[i, e] + dt * k[i, e]
         for e in range(w):
             tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = end[0, e], end[1, e]
-            mid[e] = times[e] + dt
-        stage(tmp, mid, e0, tables, dte, cmd, pc, shared, hydro, k, sc, q, s, tension, w2,
-              w)
+            lane[R_MID, e] = lane[R_TIME, e] + dt
+        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w)
         for e in range(w):
-            mid[e] = 0.0  # the sum of the new states: finite or not
+            lane[R_MID, e] = 0.0  # the sum of the new states: finite or not
         for i in range(ny):
             for e in range(w):
                 ys[i, e] += dt / 6.0 * (acc[i, e] + k[i, e])
-                mid[e] += ys[i, e]
+                lane[R_MID, e] += ys[i, e]
         for e in range(w):
-            if alive[e] == 0.0:
+            if lane[R_ALIVE, e] == 0.0:
                 continue
             ys[Y_STROKE, e], ys[Y_DAMPER, e] = end[0, e], end[1, e]
-            times[e] += dt
-            if not math.isfinite(mid[e]) or abs(ys[2, e]) > MAX_PITCH:
+            lane[R_TIME, e] += dt
+            if not math.isfinite(lane[R_MID, e]) or abs(ys[2, e]) > MAX_PITCH:
                 events[e0 + e, E_NONFINITE] = 1.0
-                alive[e] = 0.0
+                lane[R_ALIVE, e] = 0.0
                 n_alive -= 1
-                _write_back(ys, times, e, y_all, t_all, e0 + e)
+                _write_back(ys, lane[R_TIME], e, y_all, t_all, e0 + e)
     for e in range(w):
-        if alive[e] > 0.0:
-            _write_back(ys, times, e, y_all, t_all, e0 + e)
+        if lane[R_ALIVE, e] > 0.0:
+            _write_back(ys, lane[R_TIME], e, y_all, t_all, e0 + e)
+
+
+@njit(cache=True, _nrt=False)
+def _load_lanes(e0, y_all, t_all, p_all, cmd, dt, ys, pc, lane):
+    """A block's columns from the floaters' rows: states, parameters, clocks, the actuator
+    lags' decays over dt / 2 and the ram's stroke command within its limit."""
+    ny, w = ys.shape
+    for e in range(w):
+        f = e0 + e
+        for i in range(ny):
+            ys[i, e] = y_all[f, i]
+        for i in range(N_PARAM):
+            pc[i, e] = p_all[f, i]
+        lane[R_TIME, e] = t_all[f]
+        lane[R_DECAY_S, e] = math.exp(-0.5 * dt / p_all[f, P_TAU_S])
+        lane[R_DECAY_C, e] = math.exp(-0.5 * dt / p_all[f, P_TAU_C])
+        lane[R_TARGET, e] = _stroke_target(cmd[f, 0], p_all[f])
+
+
+@njit(cache=True, _nrt=False)
+def _lane_angle(ys, pc, lane, e):
+    """The tether's angle from the vertical (rad) of column e, from its keel pin."""
+    l2 = pc[P_L2, e]
+    return math.atan2(ys[0, e] - l2 * lane[R_SN, e],
+                      pc[P_L1, e] + l2 + ys[1, e] - l2 * lane[R_CS, e])
 
 
 @njit(cache=True)
@@ -951,22 +975,13 @@ def _observe_lanes(e0, w, y_all, t_all, p_all, tables, dte, cmd, shared, flags, 
     """`observe` of the floaters e0 .. e0 + w - 1 on lanes (`lanes.stage`)."""
     ny = y_all.shape[1]
     ys, dys, pc = np.empty((ny, w)), np.empty((ny, w)), np.empty((N_PARAM, w))
-    lanes = np.empty((N_SCRATCH, w))
-    for e in range(w):
-        for i in range(ny):
-            ys[i, e] = y_all[e0 + e, i]
-        for i in range(N_PARAM):
-            pc[i, e] = p_all[e0 + e, i]
-        lanes[0, e] = t_all[e0 + e]
-    sc = lanes[11:13]
-    stage(ys, lanes[0], e0, tables, dte, cmd, pc, shared, flags[1], dys, sc, lanes[13:16],
-          lanes[16:23], lanes[3], lanes[4], w)
+    lane = np.empty((N_SCRATCH, w))
+    _load_lanes(e0, y_all, t_all, p_all, cmd, 1.0, ys, pc, lane)
+    stage(ys, R_TIME, e0, tables, dte, pc, shared, flags[1], dys, lane, w)
     for e in range(w):
         f = e0 + e
-        l2 = pc[P_L2, e]
         out[f, C_PITCH] = ys[2, e]
         out[f, C_SURGE] = ys[0, e]
         out[f, C_HEAVE] = ys[1, e]
-        out[f, C_ANGLE] = math.atan2(ys[0, e] - l2 * sc[0, e],
-                                     pc[P_L1, e] + l2 + ys[1, e] - l2 * sc[1, e])
-        out[f, C_TENSION] = lanes[3, e]
+        out[f, C_ANGLE] = _lane_angle(ys, pc, lane, e)
+        out[f, C_TENSION] = lane[R_TENSION, e]
