@@ -109,3 +109,21 @@ def test_observe_on_lanes_equals_the_one_floater_rhs():
         assert out[e, 2] == sim.y[e, 1] and out[e, 0] == sim.y[e, 2]
         assert abs(out[e, 4] - aux[0]) <= 1e-12 * abs(aux[0])
         assert abs(out[e, 3] - aux[1]) <= 1e-12 * abs(aux[1]) + 1e-15
+
+
+@pytest.mark.parametrize("tether", ["elastic", "rigid"])
+def test_advance_observed_equals_advance_then_observe(tether):
+    b = FloaterBatch(EnvSettings(floater="tlspar", tether=tether, control="damper_tensioner"),
+                     LANE_BLOCK + 9)
+    b.reset_many(np.arange(b.n), [np.random.default_rng(i) for i in range(b.n)],
+                 [b.options({"initial_pitch": 0.05})] * b.n)
+    sim = b.sim
+    sim.cmd[:] = np.random.default_rng(3).uniform(0.0, 1.0, sim.cmd.shape) * \
+        sim.params[:, [L.P_STROKE, L.P_CMAX]]
+    start = sim.y.copy(), sim.t.copy(), sim.events.copy()
+    sim.advance(6)
+    expected, y = sim.observe(), sim.y.copy()
+    sim.y[:], sim.t[:], sim.events[:] = start
+    got = sim.advance_observed(6)
+    assert np.array_equal(sim.y, y)
+    assert np.array_equal(got, expected)

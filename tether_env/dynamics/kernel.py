@@ -759,13 +759,14 @@ def _write_back(ys, times, e, y_all, t_all, f):
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps,
-                   rec, rec_every, events, ys, acc, tmp, k, pc, lane):
+                   rec, rec_every, events, out, ys, acc, tmp, k, pc, lane):
     """RK4 steps of the floaters e0 .. e0 + W - 1 on an elastic massless tether without
     hull strips, together in SIMD lanes (`lanes.stage`; W = ys.shape[1]): the steps of
     `_advance_one`, with the states held by column (ys, acc, tmp, k (ny, W)), the
     parameter rows in pc (N_PARAM, W) and per-floater scratch in lane (N_SCRATCH, W, rows
     lanes.R_*). A floater whose state turns non-finite or capsizes is written back, flagged
-    and left behind."""
+    and left behind. A non-empty out (n, 5) receives the channels after the last step (as
+    `observe`), from one more stage while the block is at hand."""
     ny, w = ys.shape
     n_rec = rec.shape[1]
     hydro = flags[1]
@@ -836,6 +837,23 @@ def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
     for e in range(w):
         if lane[R_ALIVE, e] > 0.0:
             _write_back(ys, lane[R_TIME], e, y_all, t_all, e0 + e)
+    if out.shape[0] > 0:
+        _lane_channels(e0, ys, tables, dte, pc, shared, hydro, k, lane, out)
+
+
+@njit(cache=True, _nrt=False)
+def _lane_channels(e0, ys, tables, dte, pc, shared, hydro, dys, lane, out):
+    """The channels (pitch, surge, heave, tether angle, tension) of a block's columns at
+    their clocks -> rows e0.. of out (dys: scratch)."""
+    w = ys.shape[1]
+    stage(ys, R_TIME, e0, tables, dte, pc, shared, hydro, dys, lane, w)
+    for e in range(w):
+        f = e0 + e
+        out[f, C_PITCH] = ys[2, e]
+        out[f, C_SURGE] = ys[0, e]
+        out[f, C_HEAVE] = ys[1, e]
+        out[f, C_ANGLE] = _lane_angle(ys, pc, lane, e)
+        out[f, C_TENSION] = lane[R_TENSION, e]
 
 
 @njit(cache=True, _nrt=False)
@@ -865,13 +883,13 @@ def _lane_angle(ys, pc, lane, e):
 
 @njit(cache=True)
 def _run_lanes(b, width, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps,
-               rec, rec_every, events):
+               rec, rec_every, events, out):
     """Block b (floaters b * width ..) of an elastic-tether batch, with its own scratch."""
     n, ny = y_all.shape
     e0 = b * width
     w = min(width, n - e0)
     _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps,
-                   rec, rec_every, events, np.empty((ny, w)), np.empty((ny, w)),
+                   rec, rec_every, events, out, np.empty((ny, w)), np.empty((ny, w)),
                    np.empty((ny, w)), np.empty((ny, w)), np.empty((N_PARAM, w)),
                    np.empty((N_SCRATCH, w)))
 
@@ -918,7 +936,7 @@ def advance(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_st
         width = max(1, min(LANE_BLOCK, (n + 1) // 2))
         for b in prange((n + width - 1) // width):
             _run_lanes(b, width, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
-                       n_steps, rec, rec_every, events)
+                       n_steps, rec, rec_every, events, np.empty((0, 5)))
         return
     for e in prange(n):
         work = np.empty((8, max(y_all.shape[1], 4)))
@@ -939,7 +957,7 @@ def advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, d
     if _on_lanes(flags, shared):
         for b in range((n + LANE_BLOCK - 1) // LANE_BLOCK):
             _run_lanes(b, LANE_BLOCK, y_all, t_all, p_all, tables, dte, cmd, shared, flags,
-                       dt, n_steps, rec, rec_every, events)
+                       dt, n_steps, rec, rec_every, events, np.empty((0, 5)))
         return
     work = np.empty((8, max(y_all.shape[1], 4)))
     for e in range(n):
@@ -977,11 +995,36 @@ def _observe_lanes(e0, w, y_all, t_all, p_all, tables, dte, cmd, shared, flags, 
     ys, dys, pc = np.empty((ny, w)), np.empty((ny, w)), np.empty((N_PARAM, w))
     lane = np.empty((N_SCRATCH, w))
     _load_lanes(e0, y_all, t_all, p_all, cmd, 1.0, ys, pc, lane)
-    stage(ys, R_TIME, e0, tables, dte, pc, shared, flags[1], dys, lane, w)
-    for e in range(w):
-        f = e0 + e
-        out[f, C_PITCH] = ys[2, e]
-        out[f, C_SURGE] = ys[0, e]
-        out[f, C_HEAVE] = ys[1, e]
-        out[f, C_ANGLE] = _lane_angle(ys, pc, lane, e)
-        out[f, C_TENSION] = lane[R_TENSION, e]
+    _lane_channels(e0, ys, tables, dte, pc, shared, flags[1], dys, lane, out)
+
+
+@njit(cache=True, parallel=True)
+def advance_observed(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+                     events, out):
+    """`advance` (no recording), then `observe` into out (n, 5); on lanes the observation
+    is one more stage of each block, in parallel with the steps."""
+    if not _on_lanes(flags, shared):
+        advance(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+                np.empty((0, 0, 5)), 0, events)
+        observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out)
+        return
+    n = y_all.shape[0]
+    width = max(1, min(LANE_BLOCK, (n + 1) // 2))
+    for b in prange((n + width - 1) // width):
+        _run_lanes(b, width, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
+                   n_steps, np.empty((0, 0, 5)), 0, events, out)
+
+
+@njit(cache=True)
+def advance_observed_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
+                            n_steps, events, out):
+    """`advance_observed` on one thread."""
+    if not _on_lanes(flags, shared):
+        advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
+                       n_steps, np.empty((0, 0, 5)), 0, events)
+        observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out)
+        return
+    n = y_all.shape[0]
+    for b in range((n + LANE_BLOCK - 1) // LANE_BLOCK):
+        _run_lanes(b, LANE_BLOCK, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
+                   n_steps, np.empty((0, 0, 5)), 0, events, out)

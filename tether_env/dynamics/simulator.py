@@ -102,6 +102,17 @@ class BatchSimulator:
              int(record_every), self.events)
         return rec if record_every > 0 else None
 
+    def advance_observed(self, n_steps: int, out: np.ndarray | None = None) -> np.ndarray:
+        """`advance` without recording, then the channels of `observe` (into `out`, (n, 5),
+        if given): on the elastic tether in one kernel call, the observation computed while
+        each block of floaters is at hand."""
+        out = np.empty((self.n, len(L.CHANNELS))) if out is None else out
+        work = self.n * n_steps * self.model.n_state
+        step = kernel.advance_observed if self.n > 1 and work > PARALLEL_WORK else \
+            kernel.advance_observed_serial
+        step(self.y, self.t, *self._args(), self.model.dt, int(n_steps), self.events, out)
+        return out
+
     def observe(self) -> np.ndarray:
         """Channels now, (n, 5): pitch rad, surge m, heave m, tether angle rad, tension N."""
         out = np.empty((self.n, len(L.CHANNELS)))
