@@ -14,12 +14,13 @@ import math
 import numpy as np
 
 from tether_env.config.floater import load_floater
+from tether_env.dynamics import layout as L
 from tether_env.dynamics.forcing import wave_forcing
 from tether_env.dynamics.model import build_model, dividing_step
 from tether_env.dynamics.simulator import BatchSimulator
 from tether_env.envs import shell, tables
 from tether_env.envs.metrics import KEYS, TERMINATIONS, EpisodeTracker
-from tether_env.envs.sensing import Sensors
+from tether_env.envs.sensing import OBS_LIMIT, Sensors
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.envs.tasks import EpisodeOptions, SeaSampler, episode_options, sea_sampler
 from tether_env.hydro import database
@@ -118,6 +119,9 @@ class FloaterBatch:
         self._raw = np.zeros((n, shell.N_RAW))
         self._row = np.zeros(len(KEYS) - 1)
         self._outputs = (np.empty(n), np.empty((3, n)), np.empty(n, bool), np.empty(n, bool))
+        self._obs = np.zeros((n, self.sensors.size), np.float32)  # step_one's observation
+        self._result = np.zeros(shell.N_RESULT)
+        self._fast = None  # step_one's shell.StepArrays, built at its first step
         worst = (s.max_pitch / s.pitch_scale) ** 2 + s.action_cost * len(self.actuators)
         self.worst_step = worst  # the largest cost one step can have
 
@@ -146,6 +150,7 @@ class FloaterBatch:
     def reset(self, i: int, rng: np.random.Generator, opts: EpisodeOptions) -> None:
         """New episode for member i: what `opts` leaves open is drawn from `rng`."""
         self.reset_many([i], [rng], [opts])
+        self._fast = None  # a reset may replace arrays (tables, sea): step_one re-gathers
 
     def reset_many(self, idx, rngs, opts) -> None:
         """New episodes for members idx, member idx[q] drawing from rngs[q] what opts[q]
@@ -238,6 +243,68 @@ class FloaterBatch:
         named = dict(zip(("pitch", "effort", "terminal"), terms, strict=True))
         return rewards, named, terminated, truncated
 
+    def step_one(self, action, rng: np.random.Generator | None) -> tuple:
+        """The scalar env's step: `step`, `observe` (with `rng` for the noise), the sensors'
+        latency and `member_metrics` of a batch of one with action (k,), the common case in
+        one compiled call (shell.step_one). Same values as those calls; bad actions raise
+        check_actions' ValueError before anything is done.
+
+        Returns (observation (k,) float32, a new array; reward; reward terms (pitch, effort,
+        terminal); terminated; truncated; episode_metrics as `member_metrics`).
+        """
+        fast = self._fast
+        if fast is None:
+            fast = self._fast = self._step_arrays()
+        if type(action) is not np.ndarray or action.shape != self._one_shape or \
+                action.dtype.char not in "fd":
+            action = check_actions(action, self._one_shape)
+        code = shell.step_one(fast, action)
+        if code:
+            if code == shell.BAD_ACTION:
+                check_actions(action, self._one_shape)  # raises, saying what is wrong
+            self.tracker.grow()
+            self._fast = None
+        sensors = self.sensors
+        if sensors.noisy:
+            obs = sensors.measure(self._raw, self.pretension, rng)
+        else:
+            obs = self._obs.copy()
+        if sensors.latency:
+            obs = sensors.push(obs)
+        v = self._result.tolist()
+        metrics = _metric_dict(v[shell.R_METRICS:shell.R_TERMINATION], v[shell.R_FINITE],
+                               int(v[shell.R_TERMINATION]))
+        return (obs[0], v[shell.R_REWARD], (v[1], v[2], v[3]), v[shell.R_TERMINATED] != 0.0,
+                v[shell.R_TRUNCATED] != 0.0, metrics)
+
+    @property
+    def _one_shape(self) -> tuple[int]:
+        return (self.action_dim,)
+
+    def _step_arrays(self) -> shell.StepArrays:
+        """This batch's arrays for shell.step_one (n = 1; gathered again after a reset or
+        when an array is replaced)."""
+        if self.n != 1:
+            raise ValueError(f"step_one steps a batch of one, this one has {self.n}")
+        s, t, sim, sea = self.settings, self.tracker, self.sim, self._sea
+        sensors = self.sensors
+        return shell.new_step_arrays(
+            self._kinds, self._command_scale, sim.cmd, self._effort, self._clipped, sim.t,
+            self.steps, self._k0, self._g0, sim.tables, self._due, sea.omega, sea.phase,
+            sea.c_re, sea.c_im, sea.amplitude, sea.zeros, sea.sizes, self._rows or 1 << 62,
+            self.horizon, s.control_dt, TABLE_DT, float(s.ramp), self._eta, RATE_DT, sim.y,
+            sim._args(), self.model.dt, self.substeps, sim._no_rec, sim.events,
+            np.empty((1, len(L.CHANNELS))), self.termination, s.max_pitch, s.pitch_scale,
+            s.action_cost, self.worst_step, self.breaking_load, *self._outputs, t.sections,
+            t.state, t.squares, t.sums, t.counts, t.sum_sq, t.max_abs, t.clipped, t.returns,
+            self._raw, self.pretension, sensors.scale, sensors.select, sensors.tension,
+            OBS_LIMIT, not sensors.noisy, self._obs, self._result)
+
+    def __getstate__(self):
+        state = self.__dict__.copy()
+        state["_fast"] = None  # numba's structref does not pickle; gathered again on demand
+        return state
+
     def _refill(self) -> None:
         """New table rows for the members whose next control step (or the observation
         after it) would run past their blocks (envs.tables)."""
@@ -301,13 +368,7 @@ class FloaterBatch:
         finite = shell.metric_values(i, t.sums, t.counts, t.sum_sq, t.max_abs,
                                      self.sim.events[i], self.sim.t, self._g0, TABLE_DT,
                                      t.clipped, t.returns, self._row)
-        values = self._row.tolist()
-        out = dict(zip(KEYS[:-1], values, strict=True))
-        if not finite:
-            out = {k: v if math.isfinite(v) else None for k, v in out.items()}
-        out["clipped_actions"] = int(values[10])
-        out["termination"] = TERMINATIONS[self.termination[i]]
-        return out
+        return _metric_dict(self._row.tolist(), finite, self.termination[i])
 
     def describe(self, i: int) -> dict:
         """Member i's episode: its sea and installation (strict-JSON-able)."""
@@ -347,6 +408,18 @@ class _SeaArrays:
         for name in ("omega", "phase", "c_re", "c_im", "amplitude"):
             getattr(self, name)[idx, ..., :w] = getattr(other, name)[idx]
         self.sizes[idx] = other.sizes[idx]
+
+
+def _metric_dict(values: list, finite: bool, termination: int) -> dict:
+    """episode_metrics (plain Python values, keys metrics.KEYS) from shell.metric_values'
+    row as a list, whether it is all finite (non-finite values become None) and the
+    termination code."""
+    out = dict(zip(KEYS[:-1], values, strict=True))
+    if not finite:
+        out = {k: v if math.isfinite(v) else None for k, v in out.items()}
+    out["clipped_actions"] = int(values[10])
+    out["termination"] = TERMINATIONS[termination]
+    return out
 
 
 def _sea_dict(sea) -> dict:

@@ -125,7 +125,6 @@ class TetheredFloaterEnv(gym.Env):
         self.observation_space, self.action_space = _spaces(self._batch)
         self.metadata = {**self.metadata,
                          "render_fps": int(round(1.0 / self.settings.control_dt))}
-        self._shape = (self._batch.action_dim,)
         self._renderer = None
 
     def reset(self, *, seed=None, options=None):
@@ -137,16 +136,11 @@ class TetheredFloaterEnv(gym.Env):
         return obs[0], b.describe(0)
 
     def step(self, action):
-        b = self._batch
-        a = check_actions(action, self._shape).reshape(1, -1)
-        rewards, terms, terminated, truncated = b.step(a, reuse=True)
-        obs = b.sensors.push(b.observe(self.np_random))
-        metrics = b.member_metrics(0)
-        pitch, effort, terminal = terms.values()
-        info = {"reward_terms": {"pitch": float(pitch[0]), "effort": float(effort[0]),
-                                 "terminal": float(terminal[0])},
+        obs, reward, (pitch, effort, terminal), terminated, truncated, metrics = \
+            self._batch.step_one(action, self.np_random)
+        info = {"reward_terms": {"pitch": pitch, "effort": effort, "terminal": terminal},
                 "episode_metrics": metrics, "time": metrics["duration"]}
-        return obs[0], float(rewards[0]), bool(terminated[0]), bool(truncated[0]), info
+        return obs, reward, terminated, truncated, info
 
     def render(self):
         if self.render_mode is None:

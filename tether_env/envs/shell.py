@@ -10,9 +10,12 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+import numpy as np
+from numba import njit, types
+from numba.experimental import structref
 
 from tether_env.analysis.online import track_one
+from tether_env.dynamics import kernel
 from tether_env.dynamics.layout import (
     C_ANGLE,
     C_TENSION,
@@ -30,6 +33,7 @@ from tether_env.dynamics.layout import (
     Y_X,
     Y_Z,
 )
+from tether_env.envs import tables
 
 DAMPER, TENSIONER = 0, 1  # actuator kinds, in the order of the action's components
 RUNNING, TIME_LIMIT, CAPSIZE, BREAKING, DIVERGED = range(5)  # metrics.TERMINATIONS
@@ -37,25 +41,31 @@ N_RAW = 11  # the physical channels of settings.OBSERVATIONS
 
 
 @njit(cache=True)
+def _apply_member(a, kinds, scale, cmd, effort):
+    """One member's checked action a (k,) -> its efforts (k,) and commands cmd (2,) (see
+    apply_actions); returns whether a component was outside [-1, 1]."""
+    c = False
+    for j in range(a.shape[0]):
+        v = a[j]
+        if abs(v) > 1.0:
+            c = True
+        u = min(max(v, -1.0), 1.0)
+        if kinds[j] == DAMPER:
+            u = 0.5 * (u + 1.0)
+            cmd[1] = u * scale[j]
+        else:
+            cmd[0] = u * scale[j]
+        effort[j] = u
+    return c
+
+
+@njit(cache=True)
 def apply_actions(a, kinds, scale, cmd, effort, clipped):
     """Checked actions a (n, k) -> actuator efforts (n, k) (damper c / c_max in [0, 1], ram
     s / s_max in [-1, 1]), commands cmd (n, 2) (stroke m, damper N m s/rad) and clipped (n,)
     (a component outside [-1, 1])."""
-    n, k = a.shape
-    for e in range(n):
-        c = False
-        for j in range(k):
-            v = a[e, j]
-            if abs(v) > 1.0:
-                c = True
-            u = min(max(v, -1.0), 1.0)
-            if kinds[j] == DAMPER:
-                u = 0.5 * (u + 1.0)
-                cmd[e, 1] = u * scale[j]
-            else:
-                cmd[e, 0] = u * scale[j]
-            effort[e, j] = u
-        clipped[e] = c
+    for e in range(a.shape[0]):
+        clipped[e] = _apply_member(a[e], kinds, scale, cmd[e], effort[e])
 
 
 @njit(cache=True)
@@ -175,3 +185,129 @@ def metric_values(e, sums, counts, sum_sq, max_abs, ev, clock, g0, table_dt, n_c
     for k in range(out.shape[0]):
         finite = finite and math.isfinite(out[k])
     return finite
+
+
+# --- the batch of one in one compiled call ------------------------------------------------
+# result row of `step_one`: reward, its terms, terminated, truncated, the numeric episode
+# metrics (metric_values' order), the termination code, whether the metrics are finite
+R_REWARD, R_TERMS, R_TERMINATED, R_TRUNCATED, R_METRICS = 0, 1, 4, 5, 6
+N_METRICS = 13
+R_TERMINATION = R_METRICS + N_METRICS
+R_FINITE = R_TERMINATION + 1
+N_RESULT = R_FINITE + 1
+OK, BAD_ACTION, GROW = 0, 1, 2  # step_one's return codes (GROW: the step was taken)
+
+STEP_FIELDS = (
+    # actions
+    "kinds", "command_scale", "cmd", "effort", "clipped",
+    # wave tables in blocks (envs.tables)
+    "t", "steps", "k0", "g0", "tables", "due", "omega", "phase", "c_re", "c_im",
+    "amplitude", "zeros", "sizes", "rows", "horizon", "control_dt", "table_dt", "ramp",
+    "eta", "rate_dt",
+    # the kernel: y, t, then kernel_args (BatchSimulator._args), dt, substeps
+    "y", "kernel_args", "dt", "substeps", "rec", "events", "channels",
+    # ends, rewards, episode statistics (finish_step)
+    "termination", "max_pitch", "pitch_scale", "action_cost", "worst_step",
+    "breaking_load", "rewards", "terms", "terminated", "truncated", "sections", "state",
+    "squares", "sums", "counts", "sum_sq", "max_abs", "n_clipped", "returns",
+    # observation (raw_channels, measure) and the result row
+    "raw", "pretension", "obs_scale", "select", "tension", "limit", "measured", "obs",
+    "result",
+)
+
+
+@structref.register
+class StepArraysType(types.StructRef):
+    """numba type of StepArrays."""
+
+    def preprocess_fields(self, fields):
+        return tuple((name, types.unliteral(t)) for name, t in fields)
+
+
+class StepArrays(structref.StructRefProxy):
+    """Every array and constant of a batch of one's step (STEP_FIELDS), held together so
+    that one compiled call receives them as a single argument (numba unboxes each array
+    argument on every call: about 0.1 us each, against under 1 us for this one)."""
+
+
+structref.define_proxy(StepArrays, StepArraysType, list(STEP_FIELDS))
+
+
+@njit(cache=True)
+def new_step_arrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0, tables_,
+                    due, omega, phase, c_re, c_im, amplitude, zeros, sizes, rows, horizon,
+                    control_dt, table_dt, ramp, eta, rate_dt, y, kernel_args, dt, substeps,
+                    rec, events, channels, termination, max_pitch, pitch_scale, action_cost,
+                    worst_step, breaking_load, rewards, terms, terminated, truncated,
+                    sections, state, squares, sums, counts, sum_sq, max_abs, n_clipped,
+                    returns, raw, pretension, obs_scale, select, tension, limit, measured,
+                    obs, result):
+    """A StepArrays of these (in the order of STEP_FIELDS; compiled and cached, unlike the
+    proxy's own constructor)."""
+    return StepArrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0, tables_,
+                      due, omega, phase, c_re, c_im, amplitude, zeros, sizes, rows, horizon,
+                      control_dt, table_dt, ramp, eta, rate_dt, y, kernel_args, dt, substeps,
+                      rec, events, channels, termination, max_pitch, pitch_scale,
+                      action_cost, worst_step, breaking_load, rewards, terms, terminated,
+                      truncated, sections, state, squares, sums, counts, sum_sq, max_abs,
+                      n_clipped, returns, raw, pretension, obs_scale, select, tension, limit,
+                      measured, obs, result)
+
+
+@njit(cache=True)
+def _refill_one(s):
+    """core.FloaterBatch._refill for the batch of one: new force-table rows and elevation
+    blocks when the next control step (or the observation after it) would run past them."""
+    forces, elevations = s.due[0], s.due[1]
+    if not tables.due(s.t, s.steps, s.k0, s.horizon, s.control_dt, s.table_dt, s.rows,
+                      forces, elevations):
+        return
+    members = np.zeros(1, np.int64)
+    if forces[0]:
+        start = tables.shift(members, s.t, s.g0, s.table_dt, s.tables)
+        tables._fill_serial(members, s.omega, s.phase, s.c_re, s.c_im, s.sizes, 0.0,
+                           s.table_dt, s.ramp, s.g0, start, s.tables)
+    if elevations[0]:
+        last = min(s.steps[0] + 1, s.horizon + 1)
+        s.k0[0] = last // tables.BLOCK * tables.BLOCK
+        zero = np.zeros(1, np.int64)
+        for row in range(2):
+            t0 = 0.0 if row == 0 else -s.rate_dt
+            tables._fill_serial(members, s.omega, s.phase, s.amplitude, s.zeros, s.sizes,
+                               t0, s.control_dt, s.ramp, s.k0, zero,
+                               s.eta[:, row:row + 1, :].transpose(0, 2, 1))
+
+
+@njit(cache=True)
+def step_one(s, a):
+    """One control step of a batch of one (core.FloaterBatch.step, observe without noise,
+    member_metrics) with action a (k,), in one call; s a StepArrays. Returns BAD_ACTION
+    (a is not finite: nothing was done), GROW (done; the caller must grow the episode
+    statistics' `squares` before the next step) or OK. The outcome is in s.result (R_*),
+    the raw channels in s.raw and, if s.measured, the observation in s.obs."""
+    for j in range(a.shape[0]):
+        if not math.isfinite(a[j]):
+            return BAD_ACTION
+    s.clipped[0] = _apply_member(a, s.kinds, s.command_scale, s.cmd[0], s.effort[0])
+    _refill_one(s)
+    kernel.advance_serial(s.y, s.t, *s.kernel_args, s.dt, s.substeps, s.rec, 0, s.events)
+    most = finish_step(s.y, s.events, s.effort, s.clipped, s.steps, s.horizon, s.termination,
+                       s.max_pitch, s.pitch_scale, s.action_cost, s.worst_step,
+                       s.breaking_load, s.rewards, s.terms, s.terminated, s.truncated,
+                       s.sections, s.state, s.squares, s.sums, s.counts, s.sum_sq,
+                       s.max_abs, s.n_clipped, s.returns)
+    kernel.observe(s.y, s.t, *s.kernel_args, s.channels)
+    raw_channels(s.y, s.channels, s.eta, s.steps, s.k0, s.horizon + 1, s.rate_dt, s.raw)
+    if s.measured:
+        measure(s.raw, s.pretension, s.obs_scale, s.select, s.tension, s.limit, s.obs)
+    r = s.result
+    r[R_REWARD] = s.rewards[0]
+    for j in range(3):
+        r[R_TERMS + j] = s.terms[j, 0]
+    r[R_TERMINATED] = s.terminated[0]
+    r[R_TRUNCATED] = s.truncated[0]
+    finite = metric_values(0, s.sums, s.counts, s.sum_sq, s.max_abs, s.events[0], s.t, s.g0,
+                           s.table_dt, s.n_clipped, s.returns, r[R_METRICS:R_TERMINATION])
+    r[R_TERMINATION] = s.termination[0]
+    r[R_FINITE] = finite
+    return GROW if most >= s.squares.shape[2] else OK
