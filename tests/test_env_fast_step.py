@@ -6,8 +6,10 @@ latency, both floaters, every control, the tether models."""
 import numpy as np
 import pytest
 
+from tether_env.envs import shell
 from tether_env.envs.core import check_actions
 from tether_env.envs.floater_env import TetheredFloaterEnv
+from tether_env.envs.metrics import KEYS, TERMINATIONS, from_row, member
 
 JONSWAP = {"kind": "jonswap", "hs": [0.01, 0.03], "tp": [0.6, 0.7], "gamma": [1.0, 5.0]}
 NOISE = {"pitch": 1e-3, "tension": 0.05, "elevation": 1e-3, "damper": 1e-4}
@@ -39,6 +41,7 @@ def _same(fast, general):
     assert list(fast[4]) == list(general[4])
     for key in ("reward_terms", "episode_metrics"):
         assert list(fast[4][key].items()) == list(general[4][key].items())
+    assert tuple(fast[4]["episode_metrics"]) == KEYS
     assert fast[4]["time"] == general[4]["time"]
 
 
@@ -116,3 +119,18 @@ def test_fast_step_equals_the_general_path_for_the_other_tethers(tether):
 def test_fast_step_equals_the_general_path_past_the_episode_end():
     """Stepping on without a reset: the statistics' storage grows (step_one's GROW)."""
     _episodes({"control": "damper", "episode_duration": 1.0}, episodes=1, past_end=60)
+
+
+@pytest.mark.parametrize("termination", range(len(TERMINATIONS)))
+def test_metrics_from_a_row_equal_the_dict_of_arrays_form(termination):
+    rng = np.random.default_rng(termination)
+    values = list(rng.uniform(-2.0, 2.0, shell.N_METRICS))
+    values[KEYS.index("clipped_actions")] = 7.0
+    finite = termination % 2 == 0
+    if not finite:
+        values[1], values[4], values[5] = np.nan, np.inf, -np.inf
+    arrays = {k: np.array([v]) for k, v in zip(KEYS, values, strict=False)}
+    arrays["clipped_actions"] = np.array([7])
+    arrays["termination"] = np.array([TERMINATIONS[termination]], dtype=object)
+    out = from_row(values, finite, termination)
+    assert out == member(arrays, 0) and tuple(out) == KEYS

@@ -19,7 +19,7 @@ from tether_env.dynamics.forcing import wave_forcing
 from tether_env.dynamics.model import build_model, dividing_step
 from tether_env.dynamics.simulator import BatchSimulator
 from tether_env.envs import shell, tables
-from tether_env.envs.metrics import KEYS, TERMINATIONS, EpisodeTracker
+from tether_env.envs.metrics import EpisodeTracker, from_row
 from tether_env.envs.sensing import OBS_LIMIT, Sensors
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.envs.tasks import EpisodeOptions, SeaSampler, episode_options, sea_sampler
@@ -117,9 +117,11 @@ class FloaterBatch:
         self._effort = np.zeros((n, len(self.actuators)))
         self._clipped = np.zeros(n, bool)
         self._raw = np.zeros((n, shell.N_RAW))
-        self._row = np.zeros(len(KEYS) - 1)
+        self._row = np.zeros(shell.N_METRICS)
         self._outputs = (np.empty(n), np.empty((3, n)), np.empty(n, bool), np.empty(n, bool))
         self._obs = np.zeros((n, self.sensors.size), np.float32)  # step_one's observation
+        self._obs_row = self._obs[0]
+        self._one_shape = (len(self.actuators),)
         self._result = np.zeros(shell.N_RESULT)
         self._fast = None  # step_one's shell.StepArrays, built at its first step
         worst = (s.max_pitch / s.pitch_scale) ** 2 + s.action_cost * len(self.actuators)
@@ -265,21 +267,17 @@ class FloaterBatch:
             self.tracker.grow()
             self._fast = None
         sensors = self.sensors
-        if sensors.noisy:
-            obs = sensors.measure(self._raw, self.pretension, rng)
+        if sensors.noisy or sensors.latency:
+            obs = sensors.push(sensors.measure(self._raw, self.pretension, rng)
+                               if sensors.noisy else self._obs.copy())[0]
         else:
-            obs = self._obs.copy()
-        if sensors.latency:
-            obs = sensors.push(obs)
+            obs = self._obs_row.copy()
         v = self._result.tolist()
-        metrics = _metric_dict(v[shell.R_METRICS:shell.R_TERMINATION], v[shell.R_FINITE],
-                               int(v[shell.R_TERMINATION]))
-        return (obs[0], v[shell.R_REWARD], (v[1], v[2], v[3]), v[shell.R_TERMINATED] != 0.0,
-                v[shell.R_TRUNCATED] != 0.0, metrics)
-
-    @property
-    def _one_shape(self) -> tuple[int]:
-        return (self.action_dim,)
+        reward, pitch, effort, terminal, terminated, truncated = v[:shell.R_METRICS]
+        metrics = from_row(v[shell.R_METRICS:shell.R_TERMINATION], v[shell.R_FINITE],
+                           int(v[shell.R_TERMINATION]))
+        return obs, reward, (pitch, effort, terminal), terminated != 0.0, truncated != 0.0, \
+            metrics
 
     def _step_arrays(self) -> shell.StepArrays:
         """This batch's arrays for shell.step_one (n = 1; gathered again after a reset or
@@ -368,7 +366,7 @@ class FloaterBatch:
         finite = shell.metric_values(i, t.sums, t.counts, t.sum_sq, t.max_abs,
                                      self.sim.events[i], self.sim.t, self._g0, TABLE_DT,
                                      t.clipped, t.returns, self._row)
-        return _metric_dict(self._row.tolist(), finite, self.termination[i])
+        return from_row(self._row.tolist(), finite, self.termination[i])
 
     def describe(self, i: int) -> dict:
         """Member i's episode: its sea and installation (strict-JSON-able)."""
@@ -408,18 +406,6 @@ class _SeaArrays:
         for name in ("omega", "phase", "c_re", "c_im", "amplitude"):
             getattr(self, name)[idx, ..., :w] = getattr(other, name)[idx]
         self.sizes[idx] = other.sizes[idx]
-
-
-def _metric_dict(values: list, finite: bool, termination: int) -> dict:
-    """episode_metrics (plain Python values, keys metrics.KEYS) from shell.metric_values'
-    row as a list, whether it is all finite (non-finite values become None) and the
-    termination code."""
-    out = dict(zip(KEYS[:-1], values, strict=True))
-    if not finite:
-        out = {k: v if math.isfinite(v) else None for k, v in out.items()}
-    out["clipped_actions"] = int(values[10])
-    out["termination"] = TERMINATIONS[termination]
-    return out
 
 
 def _sea_dict(sea) -> dict:

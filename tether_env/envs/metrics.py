@@ -20,6 +20,8 @@ sub-harmonic equals `tether-env regular`'s `channels.pitch.subharmonic`.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from tether_env.analysis.online import (
@@ -124,4 +126,22 @@ def member(metrics: dict, k: int) -> dict:
         else:
             v = float(v)
             out[key] = v if np.isfinite(v) else None
+    return out
+
+
+def from_row(values: list, finite: bool, termination: int) -> dict:
+    """Plain-Python metrics (keys KEYS, strict-JSON-able: non-finite values become None) of
+    one member from its numeric values in the order of KEYS without `termination` (as
+    `envs.shell.metric_values` fills them), whether they are all finite, and its
+    termination code (into TERMINATIONS). Written out, as the scalar env builds one every
+    step."""
+    sub, harm, rms, peak, t_min, t_max, slack, damper, ram, actuator, clipped, ret, dur = values
+    out = {"subharmonic_pitch": sub, "harmonic_pitch": harm, "rms_pitch": rms,
+           "max_abs_pitch": peak, "min_tension": t_min, "max_tension": t_max,
+           "slack_time": slack, "damper_energy": damper, "ram_work": ram,
+           "actuator_energy": actuator, "clipped_actions": int(clipped),
+           "episode_return": ret, "duration": dur, "termination": TERMINATIONS[termination]}
+    if not finite:
+        out = {k: None if isinstance(v, float) and not math.isfinite(v) else v
+               for k, v in out.items()}
     return out
