@@ -3,6 +3,8 @@ general path (`FloaterBatch.step`, `observe`, the sensors' latency, `member_metr
 last bit over whole seeded episodes: resets, table refills, time limits, failures, noise,
 latency, both floaters, every control, the tether models."""
 
+import pickle
+
 import numpy as np
 import pytest
 
@@ -134,3 +136,18 @@ def test_metrics_from_a_row_equal_the_dict_of_arrays_form(termination):
     arrays["termination"] = np.array([TERMINATIONS[termination]], dtype=object)
     out = from_row(values, finite, termination)
     assert out == member(arrays, 0) and tuple(out) == KEYS
+
+
+@pytest.mark.parametrize("sensing", [{}, {"obs_noise": NOISE, "obs_latency": 1}])
+def test_a_pickled_env_steps_on_as_the_general_path(sensing):
+    """The compiled step's arrays are gathered again after unpickling (no stale views)."""
+    kwargs = {"control": "damper_tensioner", "episode_duration": 5.0, **sensing}
+    fast, general = TetheredFloaterEnv(**kwargs), TetheredFloaterEnv(**kwargs)
+    fast.reset(seed=5)
+    general.reset(seed=5)
+    rng = np.random.default_rng(5)
+    for k in range(60):
+        if k == 30:
+            fast = pickle.loads(pickle.dumps(fast))
+        a = rng.uniform(-0.2, 0.2, 2).astype(np.float32)
+        _same(fast.step(a), _general_step(general, a))

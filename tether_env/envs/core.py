@@ -120,7 +120,6 @@ class FloaterBatch:
         self._row = np.zeros(shell.N_METRICS)
         self._outputs = (np.empty(n), np.empty((3, n)), np.empty(n, bool), np.empty(n, bool))
         self._obs = np.zeros((n, self.sensors.size), np.float32)  # step_one's observation
-        self._obs_row = self._obs[0]
         self._one_shape = (len(self.actuators),)
         self._result = np.zeros(shell.N_RESULT)
         self._fast = None  # step_one's shell.StepArrays, built at its first step
@@ -257,6 +256,7 @@ class FloaterBatch:
         fast = self._fast
         if fast is None:
             fast = self._fast = self._step_arrays()
+            self._obs_row = self._obs[0]  # a view: made here, as pickling copies views
         if type(action) is not np.ndarray or action.shape != self._one_shape or \
                 action.dtype.char not in "fd":
             action = check_actions(action, self._one_shape)
