@@ -123,6 +123,7 @@ class FloaterBatch:
         self._one_shape = (len(self.actuators),)
         self._result = np.zeros(shell.N_RESULT)
         self._fast = None  # step_one's shell.StepArrays, built at its first step
+        self._obs_row = None  # self._obs[0], made with it
         worst = (s.max_pitch / s.pitch_scale) ** 2 + s.action_cost * len(self.actuators)
         self.worst_step = worst  # the largest cost one step can have
 
@@ -146,6 +147,7 @@ class FloaterBatch:
                                  f"{max_steps!r}")
             limit = min(limit, int(max_steps))
         self.horizon = limit
+        self._fast = None  # step_one holds the horizon
 
     # --- episodes -----------------------------------------------------------------------
     def reset(self, i: int, rng: np.random.Generator, opts: EpisodeOptions) -> None:
@@ -262,10 +264,11 @@ class FloaterBatch:
             action = check_actions(action, self._one_shape)
         code = shell.step_one(fast, action)
         if code:
-            if code == shell.BAD_ACTION:
+            if code == shell.BAD_ACTION:  # nothing was done
                 check_actions(action, self._one_shape)  # raises, saying what is wrong
-            self.tracker.grow()
-            self._fast = None
+            elif code == shell.GROW:  # the step was taken
+                self.tracker.grow()
+                self._fast = None
         sensors = self.sensors
         if sensors.noisy or sensors.latency:
             obs = sensors.push(sensors.measure(self._raw, self.pretension, rng)

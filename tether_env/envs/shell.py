@@ -3,7 +3,10 @@ statistics and observations out, one loop over the batch each, no temporary arra
 
 Each function does what the numpy code it replaces did, in the same order of operations, so
 the values are the same to the last bit (`tests/test_env_shell.py` checks them against that
-numpy form).
+numpy form). For the scalar env, `step_one` runs all of a step of a batch of one (actions,
+table refill, kernel, ends and rewards, statistics, observation, metric row) in one call
+over a `StepArrays` that holds the batch's arrays; `tests/test_env_fast_step.py` checks it
+against the general calls.
 """
 
 from __future__ import annotations
@@ -226,8 +229,9 @@ class StepArraysType(types.StructRef):
 
 class StepArrays(structref.StructRefProxy):
     """Every array and constant of a batch of one's step (STEP_FIELDS), held together so
-    that one compiled call receives them as a single argument (numba unboxes each array
-    argument on every call: about 0.1 us each, against under 1 us for this one)."""
+    that one compiled call receives them as a single argument: numba types and unboxes
+    every argument on every call, about 0.085 us per array (2.6 us for 30, as arguments or
+    in one tuple), against 0.9 us for one structref, whatever it holds."""
 
 
 structref.define_proxy(StepArrays, StepArraysType, list(STEP_FIELDS))
