@@ -117,6 +117,8 @@ class FloaterBatch:
         self._effort = np.zeros((n, len(self.actuators)))
         self._clipped = np.zeros(n, bool)
         self._raw = np.zeros((n, shell.N_RAW))
+        self._channels = np.zeros((n, 5))  # the kernel's channels after the last step
+        self._observed = False  # whether they are the members' present ones
         self._row = np.zeros(shell.N_METRICS)
         self._outputs = (np.empty(n), np.empty((3, n)), np.empty(n, bool), np.empty(n, bool))
         self._obs = np.zeros((n, self.sensors.size), np.float32)  # step_one's observation
@@ -162,6 +164,7 @@ class FloaterBatch:
         idx = np.asarray(idx, np.int64).reshape(-1)
         if not idx.size:
             return
+        self._observed = False
         s = self.settings
         draws = [self._draw(rng, o) for rng, o in zip(rngs, opts, strict=True)]
         comps = [d[1] for d in draws]
@@ -228,7 +231,8 @@ class FloaterBatch:
         shell.apply_actions(a, self._kinds, self._command_scale, self.sim.cmd, self._effort,
                             self._clipped)
         self._refill()
-        self.sim.advance(self.substeps)
+        self.sim.advance_observed(self.substeps, self._channels)
+        self._observed = True
         n, s, t = self.n, self.settings, self.tracker
         if reuse:
             rewards, terms, terminated, truncated = self._outputs
@@ -294,7 +298,7 @@ class FloaterBatch:
             self.steps, self._k0, self._g0, sim.tables, self._due, sea.omega, sea.phase,
             sea.c_re, sea.c_im, sea.amplitude, sea.zeros, sea.sizes, self._rows or 1 << 62,
             self.horizon, s.control_dt, TABLE_DT, float(s.ramp), self._eta, RATE_DT, sim.y,
-            sim._args(), self.model.dt, self.substeps, sim._no_rec, sim.events,
+            sim._args(), self.model.dt, self.substeps, sim.events,
             np.empty((1, len(L.CHANNELS))), self.termination, s.max_pitch, s.pitch_scale,
             s.action_cost, self.worst_step, self.breaking_load, *self._outputs, t.sections,
             t.state, t.squares, t.sums, t.counts, t.sum_sq, t.max_abs, t.clipped, t.returns,
@@ -350,7 +354,10 @@ class FloaterBatch:
     # --- what the agent sees ----------------------------------------------------------------
     def raw_channels(self) -> np.ndarray:
         """(n, 11) channels of OBSERVATIONS in their physical units."""
-        shell.raw_channels(self.sim.y, self.sim.observe(), self._eta, self.steps, self._k0,
+        if not self._observed:
+            self._channels[:] = self.sim.observe()
+            self._observed = True
+        shell.raw_channels(self.sim.y, self._channels, self._eta, self.steps, self._k0,
                            self.horizon + 1, RATE_DT, self._raw)
         return self._raw
 

@@ -208,7 +208,7 @@ STEP_FIELDS = (
     "amplitude", "zeros", "sizes", "rows", "horizon", "control_dt", "table_dt", "ramp",
     "eta", "rate_dt",
     # the kernel: y, t, then kernel_args (BatchSimulator._args), dt, substeps
-    "y", "kernel_args", "dt", "substeps", "rec", "events", "channels",
+    "y", "kernel_args", "dt", "substeps", "events", "channels",
     # ends, rewards, episode statistics (finish_step)
     "termination", "max_pitch", "pitch_scale", "action_cost", "worst_step",
     "breaking_load", "rewards", "terms", "terminated", "truncated", "sections", "state",
@@ -241,7 +241,7 @@ structref.define_proxy(StepArrays, StepArraysType, list(STEP_FIELDS))
 def new_step_arrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0, tables_,
                     due, omega, phase, c_re, c_im, amplitude, zeros, sizes, rows, horizon,
                     control_dt, table_dt, ramp, eta, rate_dt, y, kernel_args, dt, substeps,
-                    rec, events, channels, termination, max_pitch, pitch_scale, action_cost,
+                    events, channels, termination, max_pitch, pitch_scale, action_cost,
                     worst_step, breaking_load, rewards, terms, terminated, truncated,
                     sections, state, squares, sums, counts, sum_sq, max_abs, n_clipped,
                     returns, raw, pretension, obs_scale, select, tension, limit, measured,
@@ -251,7 +251,7 @@ def new_step_arrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0
     return StepArrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0, tables_,
                       due, omega, phase, c_re, c_im, amplitude, zeros, sizes, rows, horizon,
                       control_dt, table_dt, ramp, eta, rate_dt, y, kernel_args, dt, substeps,
-                      rec, events, channels, termination, max_pitch, pitch_scale,
+                      events, channels, termination, max_pitch, pitch_scale,
                       action_cost, worst_step, breaking_load, rewards, terms, terminated,
                       truncated, sections, state, squares, sums, counts, sum_sq, max_abs,
                       n_clipped, returns, raw, pretension, obs_scale, select, tension, limit,
@@ -294,13 +294,13 @@ def step_one(s, a):
             return BAD_ACTION
     s.clipped[0] = _apply_member(a, s.kinds, s.command_scale, s.cmd[0], s.effort[0])
     _refill_one(s)
-    kernel.advance_serial(s.y, s.t, *s.kernel_args, s.dt, s.substeps, s.rec, 0, s.events)
+    kernel.advance_observed_serial(s.y, s.t, *s.kernel_args, s.dt, s.substeps, s.events,
+                                   s.channels)
     most = finish_step(s.y, s.events, s.effort, s.clipped, s.steps, s.horizon, s.termination,
                        s.max_pitch, s.pitch_scale, s.action_cost, s.worst_step,
                        s.breaking_load, s.rewards, s.terms, s.terminated, s.truncated,
                        s.sections, s.state, s.squares, s.sums, s.counts, s.sum_sq,
                        s.max_abs, s.n_clipped, s.returns)
-    kernel.observe(s.y, s.t, *s.kernel_args, s.channels)
     raw_channels(s.y, s.channels, s.eta, s.steps, s.k0, s.horizon + 1, s.rate_dt, s.raw)
     if s.measured:
         measure(s.raw, s.pretension, s.obs_scale, s.select, s.tension, s.limit, s.obs)
