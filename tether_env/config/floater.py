@@ -7,6 +7,8 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from tether_env.config import geometry
 from tether_env.config.geometry import Section
 from tether_env.config.schema import build, read_yaml, resolve_yaml
@@ -146,11 +148,48 @@ class FloaterConfig:
                               f"{exc}") from None
         return cfg
 
+    def installations(self, pretensions) -> Installations:
+        """What `with_pretension` gives for each of `pretensions` (N), as arrays (m,)
+        computed together; a pretension failing any of its checks goes through
+        `with_pretension`, which raises its ConfigError."""
+        p = np.asarray(pretensions, dtype=float).reshape(-1)
+        delta = (p - self.tether.pretension) / (self.rho * self.g * self.waterplane_area)
+        draft = self.draft + delta
+        length = self.tether.length - delta
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            buoyancy = self.rho * self.g * geometry.submerged_volume(self.sections, draft)
+            gm0 = geometry.metacentric_height(self.sections, draft, self.cog_height)
+            surplus = buoyancy - self.weight
+            ok = (np.isfinite(p) & (p > 0) & (p <= MAX_MAGNITUDE) & (draft > 0)
+                  & (draft < self.height) & (np.abs(delta) <= DRAFT_TOLERANCE * self.draft)
+                  & (length > 0) & (surplus > 0) & (np.abs(surplus - p) <= 0.02 * p)
+                  & (gm0 > -p * self.cog_height / buoyancy)
+                  & (np.abs(length + draft - self.water_depth)
+                     <= 1e-3 + 1e-3 * self.water_depth))
+        for q in np.flatnonzero(~ok):
+            self.with_pretension(float(p[q]))  # raises the error of this pretension
+        return Installations(p, draft, length, buoyancy, gm0,
+                             geometry.waterplane_area(self.sections, draft))
+
     def _pretension_band(self) -> str:
         """The pretensions (N) that keep the draft within DRAFT_TOLERANCE, as text."""
         shift = DRAFT_TOLERANCE * self.draft * self.rho * self.g * self.waterplane_area
         lo, hi = self.tether.pretension - shift, self.tether.pretension + shift
         return f"{max(lo, 0.0):.4g} to {hi:.4g} N"
+
+
+@dataclass(frozen=True, eq=False)
+class Installations:
+    """m installations of one floater (`FloaterConfig.installations`), arrays (m,):
+    pretension T0 (N), draft (m), tether length (m), buoyancy (N), GM0 (m), waterplane
+    area (m^2)."""
+
+    pretension: np.ndarray
+    draft: np.ndarray
+    length: np.ndarray
+    buoyancy: np.ndarray
+    gm0: np.ndarray
+    waterplane_area: np.ndarray
 
 
 _POSITIVE = {

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tether_env.config import geometry
-from tether_env.config.floater import FloaterConfig
+from tether_env.config.floater import FloaterConfig, Installations
 from tether_env.dynamics import layout as L
 from tether_env.dynamics.damping import LinearDamping, calibrate
 from tether_env.dynamics.modes import coupled_modes
@@ -104,22 +104,49 @@ class FloaterModel:
         chord at their static fractions)."""
         cfg = cfg or self.cfg
         y = self.rest_state(cfg)
-        th1 = self.pitch_motion_ratio * pitch
-        l1, l2 = cfg.tether.length, cfg.cog_height
-        y[L.Y_X] = l1 * np.sin(th1) + l2 * np.sin(pitch)
-        y[L.Y_Z] = l1 * (np.cos(th1) - 1) + l2 * (np.cos(pitch) - 1)
-        y[L.Y_TH] = pitch
-        if self.n_free_nodes:
-            base = L.Y_RAD + self.rad_a.shape[0]
-            frac = line_statics(cfg)["node_heights"] / l1
-            y[base::4] = frac * l1 * np.sin(th1)
-            y[base + 1::4] = frac * l1 * np.cos(th1)
+        heights = line_statics(cfg)["node_heights"] if self.n_free_nodes else None
+        self._mode_shape(y, pitch, cfg.tether.length, heights)
         return y
+
+    def mode_states(self, pitch, inst: Installations) -> np.ndarray:
+        """`mode_state` of m installations (`FloaterConfig.installations`) at pitches (m,)
+        rad, computed together: (m, n_state)."""
+        pitch = np.asarray(pitch, dtype=float).reshape(-1)
+        y = np.zeros((pitch.size, self.n_state))
+        heights = None
+        if self.n_free_nodes:
+            heights = _statics(self.cfg, inst.buoyancy - self.cfg.weight,
+                               inst.length)["node_heights"]
+        self._mode_shape(y, pitch, inst.length, heights)
+        return y
+
+    def _mode_shape(self, y, pitch, l1, heights) -> None:
+        """Write the pitch mode shape into y (..., n_state): pitch (rad) and tether length
+        l1 (m) floats or (m,), lumped node heights (..., n_free) m or None."""
+        th1 = self.pitch_motion_ratio * pitch
+        l2 = self.cfg.cog_height
+        y[..., L.Y_X] = l1 * np.sin(th1) + l2 * np.sin(pitch)
+        y[..., L.Y_Z] = l1 * (np.cos(th1) - 1) + l2 * (np.cos(pitch) - 1)
+        y[..., L.Y_TH] = pitch
+        if heights is not None:
+            base = L.Y_RAD + self.rad_a.shape[0]
+            l1 = np.asarray(l1)[..., None]
+            frac = heights / l1
+            y[..., base::4] = frac * l1 * np.sin(np.asarray(th1)[..., None])
+            y[..., base + 1::4] = frac * l1 * np.cos(np.asarray(th1)[..., None])
 
     def params_for(self, cfg: FloaterConfig) -> np.ndarray:
         """Parameter row for an installation variant of the same hull (e.g. another
         pretension via FloaterConfig.with_pretension); mass and hydrodynamics are shared."""
         return _param_row(cfg, self.mass_matrix, self.damping.matrix, self.dt)
+
+    def params_many(self, inst: Installations) -> np.ndarray:
+        """`params_for` of m installations of this design (`FloaterConfig.installations`),
+        computed together: (m, N_PARAM)."""
+        p = np.tile(self.params, (inst.length.size, 1))
+        _installation_params(p, self.cfg, self.mass_matrix, inst.length, inst.draft,
+                             inst.buoyancy, inst.gm0, inst.waterplane_area)
+        return p
 
 
 def linear_stiffness(cfg: FloaterConfig) -> np.ndarray:
@@ -150,33 +177,43 @@ def line_statics(cfg: FloaterConfig) -> dict:
     """Static shape of the lumped line carrying T_eq at the keel: unstretched segment length
     l0 (m), node mass and normal added mass (kg), node weight less buoyancy (N), node
     heights above the anchor (m), segment tensions from the anchor up (N)."""
+    st = _statics(cfg, cfg.buoyancy - cfg.weight, cfg.tether.length)
+    return {**st, **{key: float(st[key]) for key in ("l0", "node_mass", "node_added_mass",
+                                                    "node_weight")}}
+
+
+def _statics(cfg: FloaterConfig, t_eq, length) -> dict:
+    """`line_statics` of cfg's line at keel tension t_eq (N) and length (m): floats, or
+    arrays (m,) giving values (m,) and (m, n) node heights and tensions."""
     tc = cfg.tether
     n = tc.segments
     area = np.pi * tc.diameter**2 / 4
-    t_eq = cfg.buoyancy - cfg.weight
+    t_eq = np.asarray(t_eq, dtype=float)[..., None]
+    length = np.asarray(length, dtype=float)[..., None]
     # node weights depend on l0 and l0 on the tensions: two fixed-point passes suffice
-    l0 = tc.length / n
+    l0 = length / n
     for _ in range(3):
         w_node = (tc.mass_per_length - cfg.rho * area) * cfg.g * l0
         tensions = t_eq - (n - 1 - np.arange(n)) * w_node
-        l0 = tc.length / np.sum(1 + tensions / tc.axial_stiffness)
+        l0 = length / np.sum(1 + tensions / tc.axial_stiffness, axis=-1, keepdims=True)
     stretched = l0 * (1 + tensions / tc.axial_stiffness)
-    return {"l0": float(l0), "node_mass": tc.mass_per_length * l0,
-            "node_added_mass": cfg.rho * area * l0, "node_weight": float(w_node),
-            "node_heights": np.cumsum(stretched)[:-1], "tensions": tensions}
+    l0, w_node = l0[..., 0], w_node[..., 0]
+    return {"l0": l0, "node_mass": tc.mass_per_length * l0,
+            "node_added_mass": cfg.rho * area * l0, "node_weight": w_node,
+            "node_heights": np.cumsum(stretched, axis=-1)[..., :-1], "tensions": tensions}
 
 
-def _line_params(p: np.ndarray, cfg: FloaterConfig) -> None:
+def _line_params(p: np.ndarray, cfg: FloaterConfig, st: dict) -> None:
+    """The lumped line's entries of parameter rows p (..., N_PARAM) from its statics st."""
     tc = cfg.tether
-    st = line_statics(cfg)
     k_seg = tc.axial_stiffness / st["l0"]
-    p[L.P_SEG_L0] = st["l0"]
-    p[L.P_EA] = tc.axial_stiffness
-    p[L.P_SEG_C] = 2 * tc.segment_damping_ratio * np.sqrt(k_seg * st["node_mass"])
-    p[L.P_NODE_M] = st["node_mass"]
-    p[L.P_NODE_MA] = st["node_added_mass"]
-    p[L.P_NODE_W] = st["node_weight"]
-    p[L.P_NODE_DRAG] = 0.5 * cfg.rho * tc.drag_coefficient * tc.diameter * st["l0"]
+    p[..., L.P_SEG_L0] = st["l0"]
+    p[..., L.P_EA] = tc.axial_stiffness
+    p[..., L.P_SEG_C] = 2 * tc.segment_damping_ratio * np.sqrt(k_seg * st["node_mass"])
+    p[..., L.P_NODE_M] = st["node_mass"]
+    p[..., L.P_NODE_MA] = st["node_added_mass"]
+    p[..., L.P_NODE_W] = st["node_weight"]
+    p[..., L.P_NODE_DRAG] = 0.5 * cfg.rho * tc.drag_coefficient * tc.diameter * st["l0"]
 
 
 def lumped_dt(cfg: FloaterConfig) -> float:
@@ -199,22 +236,10 @@ def _param_row(cfg: FloaterConfig, mass: np.ndarray, damp: np.ndarray, dt: float
     p = np.zeros(L.N_PARAM)
     p[L.P_MINV:L.P_MINV + 9] = np.linalg.inv(mass).ravel()
     p[L.P_DAMP:L.P_DAMP + 9] = damp.ravel()
-    t_eq = cfg.buoyancy - cfg.weight  # exact equilibrium of this geometry
-    l1 = cfg.tether.length
-    k = cfg.tether.axial_stiffness / l1
-    p[L.P_L1] = l1
     p[L.P_L2] = cfg.cog_height
-    p[L.P_L0] = l1 - t_eq / k
-    p[L.P_K] = k
-    p[L.P_CAX] = 2 * cfg.tether.axial_damping_ratio * np.sqrt(k * mass[1, 1])
-    p[L.P_TEQ] = t_eq
     p[L.P_WEIGHT] = cfg.weight
-    p[L.P_DRAFT] = cfg.draft
     p[L.P_KG] = cfg.cog_height
     p[L.P_RHOG] = cfg.rho * cfg.g
-    p[L.P_FB0] = cfg.buoyancy
-    p[L.P_GM0] = cfg.gm0
-    p[L.P_AW] = cfg.waterplane_area
     a = cfg.actuators
     p[L.P_STROKE] = a.tensioner_stroke
     p[L.P_RATE] = a.tensioner_rate
@@ -223,8 +248,29 @@ def _param_row(cfg: FloaterConfig, mass: np.ndarray, damp: np.ndarray, dt: float
     p[L.P_TAU_C] = a.damper_time_constant
     p[L.P_BAUM] = 0.2 / dt
     p[L.P_HEIGHT] = cfg.height
-    _line_params(p, cfg)
+    _installation_params(p, cfg, mass, cfg.tether.length, cfg.draft, cfg.buoyancy, cfg.gm0,
+                         cfg.waterplane_area)
     return p
+
+
+def _installation_params(p, cfg: FloaterConfig, mass, length, draft, buoyancy, gm0,
+                         aw) -> None:
+    """The entries of parameter rows p (..., N_PARAM) that change with the installation:
+    tether length (m), draft (m), buoyancy (N), GM0 (m), waterplane area (m^2), floats or
+    (m,) arrays; the rest of cfg as given."""
+    t_eq = buoyancy - cfg.weight  # exact equilibrium of this geometry
+    l1 = length
+    k = cfg.tether.axial_stiffness / l1
+    p[..., L.P_L1] = l1
+    p[..., L.P_L0] = l1 - t_eq / k
+    p[..., L.P_K] = k
+    p[..., L.P_CAX] = 2 * cfg.tether.axial_damping_ratio * np.sqrt(k * mass[1, 1])
+    p[..., L.P_TEQ] = t_eq
+    p[..., L.P_DRAFT] = draft
+    p[..., L.P_FB0] = buoyancy
+    p[..., L.P_GM0] = gm0
+    p[..., L.P_AW] = aw
+    _line_params(p, cfg, _statics(cfg, t_eq, length))
 
 
 def _row_pairs(a: np.ndarray):

@@ -23,8 +23,9 @@ from tether_env.envs.sensing import Sensors
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.envs.tasks import EpisodeOptions, SeaSampler, episode_options, sea_sampler
 from tether_env.hydro import database
-from tether_env.waves.excitation import excitation_coefficients
-from tether_env.waves.sampling import Choice, SeaStateConfig
+from tether_env.waves.excitation import excitation_coefficients_many
+from tether_env.waves.sampling import Choice, SeaStateConfig, components_many
+from tether_env.waves.synthesis import WaveComponents, make_components
 
 TABLE_DT = 0.005  # s, excitation tables
 RATE_DT = 0.005  # s, backward difference of the elevation rate channel
@@ -98,7 +99,7 @@ class FloaterBatch:
         self.pretension = np.full(n, self.cfg.tether.pretension)
         self.termination = np.zeros(n, dtype=np.int64)
         self.sea_states: list = [None] * n
-        self.components: list = [None] * n
+        self.components = _Components(self)
         # wave tables in blocks (envs.tables): the force table's first global row, the
         # elevation block (at control steps and RATE_DT earlier) and its first step
         self._rows = None if self.model.n_strips else tables.table_rows(s.control_dt,
@@ -149,30 +150,40 @@ class FloaterBatch:
 
     def reset_many(self, idx, rngs, opts) -> None:
         """New episodes for members idx, member idx[q] drawing from rngs[q] what opts[q]
-        leaves open (the same draws, in the same order, as one `reset` each); their force
-        and elevation tables are synthesised together, the members in parallel."""
+        leaves open (the same draws, in the same order, as one `reset` each). The members'
+        seas, syntheses, installations and tables are computed together as arrays."""
         idx = np.asarray(idx, np.int64).reshape(-1)
         if not idx.size:
             return
+        rngs, opts = list(rngs), list(opts)
+        if len({id(rng) for rng in rngs}) < len(rngs):  # a shared generator: one at a time
+            for i, rng, o in zip(idx, rngs, opts, strict=True):
+                self.reset_many([i], [rng], [o])
+            return
         s = self.settings
-        draws = [self._draw(rng, o) for rng, o in zip(rngs, opts, strict=True)]
-        comps = [d[1] for d in draws]
-        variants = [d[2] for d in draws]
-        duration = self.horizon * s.control_dt  # the Morison strips' whole-episode tables
-        states = np.array([self.model.mode_state(d[3], v)
-                           for d, v in zip(draws, variants, strict=True)])
-        params = np.array([self.model.params_for(v) for v in variants])
+        seas, (omega, amplitude, phase, sizes), inst, pitch = self._draw(rngs, opts)
+        states = self.model.mode_states(pitch, inst)
+        params = self.model.params_many(inst)
+        coeffs = np.empty(omega.shape + (3,), complex)
+        for depth in {sea.depth for sea in seas}:
+            rows = [q for q, sea in enumerate(seas) if sea.depth == depth]
+            coeffs[rows] = excitation_coefficients_many(omega[rows], amplitude[rows], depth,
+                                                        self.db)
+        self._sea.store(idx, omega, phase, amplitude, coeffs, sizes)
+        for q, i in enumerate(idx):
+            self.sea_states[i] = seas[q]
+        self.components.forget(idx)
         if self.model.n_strips:  # Morison strips need the kinematics: one member at a time
+            duration = self.horizon * s.control_dt  # the strips' whole-episode tables
             for q, i in enumerate(idx):
-                forcing = wave_forcing(self.model, self.db, comps[q], duration, s.ramp,
-                                       TABLE_DT, elevation=False)
+                forcing = wave_forcing(self.model, self.db, self.components[i], duration,
+                                       s.ramp, TABLE_DT, elevation=False)
                 self.sim.reset([i], state=states[q], params=params[q],
                                table=forcing.excitation, kinematics=forcing.kinematics)
         else:
             size = None if self.sim.tables.shape[1] == self._rows else \
                 np.zeros((self._rows, 3))
             self.sim.reset(idx, state=states, params=params, table=size)
-        self._sea.store(idx, comps, [excitation_coefficients(c, self.db) for c in comps])
         self._g0[idx] = 0
         self._k0[idx] = 0
         zero = np.zeros(idx.size, np.int64)
@@ -181,33 +192,40 @@ class FloaterBatch:
         self._fill_elevations(idx)
         self.steps[idx] = 0
         self.termination[idx] = 0
-        self.pretension[idx] = [v.tether.pretension for v in variants]
-        for q, i in enumerate(idx):
-            self.sea_states[i] = draws[q][0]
-            self.components[i] = comps[q]
+        self.pretension[idx] = inst.pretension
         self.tracker.start_many(idx, [sea.omega if sea.kind == "regular" else 2 * math.pi
-                                      / sea.tp for sea, *_ in draws])
+                                      / sea.tp for sea in seas])
 
-    def _draw(self, rng: np.random.Generator, opts: EpisodeOptions) -> tuple:
-        """(sea state, its components, the installation, initial pitch rad) of one episode,
-        drawn from rng in this order: the sea, its components, the pretension, the pitch."""
+    def _draw(self, rngs, opts) -> tuple:
+        """(sea states, their components as `sampling.components_many` arrays, the
+        installations, initial pitches (m,) rad) of the episodes of members drawing from
+        rngs[q] (distinct generators), each in this order: the sea, its components, the
+        pretension, the pitch."""
         s = self.settings
-        sea = (opts.sea or self.sea).sample(rng)
-        comps = sea.components(rng, s.n_components) if sea.kind == "irregular" else \
-            sea.components(rng)
+        samplers: dict = {}
+        for q, o in enumerate(opts):
+            samplers.setdefault(id(o.sea or self.sea), (o.sea or self.sea, []))[1].append(q)
+        seas: list = [None] * len(rngs)
+        for sampler, rows in samplers.values():
+            for q, sea in zip(rows, sampler.sample_many([rngs[q] for q in rows]), strict=True):
+                seas[q] = sea
+        comps = components_many(seas, rngs, s.n_components)
         nominal = self.cfg.tether.pretension
-        if opts.pretension is not None:
-            pretension = opts.pretension
-        elif opts.pretension_fraction is not None:
-            pretension = opts.pretension_fraction * nominal
-        elif s.pretension is not None:
-            pretension = s.pretension
-        else:
-            pretension = rng.uniform(*s.pretension_range) * nominal
-        variant = self.cfg.with_pretension(pretension)
-        pitch = opts.initial_pitch if opts.initial_pitch is not None else \
-            s.initial_pitch * rng.standard_normal()
-        return sea, comps, variant, pitch
+        pretension = np.empty(len(rngs))
+        for q, (rng, o) in enumerate(zip(rngs, opts, strict=True)):
+            if o.pretension is not None:
+                pretension[q] = o.pretension
+            elif o.pretension_fraction is not None:
+                pretension[q] = o.pretension_fraction * nominal
+            elif s.pretension is not None:
+                pretension[q] = s.pretension
+            else:
+                pretension[q] = rng.uniform(*s.pretension_range) * nominal
+        inst = self.cfg.installations(pretension)
+        pitch = np.array([o.initial_pitch if o.initial_pitch is not None else
+                          s.initial_pitch * rng.standard_normal()
+                          for rng, o in zip(rngs, opts, strict=True)])
+        return seas, comps, inst, pitch
 
     # --- stepping -------------------------------------------------------------------------
     def step(self, a: np.ndarray, reuse: bool = False) -> tuple:
@@ -327,19 +345,19 @@ class _SeaArrays:
         self.amplitude, self.zeros = np.zeros((n, 1, width)), np.zeros((n, 1, width))
         self.sizes = np.zeros(n, np.int64)
 
-    def store(self, idx, comps, coeffs) -> None:
-        """Members idx get the seas comps with force coefficients coeffs ((n_i, 3) each)."""
-        width = max(c.n for c in comps)
+    def store(self, idx, omega, phase, amplitude, coeffs, sizes) -> None:
+        """Members idx get the seas of padded arrays omega, phase, amplitude (m, W), force
+        coefficients coeffs (m, W, 3) and component counts sizes (m,)."""
+        width = omega.shape[1]
         if width > self.omega.shape[1]:
             grown = _SeaArrays(self.omega.shape[0], width)
             grown.store_rows(np.arange(self.sizes.size), self)
             self.__dict__.update(grown.__dict__)
-        for e, c, k in zip(idx, comps, coeffs, strict=True):
-            m = c.n
-            self.omega[e, :m], self.phase[e, :m] = c.omega, c.phase
-            self.c_re[e, :, :m], self.c_im[e, :, :m] = k.real.T, k.imag.T
-            self.amplitude[e, 0, :m] = c.amplitude
-            self.sizes[e] = m
+        self.omega[idx, :width], self.phase[idx, :width] = omega, phase
+        k = coeffs.transpose(0, 2, 1)
+        self.c_re[idx, :, :width], self.c_im[idx, :, :width] = k.real, k.imag
+        self.amplitude[idx, 0, :width] = amplitude
+        self.sizes[idx] = sizes
 
     def store_rows(self, idx, other) -> None:
         """Copy other's arrays (narrower) into these rows idx."""
@@ -347,6 +365,30 @@ class _SeaArrays:
         for name in ("omega", "phase", "c_re", "c_im", "amplitude"):
             getattr(self, name)[idx, ..., :w] = getattr(other, name)[idx]
         self.sizes[idx] = other.sizes[idx]
+
+
+class _Components:
+    """Every member's sea as `WaveComponents` (`batch.components[i]`), built from the
+    batch's arrays when first asked for in an episode (rendering and the Morison strips
+    need the wavenumbers; the tables do not)."""
+
+    def __init__(self, batch: FloaterBatch):
+        self._batch = batch
+        self._built: dict = {}
+
+    def __getitem__(self, i) -> WaveComponents | None:
+        i = int(i)
+        if i not in self._built:
+            b = self._batch
+            a, n = b._sea, int(b._sea.sizes[i])
+            self._built[i] = None if b.sea_states[i] is None else make_components(
+                a.omega[i, :n], a.amplitude[i, 0, :n], a.phase[i, :n], b.sea_states[i].depth)
+        return self._built[i]
+
+    def forget(self, idx) -> None:
+        """Members idx start new episodes."""
+        for i in np.asarray(idx).tolist():
+            self._built.pop(i, None)
 
 
 def _sea_dict(sea) -> dict:

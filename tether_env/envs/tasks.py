@@ -66,6 +66,22 @@ class SeaSampler:
                                                              p=self.weights))
         return self.configs[k].sample(rng)
 
+    def sample_many(self, rngs) -> list:
+        """`sample` from each of `rngs` (distinct generators), the same draws and states as
+        one call each; the members of each config are drawn together
+        (`SeaStateConfig.sample_many`)."""
+        picks = [0 if len(self.configs) == 1 else int(rng.choice(len(self.configs),
+                                                                 p=self.weights))
+                 for rng in rngs]
+        out: list = [None] * len(rngs)
+        for k, config in enumerate(self.configs):
+            rows = [q for q, pick in enumerate(picks) if pick == k]
+            if rows:
+                for q, state in zip(rows, config.sample_many([rngs[q] for q in rows]),
+                                    strict=True):
+                    out[q] = state
+        return out
+
 
 def check_sea(sea, where: str = "sea") -> None:
     """ValueError if `sea` is not a well-formed sea dict (keys, kinds, numbers, ranges);

@@ -30,6 +30,14 @@ def is_deep(depth: float | None) -> bool:
     return False
 
 
+def _guo_start(y):
+    """Guo's (2002) x = k h for y = w^2 h / g (error < 1 %)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        x = np.where(y > 0, y / (1.0 - np.exp(-(y**1.25))) ** 0.4, 0.0)
+    # very long waves (y below ~1e-13): 1 - exp rounds to 0; there x = sqrt(y) (shallow water)
+    return np.where(np.isfinite(x), x, np.sqrt(y))
+
+
 def wavenumber(omega, depth: float | None = None, g: float = GRAVITY) -> np.ndarray:
     """Wavenumber k (rad/m) solving w^2 = g k tanh(k h) for circular frequencies `omega` (rad/s).
 
@@ -42,15 +50,36 @@ def wavenumber(omega, depth: float | None = None, g: float = GRAVITY) -> np.ndar
     if is_deep(depth):
         return w**2 / g
     y = w**2 * depth / g
-    with np.errstate(divide="ignore", invalid="ignore"):
-        x = np.where(y > 0, y / (1.0 - np.exp(-(y**1.25))) ** 0.4, 0.0)
-    # very long waves (y below ~1e-13): 1 - exp rounds to 0; there x = sqrt(y) (shallow water)
-    x = np.where(np.isfinite(x), x, np.sqrt(y))
+    x = _guo_start(y)
     for _ in range(50):
         t = np.tanh(x)
         step = (x * t - y) / (t + x * (1.0 - t * t) + (x == 0))
         x = x - step
         if np.all(np.abs(step) <= 1e-15 * np.maximum(x, 1.0)):
+            break
+    return x / depth
+
+
+def wavenumber_each(omega, depth: float | None = None, g: float = GRAVITY) -> np.ndarray:
+    """`wavenumber` of every element of the 1-D `omega` (rad/s) as if alone: each element's
+    Newton iteration stops at its own convergence, so the values equal one scalar call
+    each (`wavenumber` stops when the whole array has converged)."""
+    w = np.asarray(omega, dtype=float).reshape(-1)
+    if np.any(w < 0) or not np.all(np.isfinite(w)):
+        raise WaveError("wave frequencies must be finite and non-negative (rad/s)")
+    if is_deep(depth):
+        return w**2 / g
+    y = w**2 * depth / g
+    x = _guo_start(y)
+    active = np.arange(w.size)
+    for _ in range(50):
+        xa, ya = x[active], y[active]
+        t = np.tanh(xa)
+        step = (xa * t - ya) / (t + xa * (1.0 - t * t) + (xa == 0))
+        xa = xa - step
+        x[active] = xa
+        active = active[~(np.abs(step) <= 1e-15 * np.maximum(xa, 1.0))]
+        if not active.size:
             break
     return x / depth
 
@@ -100,6 +129,14 @@ def breaking_height(omega, depth: float | None = None, g: float = GRAVITY) -> np
     Deep water: H/L <= 0.142; shallow water: H <= 0.142 * 2 pi h = 0.89 h.
     """
     k = wavenumber(omega, depth, g)
+    t = 1.0 if is_deep(depth) else np.tanh(k * depth)
+    return MICHE_COEFFICIENT * 2.0 * np.pi / k * t
+
+
+def breaking_heights(omega, depth: float | None = None, g: float = GRAVITY) -> np.ndarray:
+    """`breaking_height` (m) of every element of the 1-D `omega` (rad/s) as if alone
+    (`wavenumber_each`)."""
+    k = wavenumber_each(omega, depth, g)
     t = 1.0 if is_deep(depth) else np.tanh(k * depth)
     return MICHE_COEFFICIENT * 2.0 * np.pi / k * t
 

@@ -86,6 +86,29 @@ def excitation_coefficients(components: WaveComponents, db) -> np.ndarray:
     return components.amplitude[:, None] * np.asarray(db.interp_excitation(components.omega))
 
 
+def excitation_coefficients_many(omega, amplitude, depth, db) -> np.ndarray:
+    """`excitation_coefficients` of m seas at one depth (m) given as padded arrays omega
+    (rad/s) and amplitude (m), (m, W) (padding: amplitude 0): (m, W, 3) complex, N and N m,
+    equal to one call each, with the same depth check and warning."""
+    db_depth = getattr(db, "water_depth", depth)
+    if not _same_depth(depth, db_depth):
+        raise WaveError(f"wave components are for depth {depth} m but the hydro "
+                        f"database is for {db_depth} m: synthesise with depth=db.water_depth")
+    omega, amplitude = np.asarray(omega, float), np.asarray(amplitude, float)
+    grid = getattr(db, "omega", None)
+    if grid is not None:
+        energy = 0.5 * np.sum(amplitude**2, axis=1)
+        outside = (omega < grid[0]) | (omega > grid[-1])
+        lost = 0.5 * np.sum(np.where(outside, amplitude, 0.0) ** 2, axis=1)
+        worst = np.max(np.where(energy > 0, lost / np.where(energy > 0, energy, 1.0), 0.0),
+                       initial=0.0)
+        if worst > 0.01:
+            warnings.warn(f"{100 * worst:.1f} % of the sea's energy lies outside the hydro "
+                          f"database's {grid[0]:g}-{grid[-1]:g} rad/s: no excitation there",
+                          stacklevel=3)
+    return amplitude[..., None] * np.asarray(db.interp_excitation(omega))
+
+
 def excitation_series(components: WaveComponents, db, duration: float, dt_table: float,
                       ramp: float = DEFAULT_RAMP) -> np.ndarray:
     """Wave force series F(t_k) (n_t, 3) float64: surge (N), heave (N), pitch (N m) at the CoG.

@@ -65,6 +65,22 @@ def breaking_ratio(sea, depth: float | None = None, g: float = GRAVITY) -> float
     return height / hs_limit(period_or_omega, depth, g)
 
 
+def breaking_ratios(regular, height, frequency, depth: float | None = None,
+                    g: float = GRAVITY) -> np.ndarray:
+    """`breaking_ratio` of many seas at one depth (m), equal to one call each: `regular`
+    (m,) bool, `height` (m,) the amplitude (m) of a regular wave or Hs (m) of a sea,
+    `frequency` (m,) its omega (rad/s) or Tp (s)."""
+    regular = np.asarray(regular, bool)
+    frequency = np.asarray(frequency, float)
+    if not np.all(np.isfinite(frequency) & (frequency > 0)):
+        bad = frequency[~(np.isfinite(frequency) & (frequency > 0))][0]
+        raise WaveError(f"wave frequency (rad/s) or Tp (s) must be positive, got {bad}")
+    omega = np.where(regular, frequency, 2.0 * np.pi / frequency)
+    h_max = dispersion.breaking_heights(omega, depth, g)
+    limit = np.where(regular, 0.5 * h_max, h_max / dispersion.DESIGN_WAVE_FACTOR)
+    return np.asarray(height, float) / limit
+
+
 def _depth_text(depth) -> str:
     return "deep water" if dispersion.is_deep(depth) else f"depth {depth:.3g} m"
 

@@ -30,7 +30,12 @@ import numpy as np
 from tether_env.constants import GRAVITY
 from tether_env.errors import WaveError
 from tether_env.waves import dispersion, limits, spectra
-from tether_env.waves.synthesis import DEFAULT_COMPONENTS, WaveComponents, synthesise
+from tether_env.waves.synthesis import (
+    DEFAULT_COMPONENTS,
+    WaveComponents,
+    synthesise,
+    synthesise_many,
+)
 
 IRREGULAR_SPECTRA = ("jonswap", "pm", "bretschneider")
 KINDS = ("irregular", "regular")
@@ -247,6 +252,38 @@ class SeaStateConfig:
                 return _with(state, breaking_ratio=ratio)
             if self.on_breaking == "clip":
                 return self._clip(state, ratio)
+        self._give_up()
+
+    def sample_many(self, rngs) -> list[SeaState]:
+        """`sample` from each generator of `rngs` (distinct objects): the same draws and
+        states as one call each, with the breaking limits of a round of draws together."""
+        if not all(isinstance(rng, np.random.Generator) for rng in rngs):
+            raise WaveError("sampling needs a numpy.random.Generator")
+        states: list = [None] * len(rngs)
+        pending = list(range(len(rngs)))
+        for _ in range(self.max_tries):
+            if not pending:
+                break
+            drawn = [self._draw(rngs[q]) for q in pending]
+            regular = [d.kind == "regular" for d in drawn]
+            ratios = limits.breaking_ratios(
+                regular, [d.amplitude if r else d.hs for d, r in zip(drawn, regular, strict=True)],
+                [d.omega if r else d.tp for d, r in zip(drawn, regular, strict=True)],
+                self.depth, self.g).tolist()
+            retry = []
+            for q, state, ratio in zip(pending, drawn, ratios, strict=True):
+                if ratio <= 1.0:
+                    states[q] = _with(state, breaking_ratio=ratio)
+                elif self.on_breaking == "clip":
+                    states[q] = self._clip(state, ratio)
+                else:
+                    retry.append(q)
+            pending = retry
+        if pending:
+            self._give_up()
+        return states
+
+    def _give_up(self):
         raise WaveError(f"no sea state within the breaking limit in {self.max_tries} draws: "
                         f"the configured Hs/Tp (or amplitude/frequency) ranges are beyond "
                         f"breaking at depth {self.depth} m")
@@ -274,6 +311,36 @@ class SeaStateConfig:
         else:
             clipped = _with(state, hs=state.hs * scale, clipped=True)
         return _with(clipped, breaking_ratio=limits.breaking_ratio(clipped, self.depth, self.g))
+
+
+def components_many(states, rngs, n_components: int = DEFAULT_COMPONENTS):
+    """What `state.components(rng, n_components)` (a regular state: `components(rng)`)
+    synthesises for each of `states` from rngs[i] (distinct generators), as padded arrays:
+    omega (rad/s), amplitude (m), phase (rad), each (m, W), and the counts (m,) int; W is
+    n_components if any state is irregular, else 1. Spectra of one family are synthesised
+    together (`synthesis.synthesise_many`); wavenumbers are left to `make_components`."""
+    m = len(states)
+    irregular = [q for q, st in enumerate(states) if st.kind != "regular"]
+    width = n_components if irregular else 1
+    omega, amplitude, phase = np.zeros((m, width)), np.zeros((m, width)), np.zeros((m, width))
+    sizes = np.ones(m, np.int64)
+    for q, st in enumerate(states):
+        if st.kind == "regular":
+            wave = spectra.RegularWave(st.amplitude, st.omega)  # validates
+            omega[q, 0], amplitude[q, 0] = wave.omega, wave.amplitude
+    families: dict = {}
+    for q in irregular:
+        spectrum = states[q].to_spectrum()
+        key = (type(spectrum) is spectra.Jonswap, getattr(spectrum, "sigma_a", None),
+               getattr(spectrum, "sigma_b", None))
+        families.setdefault(key, []).append((q, spectrum))
+    for members in families.values():
+        rows = [q for q, _ in members]
+        batch = spectra.SpectrumBatch.of([sp for _, sp in members])
+        omega[rows], amplitude[rows], phase[rows] = synthesise_many(
+            batch, [rngs[q] for q in rows], n_components)
+        sizes[rows] = n_components
+    return omega, amplitude, phase, sizes
 
 
 def _with(state: SeaState, **changes) -> SeaState:

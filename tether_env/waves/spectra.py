@@ -169,6 +169,56 @@ class Jonswap:
         return 0.3 * wp, 10.0 * wp
 
 
+@dataclass(frozen=True, eq=False)
+class SpectrumBatch:
+    """m parametric spectra of one family (`of`: all Jonswap with the same peak widths, or
+    all of the Pierson-Moskowitz shape), their parameters as (m, 1) arrays: `shape(omega)`
+    and `support()` give, row by row, exactly what each spectrum's own methods give."""
+
+    hs: np.ndarray  # (m, 1) m
+    tp: np.ndarray  # (m, 1) s
+    factor: np.ndarray  # (m, 1) 5/16 Hs^2 wp^4 of the PM shape, m^2 (rad/s)^4
+    wp: np.ndarray  # (m, 1) rad/s
+    gamma: np.ndarray | None = None  # (m, 1) of a JONSWAP family
+    sigma: tuple = (0.07, 0.09)
+
+    @classmethod
+    def of(cls, spectra) -> SpectrumBatch:
+        """The batch of `spectra` (Jonswap, or PiersonMoskowitz and Bretschneider)."""
+        jonswap = isinstance(spectra[0], Jonswap)
+        if not all(isinstance(sp, Jonswap if jonswap else PiersonMoskowitz) for sp in spectra):
+            raise WaveError("a spectrum batch holds spectra of one family")
+        sigma = (spectra[0].sigma_a, spectra[0].sigma_b) if jonswap else (0.07, 0.09)
+        if jonswap and any((sp.sigma_a, sp.sigma_b) != sigma for sp in spectra):
+            raise WaveError("a JONSWAP batch needs one sigma_a and one sigma_b")
+        wp = [2.0 * np.pi / sp.tp for sp in spectra]  # as _pm_density and support()
+
+        def column(values):
+            return np.array(values, dtype=float)[:, None]
+
+        return cls(column([sp.hs for sp in spectra]), column([sp.tp for sp in spectra]),
+                   column([5.0 / 16.0 * sp.hs**2 * w**4 for sp, w in zip(spectra, wp,
+                                                                          strict=True)]),
+                   column(wp), column([sp.gamma for sp in spectra]) if jonswap else None,
+                   sigma)
+
+    def shape(self, omega) -> np.ndarray:
+        """(m, k): row i the i-th spectrum's `shape` (JONSWAP) or `density` (PM) at
+        omega[i] (m, k) rad/s, in m^2 s/rad."""
+        w = np.asarray(omega, dtype=float)
+        safe = np.where(w > 0, w, 1.0)
+        pm = np.where(w > 0, self.factor * safe**-5 * np.exp(-1.25 * (self.wp / safe) ** 4),
+                      0.0)
+        if self.gamma is None:
+            return pm
+        x = w * self.tp / (2.0 * np.pi)
+        return pm * _peak_enhancement(x, self.gamma, *self.sigma)
+
+    def support(self) -> tuple[np.ndarray, np.ndarray]:
+        """(low, high) (m,) rad/s: 0.3 wp to 10 wp, as each spectrum's `support`."""
+        return 0.3 * self.wp[:, 0], 10.0 * self.wp[:, 0]
+
+
 @dataclass(frozen=True)
 class RegularWave:
     """A regular wave eta = amplitude cos(omega t): one component, a Dirac-delta spectrum.

@@ -29,6 +29,7 @@ about 5 ms for 100 components x 12 000 samples).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -256,6 +257,66 @@ def synthesise(spectrum, rng: np.random.Generator, n_components: int = DEFAULT_C
     if rayleigh:  # Rayleigh with E[a^2] = 2 variance: a = sqrt(variance) sqrt(-2 ln U)
         amplitude = np.sqrt(variance) * np.sqrt(-2.0 * np.log1p(-rng.uniform(0, 1, omega.size)))
     return make_components(omega, amplitude, phase, depth, g)
+
+
+def spectral_bands(batch, tail: float = DEFAULT_TAIL, n_grid: int = 8192,
+                   chunk: int = 64) -> tuple[np.ndarray, np.ndarray]:
+    """`spectral_band` of every spectrum of a `spectra.SpectrumBatch`: (low, high) (m,)
+    rad/s, equal to one call each; evaluated `chunk` spectra at a time."""
+    if not 0 < tail < 0.5:
+        raise WaveError(f"spectral tail fraction must be in (0, 0.5), got {tail}")
+    lo, hi = batch.support()
+    w_lo, w_hi = lo.copy(), hi.copy()
+    for start in range(0, lo.size, chunk):
+        part = slice(start, start + chunk)
+        w = np.linspace(lo[part], hi[part], n_grid, axis=-1)
+        shape = batch.shape(w) if lo.size <= chunk else _rows(batch, part).shape(w)
+        cum = integrate.cumulative_trapezoid(shape, w, initial=0.0, axis=-1)
+        for r in np.flatnonzero(cum[:, -1] > 0):
+            c = cum[r] / cum[r, -1]
+            w_lo[start + r] = np.interp(0.25 * tail, c, w[r])
+            w_hi[start + r] = np.interp(1.0 - 0.75 * tail, c, w[r])
+    return w_lo, w_hi
+
+
+def _rows(batch, part):
+    """The spectra `part` (a slice) of a SpectrumBatch."""
+    return dataclasses.replace(batch, hs=batch.hs[part], tp=batch.tp[part],
+                               factor=batch.factor[part], wp=batch.wp[part],
+                               gamma=None if batch.gamma is None else batch.gamma[part])
+
+
+def synthesise_many(batch, rngs, n_components: int = DEFAULT_COMPONENTS):
+    """`synthesise` (jitter, no Rayleigh amplitudes) of every spectrum of a
+    `spectra.SpectrumBatch`, spectrum i drawing from rngs[i] (distinct generators): the
+    same draws and values as one call each. Returns omega (rad/s), amplitude (m) and phase
+    (rad), each (m, n_components); wavenumbers are left to `make_components`."""
+    check_components(n_components)
+    if not all(isinstance(rng, np.random.Generator) for rng in rngs):
+        raise WaveError("synthesis needs a numpy.random.Generator (e.g. "
+                        "numpy.random.default_rng(seed)), never the global RNG")
+    lo, hi = spectral_bands(batch)
+    bad = ~((0 < lo) & (lo < hi) & np.isfinite(hi))
+    if bad.any():
+        q = int(np.flatnonzero(bad)[0])
+        raise WaveError(f"synthesis band must satisfy 0 < low < high (rad/s), got "
+                        f"({lo[q]}, {hi[q]})")
+    n = n_components
+    offset = np.empty((lo.size, n))
+    phase = np.empty((lo.size, n))
+    for q, rng in enumerate(rngs):  # each generator's draws in synthesise's order
+        offset[q] = rng.uniform(0.0, 1.0, n)
+        phase[q] = rng.uniform(0.0, 2.0 * np.pi, n)
+    dw = ((hi - lo) / n)[:, None]
+    omega = lo[:, None] + (np.arange(n) + offset) * dw
+    variance = batch.shape(omega) * dw
+    target = np.array([h**2 / 16.0 for h in batch.hs[:, 0].tolist()])[:, None]
+    total = np.array([float(np.sum(v)) for v in variance])[:, None]
+    if np.any((target > 0) & ~(total > 0)):
+        raise WaveError("the spectrum has no energy in the synthesis band")
+    variance = np.where(total > 0, variance * (target / np.where(total > 0, total, 1.0)),
+                        variance)
+    return omega, np.sqrt(2.0 * variance), phase
 
 
 # --------------------------------------------------------------------------- records
