@@ -89,7 +89,7 @@ class PiersonMoskowitz:
     def support(self) -> tuple[float, float]:
         """0.3 wp to 10 wp: less than 0.013 % of m0 lies outside."""
         wp = 2.0 * np.pi / self.tp
-        return 0.3 * wp, 10.0 * wp
+        return SUPPORT[0] * wp, SUPPORT[1] * wp
 
 
 @dataclass(frozen=True)
@@ -166,7 +166,7 @@ class Jonswap:
     def support(self) -> tuple[float, float]:
         """0.3 wp to 10 wp, as for PM (the enhancement is negligible outside 0.5-2 wp)."""
         wp = 2.0 * np.pi / self.tp
-        return 0.3 * wp, 10.0 * wp
+        return SUPPORT[0] * wp, SUPPORT[1] * wp
 
 
 @dataclass(frozen=True, eq=False)
@@ -216,7 +216,49 @@ class SpectrumBatch:
 
     def support(self) -> tuple[np.ndarray, np.ndarray]:
         """(low, high) (m,) rad/s: 0.3 wp to 10 wp, as each spectrum's `support`."""
-        return 0.3 * self.wp[:, 0], 10.0 * self.wp[:, 0]
+        return SUPPORT[0] * self.wp[:, 0], SUPPORT[1] * self.wp[:, 0]
+
+    def relative_shapes(self, n_grid: int, rows=slice(None)) -> tuple[np.ndarray, np.ndarray]:
+        """The spectra `rows` on the relative frequencies x = w / wp of their support,
+        `n_grid` points from 0.3 to 10: (x (n_grid,), shapes (m_rows, n_grid)), each row
+        proportional to the spectrum's density at w = wp x. The PM part is evaluated once
+        for the family; JONSWAP rows multiply it by gamma^r(x) where r(x) is not negligible."""
+        x, pm = _relative_pm(n_grid)
+        count = self.wp[rows].shape[0]
+        if self.gamma is None:
+            return x, np.broadcast_to(pm, (count, n_grid))
+        r, window = _relative_enhancement(n_grid, *self.sigma)
+        out = np.tile(pm, (count, 1))
+        out[:, window] *= self.gamma[rows] ** r
+        return x, out
+
+
+SUPPORT = (0.3, 10.0)  # relative frequencies w / wp of the parametric spectra's support
+_NEGLIGIBLE = 1e-18  # exponents r of gamma^r below which gamma^r rounds to 1 (gamma <= 20)
+
+
+@lru_cache(maxsize=8)
+def _relative_pm(n_grid: int) -> tuple[np.ndarray, np.ndarray]:
+    """x = w / wp on the support (n_grid points) and the PM shape x^-5 exp(-5/4 x^-4)."""
+    x = np.linspace(*SUPPORT, n_grid)
+    pm = x**-5 * np.exp(-1.25 * x**-4)
+    x.setflags(write=False)
+    pm.setflags(write=False)
+    return x, pm
+
+
+@lru_cache(maxsize=8)
+def _relative_enhancement(n_grid: int, sigma_a: float, sigma_b: float):
+    """The JONSWAP exponent r(x) = exp(-(x - 1)^2 / (2 sigma^2)) on `_relative_pm`'s grid
+    where it exceeds _NEGLIGIBLE, and that window (a slice)."""
+    x = _relative_pm(n_grid)[0]
+    sigma = np.where(x <= 1.0, sigma_a, sigma_b)
+    r = np.exp(-((x - 1.0) ** 2) / (2.0 * sigma**2))
+    keep = np.flatnonzero(r > _NEGLIGIBLE)
+    window = slice(int(keep[0]), int(keep[-1]) + 1)
+    r = r[window]
+    r.setflags(write=False)
+    return r, window
 
 
 @dataclass(frozen=True)

@@ -29,7 +29,6 @@ about 5 ms for 100 components x 12 000 samples).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,7 +40,14 @@ from scipy import integrate
 from tether_env.constants import GRAVITY
 from tether_env.errors import WaveError
 from tether_env.waves import dispersion
-from tether_env.waves.spectra import RegularWave, read_csv_columns, read_netcdf
+from tether_env.waves.spectra import (
+    Jonswap,
+    PiersonMoskowitz,
+    RegularWave,
+    SpectrumBatch,
+    read_csv_columns,
+    read_netcdf,
+)
 
 DEFAULT_RAMP = 10.0  # s, half-cosine ramp of the wave at the start of a run
 DEFAULT_COMPONENTS = 200
@@ -182,17 +188,15 @@ def spectral_band(spectrum, tail: float = DEFAULT_TAIL, n_grid: int = 8192):
     tail of w^-5 spectra is long). Found from the cumulative integral of S on a fine grid
     over `spectrum.support()`.
     """
+    if isinstance(spectrum, (Jonswap, PiersonMoskowitz)):
+        lo, hi = spectral_bands(SpectrumBatch.of([spectrum]), tail, n_grid)
+        return float(lo[0]), float(hi[0])
     if not 0 < tail < 0.5:
         raise WaveError(f"spectral tail fraction must be in (0, 0.5), got {tail}")
     lo, hi = spectrum.support()
     w = np.linspace(lo, hi, n_grid)
-    cum = integrate.cumulative_trapezoid(_shape(spectrum, w), w, initial=0.0)
-    if not cum[-1] > 0:
-        return float(lo), float(hi)
-    cum /= cum[-1]
-    w_lo = float(np.interp(0.25 * tail, cum, w))
-    w_hi = float(np.interp(1.0 - 0.75 * tail, cum, w))
-    return w_lo, w_hi
+    w_lo, w_hi = _band_of(w, _shape(spectrum, w)[None, :], tail)
+    return float(w_lo[0]), float(w_hi[0])
 
 
 def _shape(spectrum, omega) -> np.ndarray:
@@ -262,28 +266,31 @@ def synthesise(spectrum, rng: np.random.Generator, n_components: int = DEFAULT_C
 def spectral_bands(batch, tail: float = DEFAULT_TAIL, n_grid: int = 8192,
                    chunk: int = 64) -> tuple[np.ndarray, np.ndarray]:
     """`spectral_band` of every spectrum of a `spectra.SpectrumBatch`: (low, high) (m,)
-    rad/s, equal to one call each; evaluated `chunk` spectra at a time."""
+    rad/s. The family's spectra are scaled copies in w / wp, so the band is wp times that
+    of the shape on x = w / wp (`relative_shapes`): for PM found once, for JONSWAP one
+    cumulative integral per spectrum on the common grid, `chunk` spectra at a time."""
     if not 0 < tail < 0.5:
         raise WaveError(f"spectral tail fraction must be in (0, 0.5), got {tail}")
-    lo, hi = batch.support()
-    w_lo, w_hi = lo.copy(), hi.copy()
-    for start in range(0, lo.size, chunk):
-        part = slice(start, start + chunk)
-        w = np.linspace(lo[part], hi[part], n_grid, axis=-1)
-        shape = batch.shape(w) if lo.size <= chunk else _rows(batch, part).shape(w)
-        cum = integrate.cumulative_trapezoid(shape, w, initial=0.0, axis=-1)
-        for r in np.flatnonzero(cum[:, -1] > 0):
-            c = cum[r] / cum[r, -1]
-            w_lo[start + r] = np.interp(0.25 * tail, c, w[r])
-            w_hi[start + r] = np.interp(1.0 - 0.75 * tail, c, w[r])
-    return w_lo, w_hi
+    wp = batch.wp[:, 0]
+    count = 1 if batch.gamma is None else wp.size  # PM: every row is the same
+    x_lo, x_hi = np.empty(count), np.empty(count)
+    for start in range(0, count, chunk):
+        rows = slice(start, min(start + chunk, count))
+        x, shapes = batch.relative_shapes(n_grid, rows)
+        x_lo[rows], x_hi[rows] = _band_of(x, shapes, tail)
+    return wp * x_lo, wp * x_hi
 
 
-def _rows(batch, part):
-    """The spectra `part` (a slice) of a SpectrumBatch."""
-    return dataclasses.replace(batch, hs=batch.hs[part], tp=batch.tp[part],
-                               factor=batch.factor[part], wp=batch.wp[part],
-                               gamma=None if batch.gamma is None else batch.gamma[part])
+def _band_of(w, shapes, tail: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per row of shapes (m, k) on the grid w (k,): the frequencies below which a quarter
+    of `tail` and above which the rest of its integral lies (the grid's ends if empty)."""
+    cum = integrate.cumulative_trapezoid(shapes, w, initial=0.0, axis=-1)
+    lo, hi = np.full(len(cum), w[0]), np.full(len(cum), w[-1])
+    for r in np.flatnonzero(cum[:, -1] > 0):
+        c = cum[r] / cum[r, -1]
+        lo[r] = np.interp(0.25 * tail, c, w)
+        hi[r] = np.interp(1.0 - 0.75 * tail, c, w)
+    return lo, hi
 
 
 def synthesise_many(batch, rngs, n_components: int = DEFAULT_COMPONENTS):
