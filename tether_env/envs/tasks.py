@@ -23,11 +23,12 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from tether_env.waves import limits
-from tether_env.waves.sampling import SeaStateConfig
+from tether_env.waves.sampling import SeaStateConfig, cumulative, pick
 
 SEA_KINDS = ("regular", "jonswap", "pm", "mixture")
 _SEA_KEYS = {"regular": ("omega", "omega_ratio", "amplitude"),
@@ -62,17 +63,21 @@ class SeaSampler:
     weights: tuple
 
     def sample(self, rng: np.random.Generator):
-        k = 0 if len(self.configs) == 1 else int(rng.choice(len(self.configs),
-                                                             p=self.weights))
-        return self.configs[k].sample(rng)
+        return self.configs[self._pick(rng)].sample(rng)
+
+    def _pick(self, rng) -> int:
+        """Which config (rng.choice by the weights; no draw for one config)."""
+        return 0 if len(self.configs) == 1 else pick(rng, len(self.configs), self._cdf)
+
+    @cached_property
+    def _cdf(self):
+        return cumulative(self.weights)
 
     def sample_many(self, rngs) -> list:
         """`sample` from each of `rngs` (distinct generators), the same draws and states as
         one call each; the members of each config are drawn together
         (`SeaStateConfig.sample_many`)."""
-        picks = [0 if len(self.configs) == 1 else int(rng.choice(len(self.configs),
-                                                                 p=self.weights))
-                 for rng in rngs]
+        picks = [self._pick(rng) for rng in rngs]
         out: list = [None] * len(rngs)
         for k, config in enumerate(self.configs):
             rows = [q for q, pick in enumerate(picks) if pick == k]

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -40,6 +41,21 @@ from tether_env.waves.synthesis import (
 IRREGULAR_SPECTRA = ("jonswap", "pm", "bretschneider")
 KINDS = ("irregular", "regular")
 _CLIP = 1.0 - 1e-12  # clipped states sit just inside the limit
+
+
+def cumulative(p) -> np.ndarray:
+    """The normalised cumulative sum of probabilities p, as `Generator.choice` forms it."""
+    cdf = np.asarray(p, dtype=float).cumsum()
+    cdf /= cdf[-1]
+    return cdf
+
+
+def pick(rng: np.random.Generator, n: int, cdf=None) -> int:
+    """`rng.choice(n, p=p)` (cdf = cumulative(p); None: equal weights): the same draw from
+    rng and the same index, without choice's checks of p on every call."""
+    if cdf is None:
+        return int(rng.integers(0, n))
+    return int(cdf.searchsorted(rng.random(), side="right"))
 
 
 @dataclass(frozen=True)
@@ -94,8 +110,12 @@ class Choice:
             object.__setattr__(self, "weights", w)
 
     def sample(self, rng: np.random.Generator):
-        p = None if self.weights is None else np.asarray(self.weights) / sum(self.weights)
-        return self.values[int(rng.choice(len(self.values), p=p))]
+        return self.values[pick(rng, len(self.values), self._cdf)]
+
+    @cached_property
+    def _cdf(self):
+        return None if self.weights is None else cumulative(np.asarray(self.weights)
+                                                            / sum(self.weights))
 
     def possible(self) -> tuple:
         """The values with non-zero weight."""
