@@ -218,28 +218,29 @@ class SpectrumBatch:
         """(low, high) (m,) rad/s: 0.3 wp to 10 wp, as each spectrum's `support`."""
         return SUPPORT[0] * self.wp[:, 0], SUPPORT[1] * self.wp[:, 0]
 
-    def relative_shapes(self, n_grid: int, rows=slice(None)) -> tuple[np.ndarray, np.ndarray]:
-        """The spectra `rows` on the relative frequencies x = w / wp of their support,
-        `n_grid` points from 0.3 to 10: (x (n_grid,), shapes (m_rows, n_grid)), each row
-        proportional to the spectrum's density at w = wp x. The PM part is evaluated once
-        for the family; JONSWAP rows multiply it by gamma^r(x) where r(x) is not negligible."""
-        x, pm = _relative_pm(n_grid)
-        count = self.wp[rows].shape[0]
+    def peak_factors(self, n_grid: int):
+        """The JONSWAP peak enhancement gamma^r(x) of every spectrum on the part of the
+        relative grid `relative_grid(n_grid)` where r(x) is not negligible: (window (a
+        slice of the grid), factors (m, window length)); a PM family: factors None."""
         if self.gamma is None:
-            return x, np.broadcast_to(pm, (count, n_grid))
+            return slice(0, 0), None  # no window
         r, window = _relative_enhancement(n_grid, *self.sigma)
-        out = np.tile(pm, (count, 1))
-        out[:, window] *= self.gamma[rows] ** r
-        return x, out
+        return window, self.gamma ** r
 
 
 SUPPORT = (0.3, 10.0)  # relative frequencies w / wp of the parametric spectra's support
 _NEGLIGIBLE = 1e-18  # exponents r of gamma^r below which gamma^r rounds to 1 (gamma <= 20)
 
 
+def relative_grid(n_grid: int) -> tuple[np.ndarray, np.ndarray]:
+    """The parametric spectra on relative frequencies x = w / wp: n_grid points of x over
+    their support and the PM shape x^-5 exp(-5/4 x^-4) there (each spectrum's density at
+    w = wp x is proportional to it, times `SpectrumBatch.peak_factors` for JONSWAP)."""
+    return _relative_pm(n_grid)
+
+
 @lru_cache(maxsize=8)
 def _relative_pm(n_grid: int) -> tuple[np.ndarray, np.ndarray]:
-    """x = w / wp on the support (n_grid points) and the PM shape x^-5 exp(-5/4 x^-4)."""
     x = np.linspace(*SUPPORT, n_grid)
     pm = x**-5 * np.exp(-1.25 * x**-4)
     x.setflags(write=False)

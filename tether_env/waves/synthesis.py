@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -39,7 +40,7 @@ from scipy import integrate
 
 from tether_env.constants import GRAVITY
 from tether_env.errors import WaveError
-from tether_env.waves import dispersion
+from tether_env.waves import dispersion, spectra
 from tether_env.waves.spectra import (
     Jonswap,
     PiersonMoskowitz,
@@ -264,21 +265,67 @@ def synthesise(spectrum, rng: np.random.Generator, n_components: int = DEFAULT_C
 
 
 def spectral_bands(batch, tail: float = DEFAULT_TAIL, n_grid: int = 8192,
-                   chunk: int = 64) -> tuple[np.ndarray, np.ndarray]:
+                   chunk: int = 256) -> tuple[np.ndarray, np.ndarray]:
     """`spectral_band` of every spectrum of a `spectra.SpectrumBatch`: (low, high) (m,)
-    rad/s. The family's spectra are scaled copies in w / wp, so the band is wp times that
-    of the shape on x = w / wp (`relative_shapes`): for PM found once, for JONSWAP one
-    cumulative integral per spectrum on the common grid, `chunk` spectra at a time."""
+    rad/s. The family's spectra are scaled copies in x = w / wp, so each band is wp times
+    that of its shape on a common grid of x (`spectra.relative_grid`): the PM shape's
+    cumulative integral is formed once, and a JONSWAP spectrum's only where its peak
+    enhancement is not 1 (`peak_factors`), `chunk` spectra at a time."""
     if not 0 < tail < 0.5:
         raise WaveError(f"spectral tail fraction must be in (0, 0.5), got {tail}")
     wp = batch.wp[:, 0]
-    count = 1 if batch.gamma is None else wp.size  # PM: every row is the same
+    x, pm = spectra.relative_grid(n_grid)
+    window, factors = batch.peak_factors(n_grid)
+    a, b = window.start, window.stop
+    lo, hi = max(a - 1, 0), min(b + 1, n_grid)  # the points whose increments change
+    head, steps, rest = _family_integral(n_grid, lo, hi)
+    count = 1 if factors is None else wp.size  # PM: every row is the same
     x_lo, x_hi = np.empty(count), np.empty(count)
     for start in range(0, count, chunk):
         rows = slice(start, min(start + chunk, count))
-        x, shapes = batch.relative_shapes(n_grid, rows)
-        x_lo[rows], x_hi[rows] = _band_of(x, shapes, tail)
+        y = np.tile(pm[lo:hi], (rows.stop - rows.start, 1))
+        if factors is not None:
+            y[:, a - lo:b - lo] *= factors[rows]
+        inner = np.zeros(y.shape)  # the integral at points lo .. hi - 1
+        inner[:, 1:] = np.cumsum(steps * (y[:, 1:] + y[:, :-1]) / 2.0, axis=1)
+        inner += head[-1]
+        total = inner[:, -1] + rest[-1]
+        x_lo[rows] = _crossing(0.25 * tail * total, head, inner, rest, x, lo, hi)
+        x_hi[rows] = _crossing((1.0 - 0.75 * tail) * total, head, inner, rest, x, lo, hi)
     return wp * x_lo, wp * x_hi
+
+
+def _crossing(q, head, inner, rest, x, lo: int, hi: int) -> np.ndarray:
+    """Per row, where the cumulative integral (`spectral_bands`: head at points 0 .. lo,
+    inner (m, hi - lo) at lo .. hi - 1, inner[:, -1] + rest at hi - 1 ..) reaches q (m,),
+    linearly interpolated on the grid x."""
+    out = np.empty(q.size)
+    in_head, in_rest = q <= head[-1], q > inner[:, -1]
+    out[in_head] = np.interp(q[in_head], head, x[:lo + 1])
+    out[in_rest] = np.interp(q[in_rest] - inner[in_rest, -1], rest, x[hi - 1:])
+    mid = np.flatnonzero(~in_head & ~in_rest)
+    if mid.size:
+        c, xs = inner[mid], x[lo:hi]
+        j = np.clip(np.sum(c <= q[mid, None], axis=1) - 1, 0, c.shape[1] - 2)
+        c0, c1 = c[np.arange(mid.size), j], c[np.arange(mid.size), j + 1]
+        out[mid] = (xs[j + 1] - xs[j]) / (c1 - c0) * (q[mid] - c0) + xs[j]
+    return out
+
+
+@lru_cache(maxsize=8)
+def _family_integral(n_grid: int, lo: int, hi: int):
+    """The PM shape's cumulative trapezoidal integral on `spectra.relative_grid(n_grid)`
+    outside the points lo .. hi - 1: its values at points 0 .. lo, the grid steps of the
+    intervals between points lo .. hi - 1, and the integral from point hi - 1 on at
+    points hi - 1 .. n_grid - 1 (starting from 0)."""
+    x, pm = spectra.relative_grid(n_grid)
+    step = np.diff(x)
+    inc = step * (pm[1:] + pm[:-1]) / 2.0
+    head = np.concatenate([[0.0], np.cumsum(inc[:lo])])
+    tail = np.concatenate([[0.0], np.cumsum(inc[hi - 1:])])
+    for a in (head, tail):
+        a.setflags(write=False)
+    return head, step[lo:hi - 1], tail
 
 
 def _band_of(w, shapes, tail: float) -> tuple[np.ndarray, np.ndarray]:
