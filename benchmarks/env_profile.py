@@ -4,7 +4,8 @@
 
 Prints, per env-step, the time of each phase of `FloaterBatch.step` and the observation
 (the same calls the env makes, timed one by one), and per member the reset of every member
-with its Python part (sea draw, synthesis, installation; mode state and parameter row).
+with its parts (sea draws, syntheses, installations; mode states and parameter rows;
+excitation coefficients), each for all members at once as `FloaterBatch.reset_many` does.
 The numbers move with the machine's load: quote them with `uptime`.
 """
 
@@ -18,6 +19,7 @@ import numpy as np
 from tether_env.envs import shell
 from tether_env.envs.core import RATE_DT, check_actions
 from tether_env.envs.floater_env import TetheredFloaterVectorEnv
+from tether_env.waves.excitation import excitation_coefficients_many
 
 STEPS = 200
 
@@ -33,10 +35,18 @@ def main(n: int) -> None:
         return now
 
     t0 = time.perf_counter()
-    draws = [b._draw(np.random.default_rng(i), b.options(None)) for i in range(n)]
-    t0 = lap("reset: sea draw, synthesis, installation (Python)", t0)
-    [(b.model.mode_state(d[3], d[2]), b.model.params_for(d[2])) for d in draws]
-    lap("reset: mode state, parameter row (Python)", t0)
+    rngs = [np.random.default_rng(i) for i in range(n)]
+    t0 = lap("reset: the members' generators (the env's, per member)", t0)
+    seas, comps, inst, pitch = b._draw(rngs, [b.options(None)] * n)
+    t0 = lap("reset: sea draws, syntheses, installations (batched)", t0)
+    b.model.mode_states(pitch, inst), b.model.params_many(inst)
+    t0 = lap("reset: mode states, parameter rows (batched)", t0)
+    excitation_coefficients_many(comps[0], comps[1], seas[0].depth, b.db)
+    t0 = lap("reset: excitation coefficients (batched)", t0)
+    everyone = np.arange(n)
+    b._fill_forces(everyone, np.zeros(n, np.int64))
+    b._fill_elevations(everyone)
+    lap("reset: first force and elevation table blocks (tables.fill)", t0)
     t0 = time.perf_counter()
     env.reset(seed=0)
     print(f"reset of all {n} members: {(time.perf_counter() - t0) / n * 1e3:.3f} ms/member")

@@ -240,3 +240,25 @@ def test_spectrum_batch_shapes_equal_each_spectrum_and_bands_the_fine_grid_band(
         np.testing.assert_allclose([low, high], ref, rtol=1e-11)
     with pytest.raises(WaveError, match="one family"):
         spectra.SpectrumBatch.of([family[0], spectra.PiersonMoskowitz(0.01, 0.6)])
+
+
+def test_morison_members_get_the_tables_of_their_scalar_seas(tmp_path):
+    """Hull strips (Morison drag) take whole-episode tables member by member from the
+    components the batch synthesised."""
+    from tether_env.config.floater import BUILTIN_DIR
+    from tether_env.dynamics.forcing import wave_forcing
+    from tether_env.envs.core import TABLE_DT
+
+    text = (BUILTIN_DIR / "spm.yaml").read_text().replace("model: linear", "model: morison")
+    path = tmp_path / "spm_morison.yaml"
+    path.write_text(text)
+    b = FloaterBatch(EnvSettings(floater=str(path), episode_duration=3.0, n_components=20), 3)
+    opts = [b.options(None)] * 3
+    b.reset_many(range(3), [np.random.default_rng(k) for k in range(3)], opts)
+    _check_against_reference(b, range(3), opts)
+    for k in range(3):
+        comps = _reference(b, np.random.default_rng(k), opts[k])[1]
+        forcing = wave_forcing(b.model, b.db, comps, b.horizon * b.settings.control_dt,
+                               b.settings.ramp, TABLE_DT, elevation=False)
+        np.testing.assert_array_equal(b.sim.tables[k, :len(forcing.excitation)],
+                                      forcing.excitation)

@@ -13,7 +13,9 @@ theory in finite depth, w^2 = g k tanh(k h).
 Discretisation (`synthesise`): the band [w_lo, w_hi] that holds all but `tail` of the
 spectrum's energy is split into `n_components` equal bins of width dw; each component sits
 at the bin centre, or (jitter=True, the default) at a uniformly random point of its bin, so
-that long records do not repeat with period 2 pi/dw. Amplitudes are deterministic,
+that long records do not repeat with period 2 pi/dw. Many seas of one parametric family
+are synthesised together by `synthesise_many` (the same draws and values as one
+`synthesise` each; their bands from one integral of the family's shape in w / wp). Amplitudes are deterministic,
 a_i = sqrt(2 S(w_i) dw), then scaled by one common factor so that the discrete zeroth moment
 sum a_i^2/2 is exactly Hs^2/16 (the spectrum is renormalised over the discretised band).
 With rayleigh=True the a_i are instead Rayleigh-distributed with E[a_i^2] equal to those
@@ -186,8 +188,9 @@ def spectral_band(spectrum, tail: float = DEFAULT_TAIL, n_grid: int = 8192):
     """Frequency band (w_lo, w_hi) (rad/s) holding all but `tail` of the spectrum's energy.
 
     A quarter of `tail` is left below w_lo and the rest above w_hi (the high-frequency
-    tail of w^-5 spectra is long). Found from the cumulative integral of S on a fine grid
-    over `spectrum.support()`.
+    tail of w^-5 spectra is long). Found from the cumulative trapezoidal integral of S on
+    `n_grid` points over `spectrum.support()`; for JONSWAP and PM spectra on the points
+    x = w / wp of the family's common grid (`spectral_bands`).
     """
     if isinstance(spectrum, (Jonswap, PiersonMoskowitz)):
         lo, hi = spectral_bands(SpectrumBatch.of([spectrum]), tail, n_grid)
