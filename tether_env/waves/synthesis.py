@@ -15,9 +15,10 @@ spectrum's energy is split into `n_components` equal bins of width dw; each comp
 at the bin centre, or (jitter=True, the default) at a uniformly random point of its bin, so
 that long records do not repeat with period 2 pi/dw. Many seas of one parametric family
 are synthesised together by `synthesise_many` (the same draws and values as one
-`synthesise` each; their bands from one integral of the family's shape in w / wp). Amplitudes are deterministic,
-a_i = sqrt(2 S(w_i) dw), then scaled by one common factor so that the discrete zeroth moment
-sum a_i^2/2 is exactly Hs^2/16 (the spectrum is renormalised over the discretised band).
+`synthesise` each; their bands from one integral of the family's shape in w / wp).
+Amplitudes are deterministic, a_i = sqrt(2 S(w_i) dw), then scaled by one common factor
+so that the discrete zeroth moment sum a_i^2/2 is exactly Hs^2/16 (the spectrum is
+renormalised over the discretised band).
 With rayleigh=True the a_i are instead Rayleigh-distributed with E[a_i^2] equal to those
 renormalised values, so the realised m0 varies from seed to seed (which is the point).
 Phases are uniform on [0, 2 pi). All randomness comes from the `numpy.random.Generator`
