@@ -46,7 +46,7 @@ def main(n: int) -> None:
     everyone = np.arange(n)
     b._fill_forces(everyone, np.zeros(n, np.int64))
     b._fill_elevations(everyone)
-    lap("reset: first force and elevation table blocks (tables.fill)", t0)
+    lap("reset: first table blocks (tables.fill)", t0)
     t0 = time.perf_counter()
     env.reset(seed=0)
     print(f"reset of all {n} members: {(time.perf_counter() - t0) / n * 1e3:.3f} ms/member")
