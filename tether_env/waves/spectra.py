@@ -89,7 +89,7 @@ class PiersonMoskowitz:
     def support(self) -> tuple[float, float]:
         """0.3 wp to 10 wp: less than 0.013 % of m0 lies outside."""
         wp = 2.0 * np.pi / self.tp
-        return 0.3 * wp, 10.0 * wp
+        return SUPPORT[0] * wp, SUPPORT[1] * wp
 
 
 @dataclass(frozen=True)
@@ -166,7 +166,100 @@ class Jonswap:
     def support(self) -> tuple[float, float]:
         """0.3 wp to 10 wp, as for PM (the enhancement is negligible outside 0.5-2 wp)."""
         wp = 2.0 * np.pi / self.tp
-        return 0.3 * wp, 10.0 * wp
+        return SUPPORT[0] * wp, SUPPORT[1] * wp
+
+
+@dataclass(frozen=True, eq=False)
+class SpectrumBatch:
+    """m parametric spectra of one family (`of`: all Jonswap with the same peak widths, or
+    all of the Pierson-Moskowitz shape), their parameters as (m, 1) arrays: `shape(omega)`
+    and `support()` give, row by row, exactly what each spectrum's own methods give."""
+
+    hs: np.ndarray  # (m, 1) m
+    tp: np.ndarray  # (m, 1) s
+    factor: np.ndarray  # (m, 1) 5/16 Hs^2 wp^4 of the PM shape, m^2 (rad/s)^4
+    wp: np.ndarray  # (m, 1) rad/s
+    gamma: np.ndarray | None = None  # (m, 1) of a JONSWAP family
+    sigma: tuple = (0.07, 0.09)
+
+    @classmethod
+    def of(cls, spectra) -> SpectrumBatch:
+        """The batch of `spectra` (Jonswap, or PiersonMoskowitz and Bretschneider)."""
+        jonswap = isinstance(spectra[0], Jonswap)
+        if not all(isinstance(sp, Jonswap if jonswap else PiersonMoskowitz) for sp in spectra):
+            raise WaveError("a spectrum batch holds spectra of one family")
+        sigma = (spectra[0].sigma_a, spectra[0].sigma_b) if jonswap else (0.07, 0.09)
+        if jonswap and any((sp.sigma_a, sp.sigma_b) != sigma for sp in spectra):
+            raise WaveError("a JONSWAP batch needs one sigma_a and one sigma_b")
+        wp = [2.0 * np.pi / sp.tp for sp in spectra]  # as _pm_density and support()
+
+        def column(values):
+            return np.array(values, dtype=float)[:, None]
+
+        return cls(column([sp.hs for sp in spectra]), column([sp.tp for sp in spectra]),
+                   column([5.0 / 16.0 * sp.hs**2 * w**4 for sp, w in zip(spectra, wp,
+                                                                          strict=True)]),
+                   column(wp), column([sp.gamma for sp in spectra]) if jonswap else None,
+                   sigma)
+
+    def shape(self, omega) -> np.ndarray:
+        """(m, k): row i the i-th spectrum's `shape` (JONSWAP) or `density` (PM) at
+        omega[i] (m, k) rad/s, in m^2 s/rad."""
+        w = np.asarray(omega, dtype=float)
+        safe = np.where(w > 0, w, 1.0)
+        pm = np.where(w > 0, self.factor * safe**-5 * np.exp(-1.25 * (self.wp / safe) ** 4),
+                      0.0)
+        if self.gamma is None:
+            return pm
+        x = w * self.tp / (2.0 * np.pi)
+        return pm * _peak_enhancement(x, self.gamma, *self.sigma)
+
+    def support(self) -> tuple[np.ndarray, np.ndarray]:
+        """(low, high) (m,) rad/s: 0.3 wp to 10 wp, as each spectrum's `support`."""
+        return SUPPORT[0] * self.wp[:, 0], SUPPORT[1] * self.wp[:, 0]
+
+    def peak_factors(self, n_grid: int):
+        """The JONSWAP peak enhancement gamma^r(x) of every spectrum on the part of the
+        relative grid `relative_grid(n_grid)` where r(x) is not negligible: (window (a
+        slice of the grid), factors (m, window length)); a PM family: factors None."""
+        if self.gamma is None:
+            return slice(0, 0), None  # no window
+        r, window = _relative_enhancement(n_grid, *self.sigma)
+        return window, self.gamma ** r
+
+
+SUPPORT = (0.3, 10.0)  # relative frequencies w / wp of the parametric spectra's support
+_NEGLIGIBLE = 1e-18  # exponents r of gamma^r below which gamma^r rounds to 1 (gamma <= 20)
+
+
+def relative_grid(n_grid: int) -> tuple[np.ndarray, np.ndarray]:
+    """The parametric spectra on relative frequencies x = w / wp: n_grid points of x over
+    their support and the PM shape x^-5 exp(-5/4 x^-4) there (each spectrum's density at
+    w = wp x is proportional to it, times `SpectrumBatch.peak_factors` for JONSWAP)."""
+    return _relative_pm(n_grid)
+
+
+@lru_cache(maxsize=8)
+def _relative_pm(n_grid: int) -> tuple[np.ndarray, np.ndarray]:
+    x = np.linspace(*SUPPORT, n_grid)
+    pm = x**-5 * np.exp(-1.25 * x**-4)
+    x.setflags(write=False)
+    pm.setflags(write=False)
+    return x, pm
+
+
+@lru_cache(maxsize=8)
+def _relative_enhancement(n_grid: int, sigma_a: float, sigma_b: float):
+    """The JONSWAP exponent r(x) = exp(-(x - 1)^2 / (2 sigma^2)) on `_relative_pm`'s grid
+    where it exceeds _NEGLIGIBLE, and that window (a slice)."""
+    x = _relative_pm(n_grid)[0]
+    sigma = np.where(x <= 1.0, sigma_a, sigma_b)
+    r = np.exp(-((x - 1.0) ** 2) / (2.0 * sigma**2))
+    keep = np.flatnonzero(r > _NEGLIGIBLE)
+    window = slice(int(keep[0]), int(keep[-1]) + 1)
+    r = r[window]
+    r.setflags(write=False)
+    return r, window
 
 
 @dataclass(frozen=True)

@@ -13,9 +13,12 @@ theory in finite depth, w^2 = g k tanh(k h).
 Discretisation (`synthesise`): the band [w_lo, w_hi] that holds all but `tail` of the
 spectrum's energy is split into `n_components` equal bins of width dw; each component sits
 at the bin centre, or (jitter=True, the default) at a uniformly random point of its bin, so
-that long records do not repeat with period 2 pi/dw. Amplitudes are deterministic,
-a_i = sqrt(2 S(w_i) dw), then scaled by one common factor so that the discrete zeroth moment
-sum a_i^2/2 is exactly Hs^2/16 (the spectrum is renormalised over the discretised band).
+that long records do not repeat with period 2 pi/dw. Many seas of one parametric family
+are synthesised together by `synthesise_many` (the same draws and values as one
+`synthesise` each; their bands from one integral of the family's shape in w / wp).
+Amplitudes are deterministic, a_i = sqrt(2 S(w_i) dw), then scaled by one common factor
+so that the discrete zeroth moment sum a_i^2/2 is exactly Hs^2/16 (the spectrum is
+renormalised over the discretised band).
 With rayleigh=True the a_i are instead Rayleigh-distributed with E[a_i^2] equal to those
 renormalised values, so the realised m0 varies from seed to seed (which is the point).
 Phases are uniform on [0, 2 pi). All randomness comes from the `numpy.random.Generator`
@@ -31,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -39,8 +43,15 @@ from scipy import integrate
 
 from tether_env.constants import GRAVITY
 from tether_env.errors import WaveError
-from tether_env.waves import dispersion
-from tether_env.waves.spectra import RegularWave, read_csv_columns, read_netcdf
+from tether_env.waves import dispersion, spectra
+from tether_env.waves.spectra import (
+    Jonswap,
+    PiersonMoskowitz,
+    RegularWave,
+    SpectrumBatch,
+    read_csv_columns,
+    read_netcdf,
+)
 
 DEFAULT_RAMP = 10.0  # s, half-cosine ramp of the wave at the start of a run
 DEFAULT_COMPONENTS = 200
@@ -178,20 +189,19 @@ def spectral_band(spectrum, tail: float = DEFAULT_TAIL, n_grid: int = 8192):
     """Frequency band (w_lo, w_hi) (rad/s) holding all but `tail` of the spectrum's energy.
 
     A quarter of `tail` is left below w_lo and the rest above w_hi (the high-frequency
-    tail of w^-5 spectra is long). Found from the cumulative integral of S on a fine grid
-    over `spectrum.support()`.
+    tail of w^-5 spectra is long). Found from the cumulative trapezoidal integral of S on
+    `n_grid` points over `spectrum.support()`; for JONSWAP and PM spectra on the points
+    x = w / wp of the family's common grid (`spectral_bands`).
     """
+    if isinstance(spectrum, (Jonswap, PiersonMoskowitz)):
+        lo, hi = spectral_bands(SpectrumBatch.of([spectrum]), tail, n_grid)
+        return float(lo[0]), float(hi[0])
     if not 0 < tail < 0.5:
         raise WaveError(f"spectral tail fraction must be in (0, 0.5), got {tail}")
     lo, hi = spectrum.support()
     w = np.linspace(lo, hi, n_grid)
-    cum = integrate.cumulative_trapezoid(_shape(spectrum, w), w, initial=0.0)
-    if not cum[-1] > 0:
-        return float(lo), float(hi)
-    cum /= cum[-1]
-    w_lo = float(np.interp(0.25 * tail, cum, w))
-    w_hi = float(np.interp(1.0 - 0.75 * tail, cum, w))
-    return w_lo, w_hi
+    w_lo, w_hi = _band_of(w, _shape(spectrum, w)[None, :], tail)
+    return float(w_lo[0]), float(w_hi[0])
 
 
 def _shape(spectrum, omega) -> np.ndarray:
@@ -256,6 +266,115 @@ def synthesise(spectrum, rng: np.random.Generator, n_components: int = DEFAULT_C
     if rayleigh:  # Rayleigh with E[a^2] = 2 variance: a = sqrt(variance) sqrt(-2 ln U)
         amplitude = np.sqrt(variance) * np.sqrt(-2.0 * np.log1p(-rng.uniform(0, 1, omega.size)))
     return make_components(omega, amplitude, phase, depth, g)
+
+
+def spectral_bands(batch, tail: float = DEFAULT_TAIL, n_grid: int = 8192,
+                   chunk: int = 256) -> tuple[np.ndarray, np.ndarray]:
+    """`spectral_band` of every spectrum of a `spectra.SpectrumBatch`: (low, high) (m,)
+    rad/s. The family's spectra are scaled copies in x = w / wp, so each band is wp times
+    that of its shape on a common grid of x (`spectra.relative_grid`): the PM shape's
+    cumulative integral is formed once, and a JONSWAP spectrum's only where its peak
+    enhancement is not 1 (`peak_factors`), `chunk` spectra at a time."""
+    if not 0 < tail < 0.5:
+        raise WaveError(f"spectral tail fraction must be in (0, 0.5), got {tail}")
+    wp = batch.wp[:, 0]
+    x, pm = spectra.relative_grid(n_grid)
+    window, factors = batch.peak_factors(n_grid)
+    a, b = window.start, window.stop
+    lo, hi = max(a - 1, 0), min(b + 1, n_grid)  # the points whose increments change
+    head, steps, rest = _family_integral(n_grid, lo, hi)
+    count = 1 if factors is None else wp.size  # PM: every row is the same
+    x_lo, x_hi = np.empty(count), np.empty(count)
+    for start in range(0, count, chunk):
+        rows = slice(start, min(start + chunk, count))
+        y = np.tile(pm[lo:hi], (rows.stop - rows.start, 1))
+        if factors is not None:
+            y[:, a - lo:b - lo] *= factors[rows]
+        inner = np.zeros(y.shape)  # the integral at points lo .. hi - 1
+        inner[:, 1:] = np.cumsum(steps * (y[:, 1:] + y[:, :-1]) / 2.0, axis=1)
+        inner += head[-1]
+        total = inner[:, -1] + rest[-1]
+        x_lo[rows] = _crossing(0.25 * tail * total, head, inner, rest, x, lo, hi)
+        x_hi[rows] = _crossing((1.0 - 0.75 * tail) * total, head, inner, rest, x, lo, hi)
+    return wp * x_lo, wp * x_hi
+
+
+def _crossing(q, head, inner, rest, x, lo: int, hi: int) -> np.ndarray:
+    """Per row, where the cumulative integral (`spectral_bands`: head at points 0 .. lo,
+    inner (m, hi - lo) at lo .. hi - 1, inner[:, -1] + rest at hi - 1 ..) reaches q (m,),
+    linearly interpolated on the grid x."""
+    out = np.empty(q.size)
+    in_head, in_rest = q <= head[-1], q > inner[:, -1]
+    out[in_head] = np.interp(q[in_head], head, x[:lo + 1])
+    out[in_rest] = np.interp(q[in_rest] - inner[in_rest, -1], rest, x[hi - 1:])
+    mid = np.flatnonzero(~in_head & ~in_rest)
+    if mid.size:
+        c, xs = inner[mid], x[lo:hi]
+        j = np.clip(np.sum(c <= q[mid, None], axis=1) - 1, 0, c.shape[1] - 2)
+        c0, c1 = c[np.arange(mid.size), j], c[np.arange(mid.size), j + 1]
+        out[mid] = (xs[j + 1] - xs[j]) / (c1 - c0) * (q[mid] - c0) + xs[j]
+    return out
+
+
+@lru_cache(maxsize=8)
+def _family_integral(n_grid: int, lo: int, hi: int):
+    """The PM shape's cumulative trapezoidal integral on `spectra.relative_grid(n_grid)`
+    outside the points lo .. hi - 1: its values at points 0 .. lo, the grid steps of the
+    intervals between points lo .. hi - 1, and the integral from point hi - 1 on at
+    points hi - 1 .. n_grid - 1 (starting from 0)."""
+    x, pm = spectra.relative_grid(n_grid)
+    step = np.diff(x)
+    inc = step * (pm[1:] + pm[:-1]) / 2.0
+    head = np.concatenate([[0.0], np.cumsum(inc[:lo])])
+    tail = np.concatenate([[0.0], np.cumsum(inc[hi - 1:])])
+    for a in (head, tail):
+        a.setflags(write=False)
+    return head, step[lo:hi - 1], tail
+
+
+def _band_of(w, shapes, tail: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per row of shapes (m, k) on the grid w (k,): the frequencies below which a quarter
+    of `tail` and above which the rest of its integral lies (the grid's ends if empty)."""
+    cum = integrate.cumulative_trapezoid(shapes, w, initial=0.0, axis=-1)
+    lo, hi = np.full(len(cum), w[0]), np.full(len(cum), w[-1])
+    for r in np.flatnonzero(cum[:, -1] > 0):
+        c = cum[r] / cum[r, -1]
+        lo[r] = np.interp(0.25 * tail, c, w)
+        hi[r] = np.interp(1.0 - 0.75 * tail, c, w)
+    return lo, hi
+
+
+def synthesise_many(batch, rngs, n_components: int = DEFAULT_COMPONENTS):
+    """`synthesise` (jitter, no Rayleigh amplitudes) of every spectrum of a
+    `spectra.SpectrumBatch`, spectrum i drawing from rngs[i] (distinct generators): the
+    same draws and values as one call each. Returns omega (rad/s), amplitude (m) and phase
+    (rad), each (m, n_components); wavenumbers are left to `make_components`."""
+    check_components(n_components)
+    if not all(isinstance(rng, np.random.Generator) for rng in rngs):
+        raise WaveError("synthesis needs a numpy.random.Generator (e.g. "
+                        "numpy.random.default_rng(seed)), never the global RNG")
+    lo, hi = spectral_bands(batch)
+    bad = ~((0 < lo) & (lo < hi) & np.isfinite(hi))
+    if bad.any():
+        q = int(np.flatnonzero(bad)[0])
+        raise WaveError(f"synthesis band must satisfy 0 < low < high (rad/s), got "
+                        f"({lo[q]}, {hi[q]})")
+    n = n_components
+    offset = np.empty((lo.size, n))
+    phase = np.empty((lo.size, n))
+    for q, rng in enumerate(rngs):  # each generator's draws in synthesise's order
+        offset[q] = rng.uniform(0.0, 1.0, n)
+        phase[q] = rng.uniform(0.0, 2.0 * np.pi, n)
+    dw = ((hi - lo) / n)[:, None]
+    omega = lo[:, None] + (np.arange(n) + offset) * dw
+    variance = batch.shape(omega) * dw
+    target = np.array([h**2 / 16.0 for h in batch.hs[:, 0].tolist()])[:, None]
+    total = np.array([float(np.sum(v)) for v in variance])[:, None]
+    if np.any((target > 0) & ~(total > 0)):
+        raise WaveError("the spectrum has no energy in the synthesis band")
+    variance = np.where(total > 0, variance * (target / np.where(total > 0, total, 1.0)),
+                        variance)
+    return omega, np.sqrt(2.0 * variance), phase
 
 
 # --------------------------------------------------------------------------- records
