@@ -32,7 +32,9 @@ class Events:
     ram_work: float = 0.0  # J, positive mechanical work of the tensioner's ram on the line
 
 
-PARALLEL_WORK = 200_000  # floater-steps x states per call above which threads are used
+PARALLEL_WORK = 20_000  # floater-steps x states per call above which threads are used (256
+# members of 23 states at 5 steps: 2x on an idle 2-core machine; far slower when the other
+# core is busy, as any parallel region)
 
 
 class BatchSimulator:
