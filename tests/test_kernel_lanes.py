@@ -49,6 +49,7 @@ def _run_one_by_one(sim, steps, rec, every):
                                                     ("tlspar", "pitched", "nc")])
 def test_lanes_follow_the_one_floater_kernel(floater, hydro, ablation):
     n, steps, every = LANE_BLOCK + 5, 300, 10  # a full block and a ragged one
+    assert n >= kernel.LANE_MIN
     sim = _batch(floater, n, hydro, ablation=ablation)
     assert kernel._on_lanes(sim._args()[6], sim._args()[5])
     start = sim.y.copy(), sim.t.copy(), sim.events.copy()
@@ -59,12 +60,11 @@ def test_lanes_follow_the_one_floater_kernel(floater, hydro, ablation):
     sim.y[:], sim.t[:], sim.events[:] = start
     rec[:] = np.nan
     _run_one_by_one(sim, steps, rec, every)
+    # the same operations in the same order: the same numbers to the last bit
     assert np.array_equal(lanes[1], sim.t)
-    scale = np.abs(sim.y).max(axis=0)
-    # only the pitch's sine and cosine differ (<= 2 ulp), grown by 3 s of dynamics
-    assert np.max(np.abs(lanes[0] - sim.y) / scale) < 1e-8
-    assert np.allclose(lanes[2], sim.events, rtol=1e-8, atol=1e-12)
-    assert np.allclose(lanes[3], rec, rtol=1e-8, atol=1e-12)
+    assert np.array_equal(lanes[0], sim.y)
+    assert np.array_equal(lanes[2], sim.events)
+    assert np.array_equal(lanes[3], rec, equal_nan=True)
 
 
 def test_lanes_flag_and_freeze_a_capsizing_floater_as_the_one_floater_kernel():
@@ -81,7 +81,7 @@ def test_lanes_flag_and_freeze_a_capsizing_floater_as_the_one_floater_kernel():
     assert lanes[2][2, L.E_NONFINITE] == 1.0
     assert np.array_equal(lanes[1], sim.t)  # frozen at the same step
     assert np.array_equal(lanes[2][:, L.E_NONFINITE], sim.events[:, L.E_NONFINITE])
-    assert np.allclose(lanes[0], sim.y, rtol=1e-8, atol=1e-12)
+    assert np.array_equal(lanes[0], sim.y, equal_nan=True)
     assert np.array_equal(lanes[0][4], start[0][4])
 
 
@@ -107,8 +107,7 @@ def test_observe_on_lanes_equals_the_one_floater_rhs():
         kernel.rhs(sim.y[e], sim.t[e], tables[e], kins[e], dte, cmd[e, 0], cmd[e, 1], p[e],
                    shared, flags, dy, aux, work)
         assert out[e, 2] == sim.y[e, 1] and out[e, 0] == sim.y[e, 2]
-        assert abs(out[e, 4] - aux[0]) <= 1e-12 * abs(aux[0])
-        assert abs(out[e, 3] - aux[1]) <= 1e-12 * abs(aux[1]) + 1e-15
+        assert out[e, 4] == aux[0] and out[e, 3] == aux[1]
 
 
 @pytest.mark.parametrize("tether", ["elastic", "rigid"])

@@ -35,6 +35,7 @@ from tether_env.dynamics.lanes import (
     R_TENSION,
     R_TIME,
     R_W2,
+    pitch_sincos,
     stage,
 )
 from tether_env.dynamics.layout import (
@@ -111,6 +112,8 @@ from tether_env.dynamics.layout import (
 )
 from tether_env.dynamics.line_forces import line_block, line_parameters
 
+LANE_MIN = 4  # floaters from which a serial call uses the lanes (below, their loops' set-up
+# costs more than they save; both paths give the same numbers)
 SNAP_WINDOW = 1.0  # s after a slack period in which a tension peak counts as a snap load
 MAX_PITCH = 1.2  # rad: beyond this the floater has capsized or the model has exploded
 
@@ -256,7 +259,7 @@ def _floater_forces(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, hydro, radia
     c_d = max(y[Y_DAMPER], 0.0)
     e0, e1, e2 = excitation_at(table, dte, t)
     d0, d1, d2 = hull_drag(x, z, th, vx, vz, vth, t, kin, dte, strip_z, strip_k, p[P_L2])
-    sn, cs = math.sin(th), math.cos(th)
+    sn, cs = pitch_sincos(th)
     fb, mhs = _buoyancy(z, sn, cs, p, zb, area, inertia, hydro)
     q0 = e0 + d0 - (p[P_DAMP] * vx + p[P_DAMP + 1] * vz + p[P_DAMP + 2] * vth)
     q1 = e1 + d1 + fb - p[P_WEIGHT] - (p[P_DAMP + 3] * vx + p[P_DAMP + 4] * vz
@@ -954,7 +957,7 @@ def advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, d
             _run_block(b, LUMPED_BLOCK, y_all, t_all, p_all, tables, kins, dte, cmd, shared,
                        flags, dt, n_steps, rec, rec_every, events)
         return
-    if _on_lanes(flags, shared):
+    if _on_lanes(flags, shared) and n >= LANE_MIN:
         for b in range((n + LANE_BLOCK - 1) // LANE_BLOCK):
             _run_lanes(b, LANE_BLOCK, y_all, t_all, p_all, tables, dte, cmd, shared, flags,
                        dt, n_steps, rec, rec_every, events, np.empty((0, 5)))
@@ -969,7 +972,7 @@ def advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, d
 def observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out):
     """Channels (pitch, surge, heave, tether angle, tension) of every floater now -> out (n, 5)."""
     n, ny = y_all.shape
-    if _on_lanes(flags, shared):
+    if _on_lanes(flags, shared) and n >= LANE_MIN:
         for b in range((n + LANE_BLOCK - 1) // LANE_BLOCK):
             _observe_lanes(b * LANE_BLOCK, min(LANE_BLOCK, n - b * LANE_BLOCK), y_all, t_all,
                            p_all, tables, dte, cmd, shared, flags, out)
@@ -1019,7 +1022,7 @@ def advance_observed(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags,
 def advance_observed_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
                             n_steps, events, out):
     """`advance_observed` on one thread."""
-    if not _on_lanes(flags, shared):
+    if not _on_lanes(flags, shared) or y_all.shape[0] < LANE_MIN:
         advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
                        n_steps, np.empty((0, 0, 5)), 0, events)
         observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out)

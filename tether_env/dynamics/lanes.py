@@ -5,9 +5,10 @@ vector instructions.
 The physics is `kernel.rhs` for the elastic tether without Morison strips, the same
 operations in the same order, rearranged into passes over the block (buoyancy sections and
 radiation states each a loop of their own over the floaters); the RK4 update, the exact
-actuator lags, events and energies are those of `kernel._advance_one`. Only the pitch's sine
-and cosine come from `lane_sincos` (a polynomial, within 2 ulp of libm for |theta| <= 1.2
-rad; libm beyond), because calls to libm would not vectorise.
+actuator lags, events and energies are those of `kernel._advance_one`, so both give the same
+numbers to the last bit. The pitch's sine and cosine are `pitch_sincos` in both: a
+polynomial within 2 ulp of libm for |theta| <= 1.2 rad (libm beyond), because calls to libm
+would not vectorise.
 """
 
 from __future__ import annotations
@@ -97,9 +98,19 @@ def lane_sincos(x):
     return x * s, c
 
 
+@njit(cache=True, _nrt=False, inline="always")
+def pitch_sincos(th):
+    """(sin, cos) of a pitch th (rad) as the whole kernel takes them: `lane_sincos` up to
+    POLY_LIMIT, libm beyond."""
+    if abs(th) <= POLY_LIMIT:
+        return lane_sincos(th)
+    return math.sin(th), math.cos(th)
+
+
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _trig(ys, lane, w):
-    """Sine and cosine of every column's pitch; libm where |theta| > POLY_LIMIT."""
+    """`pitch_sincos` of every column's pitch: the polynomials in one loop (vectorised),
+    libm where |theta| > POLY_LIMIT in another."""
     for e in range(w):
         lane[R_SN, e], lane[R_CS, e] = lane_sincos(ys[2, e])
     for e in range(w):
@@ -272,4 +283,4 @@ def stage(ys, t_row, e0, tables, dte, pc, shared, hydro, dys, lane, w):
     _tether(ys, pc, lane, dys, w)
 
 
-__all__ = ["LANE_BLOCK", "N_SCRATCH", "POLY_LIMIT", "lane_sincos", "stage"]
+__all__ = ["LANE_BLOCK", "N_SCRATCH", "POLY_LIMIT", "lane_sincos", "pitch_sincos", "stage"]
