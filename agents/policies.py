@@ -1,0 +1,165 @@
+"""The policy registry: `load_policy(NAME)` and the list `tether-agents policies` prints.
+
+NAME is "<env_id>/<baseline>" (e.g. "SPMDamper-v1/skyhook"; a "tether_env:" prefix on the
+id is accepted) for a built-in baseline (`agents.baselines`), or a path to a saved SB3 PPO
+model `.zip` (loaded with its same-step statistics beside it, `agents.ppo_policy`; loading
+runs pickle: trusted files only). No trained policy is shipped yet, so every listed policy is
+a baseline. Every env id has `passive` and at least two baselines besides it: the damper ids
+constant, constant_half, skyhook, pitch_scheduled; the tensioner ids detuning,
+tension_regulation, anti_pumping; the both-actuator ids all of those (each leaving the other
+actuator passive) and the combinations skyhook_detuning and skyhook_anti_pumping.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from pathlib import Path
+
+from agents import baselines as B
+from tether_env.envs.registration import ENVS
+from tether_env.envs.settings import CONTROLS
+
+DAMPER = {  # name -> (class, parameters, description)
+    "constant": (B.ConstantDamper, {"fraction": 1.0}, "damper held at c_max"),
+    "constant_half": (B.ConstantDamper, {"fraction": 0.5}, "damper held at c_max / 2"),
+    "skyhook": (B.SkyhookDamper, {}, "on-off skyhook damper: c_max while the hinge moment "
+                "opposes the pitch rate (relative rate from the tether angle's difference)"),
+    "pitch_scheduled": (B.PitchScheduledDamper, {},
+                        "damper c = c_max min(1, |pitch| / (0.5 pitch_scale))"),
+}
+TENSIONER = {
+    "detuning": (B.Detuning, {}, "stroke offset out of the Floquet tongue of the wave "
+                 "frequency estimated from the elevation"),
+    "tension_regulation": (B.TensionRegulation, {}, "stroke against the measured dynamic "
+                           "tension, within the ram's stroke and rate limits"),
+    "anti_pumping": (B.AntiPumping, {}, "stroke -s_max clip(gain theta theta'): stiffness "
+                     "modulation that takes energy out of the pitch"),
+}
+COMBINED = {  # both-actuator ids: (damper baseline, tensioner baseline)
+    "skyhook_detuning": ("skyhook", "detuning"),
+    "skyhook_anti_pumping": ("skyhook", "anti_pumping"),
+}
+PASSIVE = (B.Passive, {}, "every actuator passive (damper off, stroke 0)")
+
+
+def _build(entry: tuple, env_id: str, env: dict):
+    """One baseline of `entry` for `env_id`, with the env keywords its class has."""
+    cls, params, _ = entry
+    fields = {f.name for f in dataclasses.fields(cls) if f.init}
+    return cls(env_id=env_id, **params, **{k: v for k, v in env.items() if k in fields})
+
+
+def _combined(damper: str, tensioner: str) -> tuple[Callable, str]:
+    """(factory(env_id, env keywords), description) of a damper and a tensioner law."""
+    def make(env_id: str, env: dict):
+        return B.Combined(env_id=env_id, damper=_build(DAMPER[damper], env_id, env),
+                          tensioner=_build(TENSIONER[tensioner], env_id, env),
+                          **{k: v for k, v in env.items() if k != "pretension"})
+    return make, f"{DAMPER[damper][2]}; and {TENSIONER[tensioner][2]}"
+
+
+def _entries(control: str) -> dict[str, tuple[Callable, str]]:
+    """{baseline name: (factory(env_id, env keywords), description)} for a control mode."""
+    single = {"passive": PASSIVE}
+    if "damper" in CONTROLS[control]:
+        single.update(DAMPER)
+    if "tensioner" in CONTROLS[control]:
+        single.update(TENSIONER)
+    out = {name: (lambda env_id, env, e=entry: _build(e, env_id, env), entry[2])
+           for name, entry in single.items()}
+    if control == "damper_tensioner":
+        out.update({name: _combined(*parts) for name, parts in COMBINED.items()})
+    return out
+
+
+def registry() -> dict[str, tuple[str, Callable, str]]:
+    """{name: (env_id, factory(env_id, env keywords), description)} of every baseline."""
+    return {f"{env_id}/{name}": (env_id, factory, text)
+            for env_id, (_, control) in ENVS.items()
+            for name, (factory, text) in _entries(control).items()}
+
+
+def policy_list() -> list[dict]:
+    """[{"name", "kind": "baseline", "env_id", "description"}] of every built-in policy."""
+    return [{"name": name, "kind": "baseline", "env_id": env_id, "description": text}
+            for name, (env_id, _, text) in registry().items()]
+
+
+def load_policy(name: str, env=None):
+    """The policy called `name` ("<env_id>/<baseline>" or a saved model's path).
+
+    `env` (optional): the env (or its EnvSettings) the baseline will run on; the baseline
+    then reads that env's observation channels, control_dt and pitch_scale, and a fixed
+    `pretension` (N) for the laws that use the installation's. ValueError for an unknown
+    name (listing the valid ones) or an env of another id.
+    """
+    if not isinstance(name, (str, Path)):
+        raise ValueError(f"policy name must be a string, got {type(name).__name__}")
+    text = str(name)
+    if text.endswith(".zip") or Path(text).is_file():
+        return trained_policy(text)
+    key = text.split(":", 1)[1] if text.startswith("tether_env:") else text
+    table = registry()
+    if key not in table:
+        raise ValueError(f"unknown policy {text!r}; valid: {', '.join(table)}, or a path to "
+                         f"a saved model .zip")
+    env_id, factory, _ = table[key]
+    return factory(env_id, _env_keywords(env, env_id))
+
+
+def _env_keywords(env, env_id: str) -> dict:
+    """The keywords a baseline takes from the env (or EnvSettings) it is for."""
+    if env is None:
+        return {}
+    settings = getattr(getattr(env, "unwrapped", env), "settings", env)
+    if not dataclasses.is_dataclass(settings) or not hasattr(settings, "channels"):
+        raise ValueError(f"env must be a tether_env environment or EnvSettings, got "
+                         f"{type(env).__name__}")
+    floater, control = ENVS[env_id]
+    if (settings.floater, settings.control) != (floater, control):
+        raise ValueError(f"the policy is for {env_id} ({floater}, {control}); the env is "
+                         f"({settings.floater}, {settings.control})")
+    keywords = {"observations": tuple(settings.channels), "control_dt": settings.control_dt,
+                "pitch_scale": settings.pitch_scale}
+    if settings.pretension is not None:
+        keywords["pretension"] = settings.pretension
+    return keywords
+
+
+def trained_policy(path: str | Path):
+    """A saved SB3 PPO model as a policy (`TrainedPolicy`)."""
+    from agents.ppo_policy import PPOPolicy
+    from tether_env.extras import require
+
+    require("stable_baselines3", "train", "loading a trained policy")
+    return TrainedPolicy(PPOPolicy.from_path(path))
+
+
+class TrainedPolicy:
+    """A PPO model with the policy protocol: `env_id` from its sidecar (None if it has
+    none), memoryless `reset(n)`, and the model's deterministic actions."""
+
+    def __init__(self, model):
+        from agents import checkpoint
+
+        self.model = model
+        info = checkpoint.read_sidecar(model.model_path)
+        env_id = info["env_id"] if info else None
+        self.env_id = env_id.split(":", 1)[1] if env_id and env_id.startswith("tether_env:") \
+            else env_id
+
+    def reset(self, n: int = 1) -> None:
+        """No memory."""
+
+    def __call__(self, obs):
+        return self.model(obs)
+
+    def identity(self) -> dict:
+        return self.model.identity()
+
+    def check_spaces(self, obs_dim: int, action_dim: int) -> None:
+        self.model.check_spaces(obs_dim, action_dim)
+
+    def __repr__(self) -> str:
+        return f"TrainedPolicy({self.model!r})"
