@@ -1,4 +1,5 @@
-"""`tether-agents`: train PPO, benchmark it against the baselines, write the report.
+"""`tether-agents`: train PPO, benchmark it against the baselines, write the report; list
+the policies (`policies`).
 
 CONFIG is a built-in agent config (see agents/configs/) or a YAML path. Progress goes to
 stderr; `--json` prints one strict JSON object on stdout; bad input exits 2 with one line.
@@ -139,6 +140,26 @@ def cmd_run(args) -> None:
          _human_table(bench["results"]) + f"\nreport: {report['report']}")
 
 
+def _policies_table(rows: list[dict]) -> str:
+    width = max(len(r["name"]) for r in rows)
+    lines = [f"{'name':{width}s}  {'kind':8s}  description"]
+    lines += [f"{r['name']:{width}s}  {r['kind']:8s}  {r['description']}" for r in rows]
+    return "\n".join(lines)
+
+
+def cmd_policies(args) -> None:
+    from agents.policies import policy_list
+    from tether_env.envs.registration import ENVS
+
+    rows = policy_list()
+    if args.env is not None:
+        env = args.env.split(":", 1)[1] if args.env.startswith("tether_env:") else args.env
+        if env not in ENVS:
+            raise TetherEnvError(f"--env: unknown env id {args.env!r} (ids: {', '.join(ENVS)})")
+        rows = [r for r in rows if r["env_id"] == env]
+    emit(args, {"policies": rows}, _policies_table(rows))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog=PROG, description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
@@ -175,6 +196,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("dir", metavar="DIR", help="directory holding benchmark.json")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("policies", help="list the policies agents.load_policy knows")
+    p.add_argument("--env", metavar="ENV_ID", help="only the policies of this env id")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.set_defaults(func=cmd_policies)
 
     p = sub.add_parser("run", help="train, benchmark and report: the main job")
     common(p)
