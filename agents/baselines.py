@@ -151,6 +151,17 @@ class Baseline:
             action[:, k] = np.clip(commands.get(name, PASSIVE[name]), -1.0, 1.0)
         return _shaped(action, obs)
 
+    def _slewed(self, target: np.ndarray, slew: float) -> np.ndarray:
+        """Stroke command (fraction of s_max) moving toward `target` by at most `slew`
+        x control_dt per step (slew in s_max per s; memory: the last command, 0 after a
+        reset). The ram follows a command step with a velocity step, and on a stiff line
+        that rings the tension (SPM: a 0.5 mm step gives about +-1 N), so every tensioner
+        law moves its command gently."""
+        last = self._remember("stroke", np.zeros_like(target))
+        step = slew * self.control_dt
+        last[:] = np.clip(last + np.clip(target - last, -step, step), -1.0, 1.0)
+        return last.copy()
+
     def _remember(self, key: str, initial: np.ndarray) -> np.ndarray:
         """The memory `key` of the current batch ((n,) array, `initial` after a reset)."""
         if self._memory is None:
@@ -209,8 +220,10 @@ class SkyhookDamper(Baseline):
     otherwise; also off while |theta2'| < deadband pitch_scale w1 (rad/s; 0: never).
     theta1' is the backward difference of the tether-angle channel between control steps
     (memory: call reset(n)); the first step after a reset takes theta1' = 0.
-    Default deadband 0: on a quick check (SPM, 2 w1, 3.44 cm, 60 s) the deadband only
-    traded sub-harmonic for energy.
+    Default deadband 0: on a quick check (SPM, 2 w1, 3.44 cm, 60 s) deadbands 0.1 and 0.3
+    saved 0.6 % and 2.5 % of the energy. In these seas the tether angle's rate is small and
+    in phase with the pitch rate, so the damper is on nearly always and dissipates almost
+    what constant c_max does (0.02 % less on SPM and TLSPAR).
     """
 
     deadband: float = 0.0
@@ -236,17 +249,20 @@ class SkyhookDamper(Baseline):
 class TensionRegulation(Baseline):
     """Stroke against the measured dynamic tension, within the ram's stroke and rate.
 
-    s_k = clip(s_{k-1} + clip(gain (dT_k / k_T) - s_{k-1}, +-s_rate dt), +-s_max), dT_k =
-    (tension channel) x T0 the dynamic tension (N), k_T the quasi-static tension drop per
-    metre paid out (`Plant.k_tension`, N/m), T0 the nominal pretension (or `pretension`,
-    N). Paying out (s > 0) when the tension is high: gain 1 would cancel the measured
+    target s = clip(gain dT / k_T, +-s_max), dT = (tension channel) x T0 the measured
+    dynamic tension (N), k_T the quasi-static tension drop per metre paid out
+    (`Plant.k_tension`, N/m), T0 the nominal pretension (or `pretension`, N); the command
+    moves toward it by at most `slew` s_max per s (`_slewed`, below the ram's own rate
+    limit). Paying out (s > 0) when the tension is high: gain 1 would cancel the measured
     deviation if the ram were instantaneous; the loop closes through the tension itself, so
-    gain < 1 keeps it stable against the control step and the ram's lag. Memory: s_{k-1}.
-    Default gain 0.5: a quick check on SPM (2 w1, 3.44 cm) found the tension's RMS
-    deviation smallest near there among 0.25, 0.5, 1 (see tests/test_policies.py).
+    gain < 1 keeps it stable against the control step and the ram's lag.
+    Defaults gain 0.5, slew 0.5 /s from a quick check (SPM, regular wave at 2 w1, 3.44 cm,
+    60 s, seed 0) of gain 0.25, 0.5, 1 x slew 0.5, 2 /s: the RMS dynamic tension fell
+    from 0.312 N (passive) to 0.286 N; at slew 2 /s the ram rang the line slack (1.5 N).
     """
 
     gain: float = 0.5
+    slew: float = 0.5
     pretension: float | None = None
     actuator = "tensioner"
 
@@ -257,10 +273,7 @@ class TensionRegulation(Baseline):
         p = self.plant
         t0 = self.pretension or p.pretension
         target = self.gain * ch["tension"] * t0 / (p.k_tension * p.s_max)
-        last = self._remember("stroke", np.zeros_like(target))
-        step = p.s_rate * self.control_dt / p.s_max
-        last[:] = np.clip(last + np.clip(target - last, -step, step), -1.0, 1.0)
-        return {"tensioner": last.copy()}
+        return {"tensioner": self._slewed(np.clip(target, -1.0, 1.0), self.slew)}
 
 
 @dataclass
@@ -269,18 +282,22 @@ class AntiPumping(Baseline):
     +-1) (ps the pitch scale, rad). Pulling in (s < 0) raises the tension and with it the
     pitch stiffness while the pitch moves away from upright (theta theta' > 0) and lets it
     drop on the way back, so the stiffness modulation takes energy out of the pitch mode
-    instead of pumping it. Default gain 20: full stroke once |theta theta'| reaches
-    5e-4 ps^2 w1 (about 0.015 rad of pitch at w1 for ps 0.1); a quick check of 5, 20, 80
-    found no clear winner."""
+    instead of pumping it. The command moves by at most `slew` s_max per s (`_slewed`).
+    Defaults gain 5 (full stroke once |theta theta'| reaches 0.2 ps^2 w1) and slew 0.5 /s
+    from a quick check (SPM, 2 w1, 3.44 cm, 60 s) of gain 5, 20, 80 x slew 0.5, 2 /s: at
+    slew 2 /s the sub-harmonic fell by 67-85 % but the ram rang the line slack; gain 5 at
+    0.5 /s removed 29 % and kept the tension above 0.4 N (weak: see the report)."""
 
-    gain: float = 20.0
+    gain: float = 5.0
+    slew: float = 0.5
     actuator = "tensioner"
 
     def needs(self):
         return ("pitch", "pitch_rate")
 
     def command(self, ch, n):
-        return {"tensioner": -np.clip(self.gain * ch["pitch"] * ch["pitch_rate"], -1, 1)}
+        target = -np.clip(self.gain * ch["pitch"] * ch["pitch_rate"], -1, 1)
+        return {"tensioner": self._slewed(target, self.slew)}
 
 
 @dataclass
@@ -297,12 +314,15 @@ class Detuning(Baseline):
     frequency is w_hat = w1 sqrt(<eta'^2> / <eta^2>) from exponential averages (time
     constant `tau`, s) of the elevation and elevation-rate channels (memory: call
     reset(n)); in an irregular sea it is the mean frequency sqrt(m2/m0), not the peak.
-    The stroke command is the kept offset at the nearest grid frequency (0 until a wave is
-    seen). `pretension` (N): the installation's (default nominal); the policy cannot see an
-    installation error. Default tau 5 s: 3 wave periods of TLSPAR at 2 w1 and 15 of SPM.
+    The stroke target is the kept offset at the nearest grid frequency (0 until a wave is
+    seen); the command moves toward it by at most `slew` s_max per s (`_slewed`: 0.1 /s,
+    full stroke in 10 s, keeps the SPM line's ringing near +-0.1 N). `pretension` (N): the
+    installation's (default nominal); the policy cannot see an installation error.
+    Default tau 5 s: 3 wave periods of TLSPAR at 2 w1 and 15 of SPM.
     """
 
     tau: float = 5.0
+    slew: float = 0.1
     pretension: float | None = None
     offsets: int = 7
     actuator = "tensioner"
@@ -330,7 +350,7 @@ class Detuning(Baseline):
         omegas, strokes = self.table
         k = np.abs(np.nan_to_num(w, nan=-1.0)[:, None] - np.asarray(omegas)[None, :]).argmin(1)
         s = np.where(np.isfinite(w), np.asarray(strokes)[k], 0.0)
-        return {"tensioner": s / self.plant.s_max}
+        return {"tensioner": self._slewed(s / self.plant.s_max, self.slew)}
 
 
 RANK_LIMIT = 4.0  # Detuning ranks offsets by a_c up to this many breaking limits
