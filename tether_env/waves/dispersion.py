@@ -38,15 +38,20 @@ def _guo_start(y):
     return np.where(np.isfinite(x), x, np.sqrt(y))
 
 
+def _checked(w: np.ndarray) -> np.ndarray:
+    """w (rad/s), or a WaveError unless every frequency is finite and non-negative."""
+    if np.any(w < 0) or not np.all(np.isfinite(w)):
+        raise WaveError("wave frequencies must be finite and non-negative (rad/s)")
+    return w
+
+
 def wavenumber(omega, depth: float | None = None, g: float = GRAVITY) -> np.ndarray:
     """Wavenumber k (rad/m) solving w^2 = g k tanh(k h) for circular frequencies `omega` (rad/s).
 
     Vectorised. Starts from Guo's (2002) explicit approximation (error < 1 %) and refines
     with Newton on x tanh x = w^2 h / g (x = k h) to machine precision. k = 0 at w = 0.
     """
-    w = np.asarray(omega, dtype=float)
-    if np.any(w < 0) or not np.all(np.isfinite(w)):
-        raise WaveError("wave frequencies must be finite and non-negative (rad/s)")
+    w = _checked(np.asarray(omega, dtype=float))
     if is_deep(depth):
         return w**2 / g
     y = w**2 * depth / g
@@ -64,9 +69,7 @@ def wavenumber_each(omega, depth: float | None = None, g: float = GRAVITY) -> np
     """`wavenumber` of every element of the 1-D `omega` (rad/s) as if alone: each element's
     Newton iteration stops at its own convergence, so the values equal one scalar call
     each (`wavenumber` stops when the whole array has converged)."""
-    w = np.asarray(omega, dtype=float).reshape(-1)
-    if np.any(w < 0) or not np.all(np.isfinite(w)):
-        raise WaveError("wave frequencies must be finite and non-negative (rad/s)")
+    w = _checked(np.asarray(omega, dtype=float).reshape(-1))
     if is_deep(depth):
         return w**2 / g
     y = w**2 * depth / g
