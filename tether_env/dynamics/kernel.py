@@ -7,8 +7,11 @@ hull sections and the radiation state space are shared by the batch. The tether 
 floater are integrated together in one state vector (strong coupling): the rigid tether
 through a Lagrange multiplier solved at every stage, the elastic one as a force of the
 current state, the lumped line (`line_forces`) with its nodes in the state. Massless
-tethers: RK4, one floater at a time; lumped lines: midpoint RK2 on blocks of floaters held
-by column, so that lines, radiation memory and updates vectorise. Generalised coordinates
+tethers: RK4, the elastic one without hull strips on blocks of floaters held by column
+(`lanes`: every pass of the right-hand side vectorises over the block, with the same
+numbers as one floater at a time), the others one floater at a time; lumped lines:
+midpoint RK2 on blocks of floaters held by column, so that lines, radiation memory and
+updates vectorise. Generalised coordinates
 are the CoG surge X, heave Z (from rest) and pitch theta; the anchor pin is the origin, the
 keel pin at rest is at height L1.
 """
