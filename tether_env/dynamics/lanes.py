@@ -60,41 +60,20 @@ N_SCRATCH = 24
 
 # Taylor coefficients: sin to x^23, cos to x^24; the first term left out is below 1e-20 at
 # |x| = 1.2, so the sums are exact to round-off there.
-_SIN = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(12))
-_COS = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(13))
-S0, S1, S2, S3, S4, S5, S6, S7, S8, S9, S10, S11 = _SIN
-C0, C1, C2, C3, C4, C5, C6, C7, C8, C9, C10, C11, C12 = _COS
+_SIN = tuple((-1.0) ** k / math.factorial(2 * k + 1) for k in range(11, -1, -1))
+_COS = tuple((-1.0) ** k / math.factorial(2 * k) for k in range(12, -1, -1))  # high first
 
 
 @njit(cache=True, _nrt=False, inline="always")
 def lane_sincos(x):
     """(sin x, cos x) by their Taylor polynomials in Horner form; for |x| <= POLY_LIMIT."""
     u = x * x
-    s = S11
-    s = s * u + S10
-    s = s * u + S9
-    s = s * u + S8
-    s = s * u + S7
-    s = s * u + S6
-    s = s * u + S5
-    s = s * u + S4
-    s = s * u + S3
-    s = s * u + S2
-    s = s * u + S1
-    s = s * u + S0
-    c = C12
-    c = c * u + C11
-    c = c * u + C10
-    c = c * u + C9
-    c = c * u + C8
-    c = c * u + C7
-    c = c * u + C6
-    c = c * u + C5
-    c = c * u + C4
-    c = c * u + C3
-    c = c * u + C2
-    c = c * u + C1
-    c = c * u + C0
+    s = _SIN[0]
+    for a in _SIN[1:]:
+        s = s * u + a
+    c = _COS[0]
+    for a in _COS[1:]:
+        c = c * u + a
     return x * s, c
 
 

@@ -97,9 +97,7 @@ class BatchSimulator:
         rec = self._no_rec
         if record_every > 0:
             rec = np.full((self.n, n_steps // record_every, len(L.CHANNELS)), np.nan)
-        # threads pay off once a call carries enough floater-steps
-        work = self.n * n_steps * self.model.n_state
-        step = kernel.advance if self.n > 1 and work > PARALLEL_WORK else kernel.advance_serial
+        step = kernel.advance if self._threaded(n_steps) else kernel.advance_serial
         step(self.y, self.t, *self._args(), self.model.dt, int(n_steps), rec,
              int(record_every), self.events)
         return rec if record_every > 0 else None
@@ -109,11 +107,14 @@ class BatchSimulator:
         if given): on the elastic tether in one kernel call, the observation computed while
         each block of floaters is at hand."""
         out = np.empty((self.n, len(L.CHANNELS))) if out is None else out
-        work = self.n * n_steps * self.model.n_state
-        step = kernel.advance_observed if self.n > 1 and work > PARALLEL_WORK else \
+        step = kernel.advance_observed if self._threaded(n_steps) else \
             kernel.advance_observed_serial
         step(self.y, self.t, *self._args(), self.model.dt, int(n_steps), self.events, out)
         return out
+
+    def _threaded(self, n_steps: int) -> bool:
+        """Whether a call of n_steps carries enough floater-steps for threads to pay off."""
+        return self.n > 1 and self.n * n_steps * self.model.n_state > PARALLEL_WORK
 
     def observe(self) -> np.ndarray:
         """Channels now, (n, 5): pitch rad, surge m, heave m, tether angle rad, tension N."""
