@@ -63,8 +63,10 @@ def default_policies(model_path: str | Path | None = None) -> list[tuple[str, Po
 
 
 def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: float,
-                 keep: int | None = None) -> tuple[list[dict], dict | None]:
-    """All `seeds` episodes of `policy` at once; per-episode rows (the env's episode_metrics
+                 keep: int | None = None, options: list[dict | None] | None = None
+                 ) -> tuple[list[dict], dict | None]:
+    """All `seeds` episodes of `policy` at once, episode i reset with `options[i]` (the
+    env's reset options; None: none); per-episode rows (the env's episode_metrics
     and the policy's actuator use) and, for episode index `keep` (-1: the episode with the
     most sub-harmonic pitch), its time series (time s, pitch rad, damper command and state
     N m s/rad, and its index). `band` is fixed by the env's metrics (+-25 % of w1); it is
@@ -72,7 +74,11 @@ def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: 
     venv = TetheredFloaterVectorEnv(len(seeds), settings=settings)
     c_max = load_floater(settings.floater).actuators.damper_max
     damper_dims = [k for k, name in enumerate(CONTROLS[settings.control]) if name == "damper"]
-    obs, _ = venv.reset(seed=list(seeds))
+    if options is not None and len(options) != len(seeds):
+        raise ValueError(f"{len(options)} option dicts for {len(seeds)} seeds")
+    obs, _ = venv.reset(seed=list(seeds), options=None if options is None else list(options))
+    if hasattr(policy, "reset"):
+        policy.reset(len(seeds))
     described = [venv.describe(i) for i in range(len(seeds))]
     n, steps = len(seeds), settings.max_steps
     pitch = np.zeros((n, steps))

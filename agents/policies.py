@@ -86,8 +86,11 @@ def policy_list() -> list[dict]:
             for name, (env_id, _, text) in registry().items()]
 
 
-def load_policy(name: str, env=None):
+def load_policy(name: str, env=None, **params):
     """The policy called `name` ("<env_id>/<baseline>" or a saved model's path).
+
+    `params`: a baseline's parameters (its dataclass fields, e.g. `gain=2.0`) in place of
+    its defaults; ValueError naming an unknown one.
 
     `env` (optional): the env (or its EnvSettings) the baseline will run on; the baseline
     then reads that env's observation channels, control_dt and pitch_scale, and a fixed
@@ -105,7 +108,19 @@ def load_policy(name: str, env=None):
         raise ValueError(f"unknown policy {text!r}; valid: {', '.join(table)}, or a path to "
                          f"a saved model .zip")
     env_id, factory, _ = table[key]
-    return factory(env_id, _env_keywords(env, env_id))
+    policy = factory(env_id, _env_keywords(env, env_id))
+    return _with_params(policy, params, text) if params else policy
+
+
+def _with_params(policy, params: dict, name: str):
+    """A copy of the baseline `policy` with its `params` fields replaced."""
+    fields = {f.name for f in dataclasses.fields(policy) if f.init} \
+        if dataclasses.is_dataclass(policy) else set()
+    unknown = sorted(set(params) - fields)
+    if unknown:
+        raise ValueError(f"{name}: unknown parameter(s) {', '.join(unknown)} (parameters: "
+                         f"{', '.join(sorted(fields)) or 'none'})")
+    return dataclasses.replace(policy, **params)
 
 
 def _env_keywords(env, env_id: str) -> dict:
