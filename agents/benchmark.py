@@ -43,6 +43,7 @@ RESULTS = "benchmark.json"
 CASE = "default"  # the config's env settings: the one case until benchmark suites exist
 PITCH = OBSERVATIONS.index("pitch")
 DAMPER = OBSERVATIONS.index("damper")
+SERIES = {key: OBSERVATIONS.index(key) for key in ("elevation", "stroke", "tension")}
 
 Policy = Callable[[np.ndarray], np.ndarray]
 
@@ -68,11 +69,15 @@ def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: 
     """All `seeds` episodes of `policy` at once, episode i reset with `options[i]` (the
     env's reset options; None: none); per-episode rows (the env's episode_metrics
     and the policy's actuator use) and, for episode index `keep` (-1: the episode with the
-    most sub-harmonic pitch), its time series (time s, pitch rad, damper command and state
-    N m s/rad, and its index). `band` is fixed by the env's metrics (+-25 % of w1); it is
-    kept in the fingerprint of the cells."""
+    most sub-harmonic pitch), its time series at the control rate (time s, pitch rad,
+    damper command and state N m s/rad, elevation m, stroke m, tension N: the observations
+    scaled back as `tether_env.envs.sensing` scales them, and its index). `band` is fixed
+    by the env's metrics (+-25 % of w1); it is kept in the fingerprint of the cells."""
     venv = TetheredFloaterVectorEnv(len(seeds), settings=settings)
-    c_max = load_floater(settings.floater).actuators.damper_max
+    cfg = load_floater(settings.floater)
+    c_max = cfg.actuators.damper_max
+    scale = {"elevation": float(np.sqrt(cfg.waterplane_area / np.pi)),
+             "stroke": cfg.actuators.tensioner_stroke or 1.0}
     damper_dims = [k for k, name in enumerate(CONTROLS[settings.control]) if name == "damper"]
     if options is not None and len(options) != len(seeds):
         raise ValueError(f"{len(options)} option dicts for {len(seeds)} seeds")
@@ -83,6 +88,7 @@ def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: 
     n, steps = len(seeds), settings.max_steps
     pitch = np.zeros((n, steps))
     damper = np.zeros((n, steps))
+    channels = {key: np.zeros((n, steps)) for key in SERIES}
     actions = np.zeros((n, steps, venv.single_action_space.shape[0]))
     length = np.zeros(n, int)
     alive, final = np.ones(n, bool), [None] * n
@@ -96,6 +102,8 @@ def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: 
         actions[alive, k] = a[alive]
         pitch[alive, k] = obs[alive, PITCH] * settings.pitch_scale
         damper[alive, k] = obs[alive, DAMPER] * c_max
+        for key, values in channels.items():
+            values[alive, k] = obs[alive, SERIES[key]]
         length[alive] += 1
         for i in np.flatnonzero(alive & (terminated | truncated)):
             final[i] = venv.member_metrics(i)
@@ -124,7 +132,11 @@ def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: 
         series = {"seed": int(seeds[keep]), "index": keep,
                   "time": (np.arange(1, m + 1) * settings.control_dt).tolist(),
                   "pitch": pitch[keep, :m].tolist(), "damper_command": command.tolist(),
-                  "damper": damper[keep, :m].tolist()}
+                  "damper": damper[keep, :m].tolist(),
+                  "elevation": (channels["elevation"][keep, :m] * scale["elevation"]).tolist(),
+                  "stroke": (channels["stroke"][keep, :m] * scale["stroke"]).tolist(),
+                  "tension": ((channels["tension"][keep, :m] + 1.0)
+                              * described[keep]["pretension"]).tolist()}
     return episodes, series
 
 
@@ -257,13 +269,16 @@ def stored_cells(path: Path, say: Callable[[str], None]) -> dict:
 
 
 def _entry_cells(entry) -> dict | None:
-    """{seed: episode} of a stored entry, None if the entry is not usable."""
+    """{seed: episode} of a stored entry (a policy's episodes, or one row of a suite's
+    results), None if the entry is not usable."""
     if not (isinstance(entry, dict) and isinstance(entry.get("policy"), str)
-            and isinstance(entry.get("fingerprint"), dict)
-            and isinstance(entry.get("episodes"), list)):
+            and isinstance(entry.get("fingerprint"), dict)):
+        return None
+    episodes = entry.get("episodes", [entry] if "seed" in entry else None)
+    if not isinstance(episodes, list):
         return None
     cells = {}
-    for e in entry["episodes"]:
+    for e in episodes:
         if not (isinstance(e, dict) and isinstance(e.get("seed"), int)
                 and all(k in e for k in (*METRICS, "terminated"))):
             return None

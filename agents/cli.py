@@ -104,9 +104,69 @@ def cmd_train(args) -> None:
          f"model {result.model_path}; {result.timesteps} steps in {result.wall_time:.0f} s")
 
 
+def _is_suite(name: str) -> bool:
+    """A built-in suite name, or a YAML file with a `cases` list (else: an agent config)."""
+    from agents.suites import builtin_suites
+
+    if name in builtin_suites():
+        return True
+    path = Path(name)
+    if not path.is_file() or path.suffix not in (".yaml", ".yml"):
+        return False
+    from tether_env.config.schema import read_yaml
+
+    data = read_yaml(path, "suite or agent config")
+    return isinstance(data, dict) and "cases" in data
+
+
+def _suite_table(rows: list[dict]) -> str:
+    """Mean over the tongue rows per policy: reduction, score, energy."""
+    import numpy as np
+
+    by = {}
+    for r in rows:
+        by.setdefault(r["policy"], []).append(r)
+    width = max([len(p) for p in by] + [6])
+    lines = [f"{'policy':{width}s} {'cells':>5s} {'tongue':>6s} {'reduction':>9s} "
+             f"{'score':>7s} {'energy J':>9s}"]
+    for policy, rs in by.items():
+        tongue = [r for r in rs if r["in_tongue"]]
+        red = np.mean([r["subharmonic_reduction"] for r in tongue]) if tongue else float("nan")
+        sc = np.mean([r["score"] for r in tongue]) if tongue else float("nan")
+        lines.append(f"{policy:{width}s} {len(rs):5d} {len(tongue):6d} {red:9.3f} {sc:7.3f} "
+                     f"{np.mean([r['actuator_energy'] for r in rs]):9.3g}")
+    return "\n".join(lines)
+
+
+def cmd_suite_benchmark(args) -> None:
+    from agents.suite_runner import run_suite
+    from agents.suites import load_suite
+
+    if args.model is not None or args.episodes is not None:
+        raise TetherEnvError("--model and --episodes belong to an agent config's benchmark; "
+                             "a suite takes --policies")
+    use_ray = args.ray is not None
+    if use_ray:
+        from agents.distribute import require_ray
+
+        require_ray()
+    suite = load_suite(args.config)
+    payload = run_suite(suite, args.out, policies=args.policies, workers=args.workers,
+                        use_ray=use_ray, ray_address=args.ray or None, progress=_progress)
+    emit(args, {"results": payload["results"], "suite": payload["suite"], "out": args.out},
+         _suite_table(payload["results"]))
+
+
 def cmd_benchmark(args) -> None:
     from agents.benchmark import run_benchmark
 
+    if _is_suite(args.config):
+        cmd_suite_benchmark(args)
+        return
+    if args.policies is not None or args.workers != 1 or args.ray is not None:
+        raise TetherEnvError("--policies, --workers and --ray belong to a suite benchmark "
+                             f"(SUITE: a built-in suite or a suite YAML); {args.config} is an "
+                             "agent config")
     cfg = _config(args)
     out = Path(args.out)
     model = _model_path(args, out)
@@ -183,8 +243,18 @@ def build_parser() -> argparse.ArgumentParser:
     add_resume(p)
     p.set_defaults(func=cmd_train)
 
-    p = sub.add_parser("benchmark", help="evaluate the baselines (and PPO) on seeded episodes")
+    p = sub.add_parser("benchmark", help="evaluate policies on a suite's cases and seeds "
+                       "(SUITE: quick, paper, full or a suite YAML), or the baselines and PPO "
+                       "on an agent config's seeded episodes")
     common(p)
+    p.add_argument("--policies", nargs="+", metavar="NAME|PATH",
+                   help="suite: policies to run (default every baseline of every env id; "
+                        "the passive baseline of each env id always runs)")
+    p.add_argument("--workers", type=count("--workers"), default=1, metavar="N",
+                   help="suite: local worker processes (default 1: in this process)")
+    p.add_argument("--ray", nargs="?", const="", default=None, metavar="ADDRESS",
+                   help="suite: distribute the batches on Ray (ray.init(ADDRESS); no "
+                        "address: a local instance); needs tether_env[ray]")
     p.add_argument("--model", metavar="PATH", help="PPO model .zip (default DIR/model.zip); its "
                    "statistics of the same step are read beside it. Loading runs pickle: "
                    "trusted files only")
