@@ -214,7 +214,10 @@ class SuiteRun:
     def write(self) -> None:
         self.payload["results"] = self.rows()
         _write(self.path, self.payload, self.stored)
-        write_json(self.series_path, {"series": list(self.series.values())})
+        order = {spec.name: k for k, spec in enumerate(self.specs)}
+        series = sorted(self.series.values(), key=lambda e: (
+            order.get(e["policy"], len(order)), e["policy"], e["case"], e["seed"]))
+        write_json(self.series_path, {"series": series})  # in policy order, however run
 
     def rows(self) -> list[dict]:
         from agents.baselines import plant

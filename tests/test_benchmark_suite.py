@@ -1,0 +1,117 @@
+"""The suite runner: batch independence, row identities, resumability, workers."""
+
+import json
+
+import pytest
+
+from agents.benchmark import run_episodes
+from agents.policies import load_policy
+from agents.suite_runner import BAND, run_suite
+from agents.suites import parse_suite
+from tether_env.envs.settings import EnvSettings
+
+ROW_KEYS = {"policy", "case", "seed", "in_tongue", "subharmonic_reduction", "harmonic_change",
+            "actuator_energy", "max_tension", "min_tension", "slack_time", "score", "env_id",
+            "subharmonic_pitch", "passive_subharmonic_pitch", "harmonic_pitch", "rms_pitch",
+            "max_abs_pitch", "termination", "return", "energy_reference", "sweep"}
+
+
+def tiny(**changes):
+    """2 TLSPAR cases x 2 seeds, 12 s episodes; a large seed pitch puts cells in the tongue."""
+    data = {"name": "tiny", "seeds": [3, 4], "episode_duration": 12.0, "initial_pitch": 0.1,
+            "cases": [
+                {"name": "tongue", "floater": "tlspar", "group": "regular_grid",
+                 "sea": {"kind": "regular", "omega_ratio": 1.95, "amplitude": 0.04}},
+                {"name": "calm", "floater": "tlspar", "group": "paper_table",
+                 "initial_pitch": 0.0,
+                 "sea": {"kind": "regular", "omega": 10.4, "amplitude": 0.012}}],
+            "sweeps": [{"policy": "TLSPARDamper-v1/constant", "param": "fraction",
+                        "values": [0.2]},
+                       {"policy": "TLSPARDamper-v1/constant", "param": "no_such", "values": [1]}]}
+    data.update(changes)
+    return parse_suite(data)
+
+
+POLICIES = ["TLSPARDamper-v1/pitch_scheduled", "TLSPARTensioner-v1/detuning"]
+
+
+def test_an_episode_is_the_same_alone_or_in_a_batch():
+    settings = EnvSettings(floater="spm", control="damper", episode_duration=4.0)
+    policy = load_policy("SPMDamper-v1/skyhook", settings)
+    options = [{"sea": {"kind": "regular", "omega_ratio": r, "amplitude": 0.02},
+                "initial_pitch": 0.01} for r in (1.8, 1.9, 2.0)]
+    batch, _ = run_episodes(policy, settings, [5, 6, 7], BAND, options=options)
+    alone, _ = run_episodes(policy, settings, [6], BAND, options=[options[1]])
+    assert alone[0] == batch[1]
+
+
+def test_rows_resume_and_workers(tmp_path):
+    suite = tiny()
+    messages = []
+    payload = run_suite(suite, tmp_path / "a", policies=POLICIES, progress=messages.append)
+    assert any("no_such" in m and "skipped" in m for m in messages)
+    rows = payload["results"]
+    names = {r["policy"] for r in rows}
+    assert names == {*POLICIES, "TLSPARDamper-v1/passive", "TLSPARTensioner-v1/passive",
+                     "TLSPARDamper-v1/constant[fraction=0.2]"}
+    assert len(rows) == len(names) * 2 * 2
+    for r in rows:
+        assert ROW_KEYS <= set(r)
+        passive = next(p for p in rows if p["policy"] == f"{r['env_id']}/passive"
+                       and (p["case"], p["seed"]) == (r["case"], r["seed"]))
+        assert r["passive_subharmonic_pitch"] == passive["subharmonic_pitch"]
+        assert r["in_tongue"] == (passive["subharmonic_pitch"] >= 0.02)
+        if r["in_tongue"]:
+            assert r["subharmonic_reduction"] == pytest.approx(
+                1 - r["subharmonic_pitch"] / passive["subharmonic_pitch"])
+        else:
+            assert r["subharmonic_reduction"] is None
+        if r["policy"].endswith("/passive"):  # compared with itself
+            assert r["harmonic_change"] == 0 and r["actuator_energy"] == 0
+    assert any(r["in_tongue"] for r in rows) and not all(r["in_tongue"] for r in rows)
+    sweep = [r for r in rows if r["sweep"]]
+    assert sweep and all(r["sweep"] == {"of": "TLSPARDamper-v1/constant", "param": "fraction",
+                                        "value": 0.2} for r in sweep)
+    series = json.loads((tmp_path / "a" / "series.json").read_text())["series"]
+    assert {s["policy"] for s in series} == names
+    assert len({(s["case"], s["seed"]) for s in series}) == 1
+    for s in series:
+        n = len(s["time"])
+        assert n == round(12.0 / s["control_dt"])
+        assert all(len(s[k]) == n for k in ("pitch", "elevation", "damper_command", "stroke",
+                                            "tension"))
+    stored = json.loads((tmp_path / "a" / "benchmark.json").read_text())
+    assert stored["results"] == json.loads(json.dumps(rows))
+    assert stored["failed"] is None and len(stored["cases"]) == 2
+
+    again = []  # a rerun computes nothing and gives the same rows
+    rerun = run_suite(suite, tmp_path / "a", policies=POLICIES, progress=again.append)
+    assert rerun["results"] == rows
+    assert any("reused" in m for m in again)
+    assert all("0 batch(es)" in m for m in again if "batch(es)" in m)
+
+    pooled = run_suite(suite, tmp_path / "b", policies=POLICIES, workers=2)
+    assert _strip(pooled["results"]) == _strip(rows)
+
+
+def _strip(rows):
+    return json.loads(json.dumps(rows))
+
+
+def test_ray_flag_without_ray_exits_2(tmp_path, capsys):
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        from agents.cli import main
+
+        assert main(["benchmark", "quick", "--out", str(tmp_path), "--ray"]) == 2
+        assert "pip install tether_env[ray]" in capsys.readouterr().err
+    else:
+        pytest.skip("ray is installed")
+
+
+def test_cli_rejects_suite_options_on_an_agent_config(tmp_path, capsys):
+    from agents.cli import main
+
+    assert main(["benchmark", "spm_damper", "--out", str(tmp_path), "--workers", "2"]) == 2
+    assert "suite" in capsys.readouterr().err
