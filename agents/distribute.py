@@ -1,7 +1,8 @@
 """Run independent tasks in-process, on a local process pool or on Ray; same results.
 
 `run_tasks(fn, tasks, workers, ray_address)` yields (index, result) as tasks finish; `fn`
-must be a module-level function (picklable) of one picklable task. Ray is imported only
+must be a module-level function (picklable) of one picklable task. A task's exception
+propagates with the attribute `task_index` (its index in `tasks`). Ray is imported only
 when asked for (`use_ray`); without it installed that is a TetherEnvError telling how to
 install it. An instance already initialised in this process (e.g. a test's
 `ray.init(num_cpus=2)`) is used as it is.
@@ -10,6 +11,7 @@ install it. An instance already initialised in this process (e.g. a test's
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 
 from tether_env.errors import TetherEnvError
 
@@ -21,7 +23,9 @@ def run_tasks(fn: Callable, tasks: list, workers: int = 1, use_ray: bool = False
         yield from _ray(fn, tasks, ray_address)
     elif workers <= 1 or len(tasks) <= 1:
         for i, task in enumerate(tasks):
-            yield i, fn(task)
+            with _index(i):
+                result = fn(task)
+            yield i, result
     else:
         yield from _pool(fn, tasks, workers)
 
@@ -35,11 +39,23 @@ def _pool(fn, tasks, workers):
         futures = {pool.submit(fn, task): i for i, task in enumerate(tasks)}
         try:
             for future in as_completed(futures):
-                yield futures[future], future.result()
+                with _index(futures[future]):
+                    result = future.result()
+                yield futures[future], result
         except BaseException:
             for future in futures:
                 future.cancel()
             raise
+
+
+@contextmanager
+def _index(i: int):
+    """Tag an exception raised inside with the index of the task it came from."""
+    try:
+        yield
+    except Exception as exc:
+        exc.task_index = i
+        raise
 
 
 def require_ray():
@@ -60,7 +76,10 @@ def _ray(fn, tasks, address):
         while pending:
             done, _ = ray.wait(list(pending), num_returns=1)
             for ref in done:
-                yield pending.pop(ref), ray.get(ref)
+                i = pending.pop(ref)
+                with _index(i):
+                    result = ray.get(ref)
+                yield i, result
     except BaseException:
         for ref in pending:
             ray.cancel(ref)

@@ -22,7 +22,6 @@ import dataclasses
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 
 from agents import score as S
 from agents.benchmark import (
@@ -34,6 +33,7 @@ from agents.benchmark import (
     run_episodes,
     stored_cells,
 )
+from agents.policies import TrainedPolicy
 from agents.suites import Suite
 from tether_env.envs.registration import ENVS
 from tether_env.envs.settings import EnvSettings
@@ -141,8 +141,8 @@ class SuiteRun:
                         {"env_settings": dataclasses.asdict(settings), **self.payload}, BAND,
                         policy, f"{case.name}:{_hash(case.options())}")
         self.payload["policies"] = [
-            {"name": s.name, "env_id": s.env_id, "kind": "baseline" if s.base.count("/") == 1
-             and not Path(s.base).is_file() else "trained",
+            {"name": s.name, "env_id": s.env_id,
+             "kind": "trained" if isinstance(self.policies[s.name], TrainedPolicy) else "baseline",
              "description": repr(self.policies[s.name]), "sweep": s.sweep} for s in self.specs]
         self.stored = stored_cells(self.path, say)
         self.cells = {}  # (policy, case, seed) -> episode
@@ -300,17 +300,11 @@ def run_suite(suite: Suite, out_dir, policies: list[str] | None = None, workers:
                 say(f"benchmark: {tasks[i]['spec']['name']}: {len(tasks[i]['cells'])} "
                     f"episode(s) done ({time.perf_counter() - t0:.0f} s)")
         except BaseException as exc:
-            run.payload["failed"] = {"policy": _running(tasks, run),
-                                     "error": f"{type(exc).__name__}: {exc}"}
+            index = getattr(exc, "task_index", None)
+            run.payload["failed"] = {
+                "policy": None if index is None else tasks[index]["spec"]["name"],
+                "error": f"{type(exc).__name__}: {exc}"}
             run.write()
             raise
     run.write()
     return run.payload
-
-
-def _running(tasks, run) -> str | None:
-    """The first policy with a batch not finished (the failing one when in-process)."""
-    for task in tasks:
-        if any((task["spec"]["name"], c, s) not in run.cells for c, s in task["cells"]):
-            return task["spec"]["name"]
-    return None

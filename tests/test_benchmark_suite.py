@@ -98,16 +98,40 @@ def _strip(rows):
     return json.loads(json.dumps(rows))
 
 
-def test_ray_flag_without_ray_exits_2(tmp_path, capsys):
-    try:
-        import ray  # noqa: F401
-    except ImportError:
-        from agents.cli import main
+def test_ray_flag_without_ray_exits_2(tmp_path, capsys, monkeypatch):
+    import sys
 
-        assert main(["benchmark", "quick", "--out", str(tmp_path), "--ray"]) == 2
-        assert "pip install tether_env[ray]" in capsys.readouterr().err
-    else:
-        pytest.skip("ray is installed")
+    from agents.cli import main
+
+    monkeypatch.setitem(sys.modules, "ray", None)  # as if not installed: import fails
+    assert main(["benchmark", "quick", "--out", str(tmp_path), "--ray"]) == 2
+    assert "pip install tether_env[ray]" in capsys.readouterr().err
+
+
+def test_a_failing_batch_is_recorded_and_finished_cells_are_kept(tmp_path, monkeypatch):
+    import agents.suite_runner as R
+
+    real = R.run_episodes
+    bad = "TLSPARTensioner-v1/detuning"
+
+    def failing(policy, settings, seeds, band, keep=None, options=None):
+        if settings.control == "tensioner" and type(policy).__name__ == "Detuning":
+            raise RuntimeError("boom")
+        return real(policy, settings, seeds, band, keep=keep, options=options)
+
+    monkeypatch.setattr(R, "run_episodes", failing)
+    suite = tiny(seeds=[3], sweeps=[])
+    with pytest.raises(RuntimeError, match="boom"):
+        run_suite(suite, tmp_path, policies=POLICIES)
+    stored = json.loads((tmp_path / "benchmark.json").read_text())
+    assert stored["failed"] == {"policy": bad, "error": "RuntimeError: boom"}
+    done = {r["policy"] for r in stored["results"]}
+    assert "TLSPARDamper-v1/pitch_scheduled" in done and bad not in done
+    monkeypatch.setattr(R, "run_episodes", real)
+    messages = []
+    payload = run_suite(suite, tmp_path, policies=POLICIES, progress=messages.append)
+    assert payload["failed"] is None and bad in {r["policy"] for r in payload["results"]}
+    assert any(f"{len(stored['results'])} finished cell(s) reused" in m for m in messages)
 
 
 def test_cli_rejects_suite_options_on_an_agent_config(tmp_path, capsys):
