@@ -34,7 +34,7 @@ GROUPS = ("regular_grid", "paper_table", "jonswap", "pretension", "mismatch")
 FLOATERS = ("spm", "tlspar")
 TETHERS = ("elastic", "lumped")
 MAX_BREAKING = 0.9  # grid cells stay at or below this fraction of the breaking amplitude
-TONGUE_SCAN = (1.9, 2.1, 41)  # w / w1 range and points searched for the tongue's minimum
+TONGUE_SCAN = (1.9, 2.1, 21)  # w / w1 range and points searched for the tongue's minimum
 SUITE_KEYS = {"name", "description", "seeds", "episode_duration", "initial_pitch", "cases",
               "sweeps"}
 CASE_KEYS = {"name", "floater", "tether", "group", "sea", "pretension_fraction",

@@ -51,7 +51,7 @@ def test_critical_amplitude_is_the_floquet_stability_boundary():
 
     a_c = critical_amplitude("tlspar")
     system = floquet_system(linear_model(load_floater("tlspar")))
-    omegas = np.linspace(1.9, 2.1, 41) * plant("tlspar").w1
+    omegas = np.linspace(1.9, 2.1, 81) * plant("tlspar").w1
     below = floquet_points(system, omegas, np.full(omegas.size, 0.97 * a_c))
     above = floquet_points(system, omegas, np.full(omegas.size, 1.05 * a_c))
     assert not any(p.unstable for p in below)

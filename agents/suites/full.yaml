@@ -1,24 +1,26 @@
 name: full
 description: >-
-  Everything in paper plus model-mismatch cells (lumped-mass line, tongue cells) over 5 seeds.
-  Regular-wave grids across the principal tongue, w / w1 in 1.8-2.2 x a / a_c (a_c = the
-  principal tongue's minimum critical amplitude of the project's Floquet map: SPM 0.0226 m,
-  TLSPAR 0.0237 m; cells above 0.9 of the breaking limit are capped there and record the
-  ratio they got: SPM a/a_c 2 at w/w1 >= 2.0). Found by running (passive, 120 s, seed pitch
-  0.01 rad): the simulated tongue sits below the Floquet one, SPM cells grow at w/w1 1.8-1.95
-  from a/a_c ~1-1.5 and not at 2.05-2.2; TLSPAR at 1.9-2.0 from a/a_c ~1.3-2 and at 2.05-2.1
-  only at a/a_c 3. The paper's test tables (physics.md 6.1 and 6.2; SPM_03 and SPM_02 lie
-  near the SPM tongue). Installation pretension errors 0.7-1.3 T0 at a tongue cell. JONSWAP
-  at Tp = 2 pi / (2 w1), narrow (gamma 10) and broad (gamma 1 and 3.3), Hs 0.95 of the env's
-  limit (SPM 0.045 m, TLSPAR 0.100 m): none develops sub-harmonic pitch (passive below
-  0.005 rad over 3 seeds, 120-200 s; one TLSPAR seed at peak 1.95 w1, gamma 10 reached
-  0.023 rad in 200 s): irregular seas stay outside the tongue within the env's limits.
+  Everything in paper over 5 seeds, plus model mismatch: tongue cells on the lumped-mass line (policies tuned on the elastic one).
+  Found by running the passive floater (nominal pretension, seed pitch 0.01 rad): the
+  simulated tongue is centred on 2 w1 as the Floquet map says but its growth within an
+  episode needs a/a_c of about 1.3 (120 s) to 1.6 (60 s), and it is narrow: in 120 s SPM grows
+  at w/w1 1.95-2.05 from a/a_c 1.3-1.6 (2.1 only weakly, 0.013 rad at a/a_c 1.7), nothing at
+  a/a_c 1 or at 1.8-1.9 and 2.2; TLSPAR at 1.95-2.05 from 1.3-1.6, at 1.9 and 2.1 only at
+  a/a_c 3. JONSWAP at Tp = 2 pi / (2 w1) with Hs at 0.95 of the env's limit, narrow (gamma 10)
+  and broad (gamma 1, 3.3): no case develops sub-harmonic pitch (passive at most 0.003 rad
+  over 2-3 seeds in 120-200 s, also with the peak at 1.85-1.95 w1): within the env's limits
+  irregular seas stay outside the tongue, and these cells measure what a policy costs (energy,
+  harmonic change) where there is nothing to remove.
+  Resolved grids: SPM (w1 4.8180 rad/s, a_c 2.257 cm; a/a_c 1, 1.3, 1.6, 2): w/w1 1.9: 9.154 rad/s, a = 2.26, 2.93, 3.61, 4.51 cm; w/w1 1.95: 9.395 rad/s, a = 2.26, 2.93, 3.61, 4.45 cm; w/w1 2: 9.636 rad/s, a = 2.26, 2.93, 3.61, 4.24 cm; w/w1 2.05: 9.877 rad/s, a = 2.26, 2.93, 3.61, 4.03 cm; w/w1 2.1: 10.118 rad/s, a = 2.26, 2.93, 3.61, 3.85 cm. TLSPAR (w1 3.2171 rad/s, a_c 2.381 cm; a/a_c 1, 1.6, 2, 3): w/w1 1.9: 6.113 rad/s, a = 2.38, 3.81, 4.76, 7.14 cm; w/w1 1.95: 6.273 rad/s, a = 2.38, 3.81, 4.76, 7.14 cm; w/w1 2: 6.434 rad/s, a = 2.38, 3.81, 4.76, 7.14 cm; w/w1 2.05: 6.595 rad/s, a = 2.38, 3.81, 4.76, 7.14 cm; w/w1 2.1: 6.756 rad/s, a = 2.38, 3.81, 4.76, 7.14 cm.
+  Pretension cells: SPM w/w1 2, a/a_c 1.6 at 0.7, 0.85, 1.15, 1.3 T0; TLSPAR w/w1 2, a/a_c 2 at 0.7, 0.85, 1.15, 1.3 T0.
 seeds: [0, 1, 2, 3, 4]
 episode_duration: 120
 initial_pitch: 0.01
 cases:
-  - grid: {name: spm_grid, floater: spm, omega_ratios: [1.8, 1.9, 2.0, 2.1, 2.2],
-           amplitude_ratios: [0.7, 1.0, 1.5, 2.0]}
+  - grid: {name: spm_grid, floater: spm, omega_ratios: [1.9, 1.95, 2.0, 2.05, 2.1],
+           amplitude_ratios: [1.0, 1.3, 1.6, 2.0]}
+  - grid: {name: tlspar_grid, floater: tlspar, omega_ratios: [1.9, 1.95, 2.0, 2.05, 2.1],
+           amplitude_ratios: [1.0, 1.6, 2.0, 3.0]}
   - {name: SPM_01, floater: spm, group: paper_table, sea: {kind: regular, omega: 12.6, amplitude: 0.01793}}
   - {name: SPM_02, floater: spm, group: paper_table, sea: {kind: regular, omega: 10.5, amplitude: 0.02219}}
   - {name: SPM_03, floater: spm, group: paper_table, sea: {kind: regular, omega: 9.0, amplitude: 0.0344}}
@@ -28,50 +30,30 @@ cases:
   - {name: SPM_07, floater: spm, group: paper_table, sea: {kind: regular, omega: 4.8, amplitude: 0.01804}}
   - {name: SPM_08, floater: spm, group: paper_table, sea: {kind: regular, omega: 4.5, amplitude: 0.02717}}
   - {name: SPM_09, floater: spm, group: paper_table, sea: {kind: regular, omega: 4.2, amplitude: 0.01619}}
-  - {name: spm_pretension_0.7, floater: spm, group: pretension, pretension_fraction: 0.7,
-     sea: {kind: regular, omega_ratio: 1.9, amplitude: 0.03612}}
-  - {name: spm_pretension_0.85, floater: spm, group: pretension, pretension_fraction: 0.85,
-     sea: {kind: regular, omega_ratio: 1.9, amplitude: 0.03612}}
-  - {name: spm_pretension_1.15, floater: spm, group: pretension, pretension_fraction: 1.15,
-     sea: {kind: regular, omega_ratio: 1.9, amplitude: 0.03612}}
-  - {name: spm_pretension_1.3, floater: spm, group: pretension, pretension_fraction: 1.3,
-     sea: {kind: regular, omega_ratio: 1.9, amplitude: 0.03612}}
-  - {name: spm_jonswap_narrow, floater: spm, group: jonswap,
-     sea: {kind: jonswap, hs: 0.0447, peak_ratio: 2.0, gamma: 10.0}}
-  - {name: spm_jonswap_broad_3.3, floater: spm, group: jonswap,
-     sea: {kind: jonswap, hs: 0.0447, peak_ratio: 2.0, gamma: 3.3}}
-  - {name: spm_jonswap_broad_1, floater: spm, group: jonswap,
-     sea: {kind: jonswap, hs: 0.0447, peak_ratio: 2.0, gamma: 1.0}}
-  - {name: spm_lumped_w1.9_a1.6, floater: spm, tether: lumped, group: mismatch,
-     sea: {kind: regular, omega_ratio: 1.9, amplitude: 0.03612}}
-  - {name: spm_lumped_w2.0_a1.6, floater: spm, tether: lumped, group: mismatch,
-     sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.03612}}
-  - grid: {name: tlspar_grid, floater: tlspar, omega_ratios: [1.8, 1.9, 2.0, 2.1, 2.2],
-           amplitude_ratios: [0.7, 1.3, 2.0, 3.0]}
   - {name: TLSPAR_01, floater: tlspar, group: paper_table, sea: {kind: regular, omega: 10.4, amplitude: 0.01215}}
   - {name: TLSPAR_02, floater: tlspar, group: paper_table, sea: {kind: regular, omega: 9.2, amplitude: 0.01267}}
   - {name: TLSPAR_03, floater: tlspar, group: paper_table, sea: {kind: regular, omega: 8.0, amplitude: 0.02263}}
   - {name: TLSPAR_04, floater: tlspar, group: paper_table, sea: {kind: regular, omega: 6.7, amplitude: 0.01817}}
   - {name: TLSPAR_05, floater: tlspar, group: paper_table, sea: {kind: regular, omega: 6.2, amplitude: 0.02501}}
   - {name: TLSPAR_06, floater: tlspar, group: paper_table, sea: {kind: regular, omega: 5.5, amplitude: 0.03025}}
-  - {name: tlspar_pretension_0.7, floater: tlspar, group: pretension, pretension_fraction: 0.7,
-     sea: {kind: regular, omega_ratio: 1.95, amplitude: 0.0475}}
-  - {name: tlspar_pretension_0.85, floater: tlspar, group: pretension, pretension_fraction: 0.85,
-     sea: {kind: regular, omega_ratio: 1.95, amplitude: 0.0475}}
-  - {name: tlspar_pretension_1.15, floater: tlspar, group: pretension, pretension_fraction: 1.15,
-     sea: {kind: regular, omega_ratio: 1.95, amplitude: 0.0475}}
-  - {name: tlspar_pretension_1.3, floater: tlspar, group: pretension, pretension_fraction: 1.3,
-     sea: {kind: regular, omega_ratio: 1.95, amplitude: 0.0475}}
-  - {name: tlspar_jonswap_narrow, floater: tlspar, group: jonswap,
-     sea: {kind: jonswap, hs: 0.1004, peak_ratio: 2.0, gamma: 10.0}}
-  - {name: tlspar_jonswap_broad_3.3, floater: tlspar, group: jonswap,
-     sea: {kind: jonswap, hs: 0.1004, peak_ratio: 2.0, gamma: 3.3}}
-  - {name: tlspar_jonswap_broad_1, floater: tlspar, group: jonswap,
-     sea: {kind: jonswap, hs: 0.1004, peak_ratio: 2.0, gamma: 1.0}}
-  - {name: tlspar_lumped_w1.95_a2.0, floater: tlspar, tether: lumped, group: mismatch,
-     sea: {kind: regular, omega_ratio: 1.95, amplitude: 0.0475}}
-  - {name: tlspar_lumped_w2.0_a2.0, floater: tlspar, tether: lumped, group: mismatch,
-     sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.0475}}
+  - {name: spm_pretension_0.7, floater: spm, group: pretension, pretension_fraction: 0.7, sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.036119}}
+  - {name: spm_pretension_0.85, floater: spm, group: pretension, pretension_fraction: 0.85, sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.036119}}
+  - {name: spm_pretension_1.15, floater: spm, group: pretension, pretension_fraction: 1.15, sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.036119}}
+  - {name: spm_pretension_1.3, floater: spm, group: pretension, pretension_fraction: 1.3, sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.036119}}
+  - {name: tlspar_pretension_0.7, floater: tlspar, group: pretension, pretension_fraction: 0.7, sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.047625}}
+  - {name: tlspar_pretension_0.85, floater: tlspar, group: pretension, pretension_fraction: 0.85, sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.047625}}
+  - {name: tlspar_pretension_1.15, floater: tlspar, group: pretension, pretension_fraction: 1.15, sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.047625}}
+  - {name: tlspar_pretension_1.3, floater: tlspar, group: pretension, pretension_fraction: 1.3, sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.047625}}
+  - {name: spm_jonswap_narrow_g10, floater: spm, group: jonswap, sea: {kind: jonswap, hs: 0.0447, peak_ratio: 2.0, gamma: 10.0}}
+  - {name: spm_jonswap_broad_g3.3, floater: spm, group: jonswap, sea: {kind: jonswap, hs: 0.0447, peak_ratio: 2.0, gamma: 3.3}}
+  - {name: spm_jonswap_broad_g1, floater: spm, group: jonswap, sea: {kind: jonswap, hs: 0.0447, peak_ratio: 2.0, gamma: 1.0}}
+  - {name: tlspar_jonswap_narrow_g10, floater: tlspar, group: jonswap, sea: {kind: jonswap, hs: 0.1004, peak_ratio: 2.0, gamma: 10.0}}
+  - {name: tlspar_jonswap_broad_g3.3, floater: tlspar, group: jonswap, sea: {kind: jonswap, hs: 0.1004, peak_ratio: 2.0, gamma: 3.3}}
+  - {name: tlspar_jonswap_broad_g1, floater: tlspar, group: jonswap, sea: {kind: jonswap, hs: 0.1004, peak_ratio: 2.0, gamma: 1.0}}
+  - {name: spm_lumped_w2_a1.6, floater: spm, tether: lumped, group: mismatch, sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.036119}}
+  - {name: spm_lumped_w2_a2, floater: spm, tether: lumped, group: mismatch, sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.045148}}
+  - {name: tlspar_lumped_w2_a2, floater: tlspar, tether: lumped, group: mismatch, sea: {kind: regular, omega_ratio: 2.0, amplitude: 0.047625}}
+  - {name: tlspar_lumped_w2.05_a3, floater: tlspar, tether: lumped, group: mismatch, sea: {kind: regular, omega_ratio: 2.05, amplitude: 0.071437}}
 sweeps:
-  - {policy: SPMDamper-v1/constant, param: fraction, values: [0.05, 0.1, 0.2, 0.5]}
-  - {policy: TLSPARDamper-v1/constant, param: fraction, values: [0.05, 0.1, 0.2, 0.5]}
+  - {policy: SPMDamper-v1/constant, param: fraction, values: [0.05, 0.2, 0.5]}
+  - {policy: TLSPARDamper-v1/constant, param: fraction, values: [0.05, 0.2, 0.5]}
