@@ -176,9 +176,11 @@ class SuiteRun:
                 out[key[0], key[1], s.get("seed")] = s
         return out
 
-    def tasks(self, specs, series_cells: dict) -> list[dict]:
+    def tasks(self, specs, series_cells: dict, keep_max: bool = False) -> list[dict]:
         """Batches of the cells of `specs` not yet computed, and one-episode batches for
-        series cells ({floater: (case, seed)}) whose series is missing."""
+        series cells ({floater: (case, seed)}) whose series is missing. `keep_max`: keep
+        each batch's series of its largest sub-harmonic (the passive batches, before the
+        series cells are known: usually the one chosen)."""
         tasks = []
         for spec in specs:
             for tether in self._tethers(spec):
@@ -189,7 +191,8 @@ class SuiteRun:
                 want = series_cells.get(ENVS[spec.env_id][0])
                 need_series = want is not None and want[0] in cases and \
                     (spec.name, *want) not in self.series
-                keep = todo.index(want) if need_series and want in todo else None
+                keep = todo.index(want) if need_series and want in todo else \
+                    -1 if keep_max else None
                 batches = [(todo, keep)] if todo else []
                 if need_series and keep is None:
                     batches.append(([want], 0))
@@ -205,7 +208,7 @@ class SuiteRun:
             self.cells[name, case, seed] = {**episode, "fingerprint": self.fps[name, case]}
         series = result["series"]
         if series is not None:
-            case, seed = task["cells"][series["index"]]
+            case, seed = task["cells"][series["index"]]  # run_episodes resolves keep = -1
             self.series[name, case, seed] = {
                 "policy": name, "env_id": task["spec"]["env_id"], "case": case, "seed": seed,
                 "control_dt": task["settings"]["control_dt"],
@@ -215,7 +218,9 @@ class SuiteRun:
         self.payload["results"] = self.rows()
         _write(self.path, self.payload, self.stored)
         order = {spec.name: k for k, spec in enumerate(self.specs)}
-        series = sorted(self.series.values(), key=lambda e: (
+        chosen = set(self.series_cells().values())
+        series = sorted((e for e in self.series.values() if (e["case"], e["seed"]) in chosen),
+                        key=lambda e: (
             order.get(e["policy"], len(order)), e["policy"], e["case"], e["seed"]))
         write_json(self.series_path, {"series": series})  # in policy order, however run
 
@@ -290,7 +295,8 @@ def run_suite(suite: Suite, out_dir, policies: list[str] | None = None, workers:
     for phase, specs in (("passive", passive), ("policies", None)):
         if specs is None:  # the series cells are known once the passive runs are in
             specs = others + passive
-        tasks = run.tasks(specs, run.series_cells() if phase == "policies" else {})
+        tasks = run.tasks(specs, run.series_cells() if phase == "policies" else {},
+                          keep_max=phase == "passive")
         say(f"benchmark: {suite.name}: {phase}: {len(tasks)} batch(es), "
             f"{sum(len(t['cells']) for t in tasks)} episode(s)")
         try:
