@@ -173,14 +173,14 @@ def run_benchmark(config: AgentConfig, out_dir: str | Path, model_path: str | Pa
     keep = config.benchmark.representative
     for name, policy in policies:
         fp = fingerprint(payload, config.benchmark.band, policy, CASE)
-        old = _reusable(stored.get((name, CASE)), fp, name, say)
+        old = reusable(stored.get((name, CASE)), fp, name, say)
         t0 = time.perf_counter()
         try:
             episodes, series, keep = _policy_cells(policy, settings, seeds, config, old, keep,
                                                    name, say)
         except BaseException as exc:
             payload["failed"] = {"policy": name, "error": f"{type(exc).__name__}: {exc}"}
-            _write(path, payload, stored)
+            write_results(path, payload, stored)
             raise
         payload["representative"] = keep
         payload["results"].append({
@@ -192,7 +192,7 @@ def run_benchmark(config: AgentConfig, out_dir: str | Path, model_path: str | Pa
         extra = {seed: e for seed, e in (old or {}).get("cells", {}).items() if seed not in seeds}
         if extra:  # finished cells of seeds this run does not use: kept for a later one
             stored[(name, f"{CASE}, other seeds")] = {**old, "case": CASE, "cells": extra}
-        _write(path, payload, stored)
+        write_results(path, payload, stored)
     return payload
 
 
@@ -230,12 +230,12 @@ def fingerprint(payload: dict, band: float, policy, case: str) -> dict:
     """What a cell's result depends on, besides its seed: the env settings, the metric band,
     the policy (parameters, or the model's and statistics' bytes), the code revision."""
     identity = policy.identity() if hasattr(policy, "identity") else repr(policy)
-    return {"case": case, "env_settings": _hash(payload["env_settings"]), "band": band,
-            "policy": _hash(identity), "git_revision": payload.get("git_revision"),
+    return {"case": case, "env_settings": content_hash(payload["env_settings"]), "band": band,
+            "policy": content_hash(identity), "git_revision": payload.get("git_revision"),
             "version": payload.get("version")}
 
 
-def _hash(value) -> str:
+def content_hash(value) -> str:
     text = json.dumps(to_jsonable(value), sort_keys=True, allow_nan=False)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
@@ -286,7 +286,7 @@ def _entry_cells(entry) -> dict | None:
     return cells
 
 
-def _reusable(old: dict | None, fp: dict, name: str, say) -> dict | None:
+def reusable(old: dict | None, fp: dict, name: str, say) -> dict | None:
     """`old` if its fingerprint is `fp`; else None, saying what changed."""
     if old is None or old["fingerprint"] == fp:
         return old
@@ -297,7 +297,7 @@ def _reusable(old: dict | None, fp: dict, name: str, say) -> dict | None:
     return None
 
 
-def _write(path: Path, payload: dict, stored: dict) -> None:
+def write_results(path: Path, payload: dict, stored: dict) -> None:
     """The payload with the stored cells not (yet) in its results, atomically."""
     kept = [{**{k: v for k, v in entry.items() if k not in ("cells", "summary")},
              "episodes": list(entry["cells"].values())} for entry in stored.values()]

@@ -26,12 +26,12 @@ from dataclasses import dataclass
 from agents import score as S
 from agents.benchmark import (
     RESULTS,
-    _hash,
-    _reusable,
-    _write,
+    content_hash,
     fingerprint,
+    reusable,
     run_episodes,
     stored_cells,
+    write_results,
 )
 from agents.policies import TrainedPolicy
 from agents.suites import Suite
@@ -65,7 +65,17 @@ class PolicySpec:
 def policy_specs(suite: Suite, names: list[str] | None, say) -> list[PolicySpec]:
     """The policies of a run: `names` (default every baseline), the passive baseline of
     each of their env ids, and the suite's sweeps (a sweep of an unknown parameter is
-    skipped with a warning). Only env ids whose floater has cases in the suite."""
+    skipped with a warning). Only env ids whose floater has cases in the suite. An unknown
+    policy is a TetherEnvError naming it."""
+    try:
+        return _specs(suite, names, say)
+    except TetherEnvError:
+        raise
+    except ValueError as exc:
+        raise TetherEnvError(str(exc)) from None
+
+
+def _specs(suite: Suite, names: list[str] | None, say) -> list[PolicySpec]:
     from agents.policies import load_policy, policy_list
 
     floaters = {c.floater for c in suite.cases}
@@ -139,17 +149,18 @@ class SuiteRun:
                 for case in self._cases(spec, tether):
                     self.fps[spec.name, case.name] = fingerprint(
                         {"env_settings": dataclasses.asdict(settings), **self.payload}, BAND,
-                        policy, f"{case.name}:{_hash(case.options())}")
+                        policy, f"{case.name}:{content_hash(case.options())}")
         self.payload["policies"] = [
             {"name": s.name, "env_id": s.env_id,
              "kind": "trained" if isinstance(self.policies[s.name], TrainedPolicy) else "baseline",
-             "description": repr(self.policies[s.name]), "sweep": s.sweep} for s in self.specs]
+             "description": _description(s, self.policies[s.name]), "sweep": s.sweep}
+            for s in self.specs]
         self.stored = stored_cells(self.path, say)
         self.cells = {}  # (policy, case, seed) -> episode
         for spec in self.specs:
             for case in self._cases(spec):
                 key = (spec.name, case.name)
-                old = _reusable(self.stored.get(key), self.fps[key], spec.name, say)
+                old = reusable(self.stored.get(key), self.fps[key], spec.name, say)
                 for seed, episode in (old or {}).get("cells", {}).items():
                     if seed in suite.seeds:
                         self.cells[spec.name, case.name, seed] = episode
@@ -216,7 +227,7 @@ class SuiteRun:
 
     def write(self) -> None:
         self.payload["results"] = self.rows()
-        _write(self.path, self.payload, self.stored)
+        write_results(self.path, self.payload, self.stored)
         order = {spec.name: k for k, spec in enumerate(self.specs)}
         chosen = set(self.series_cells().values())
         series = sorted((e for e in self.series.values() if (e["case"], e["seed"]) in chosen),
@@ -250,6 +261,16 @@ class SuiteRun:
             if floater not in best or e["subharmonic_pitch"] > best[floater][0]:
                 best[floater] = (e["subharmonic_pitch"], (case, seed))
         return {f: cell for f, (_, cell) in best.items()}
+
+
+def _description(spec: PolicySpec, policy) -> str:
+    """The registry's description of a baseline (with a sweep's parameter), else repr."""
+    from agents.policies import registry
+
+    entry = registry().get(spec.base)
+    if entry is None:
+        return repr(policy)
+    return entry[2] + "".join(f"; {k} = {v:g}" for k, v in spec.params)
 
 
 def _row(spec, case, seed, episode, passive, reference) -> dict:

@@ -134,6 +134,13 @@ def test_a_failing_batch_is_recorded_and_finished_cells_are_kept(tmp_path, monke
     assert any(f"{len(stored['results'])} finished cell(s) reused" in m for m in messages)
 
 
+def test_cli_names_an_unknown_policy(tmp_path, capsys):
+    from agents.cli import main
+
+    assert main(["benchmark", "quick", "--out", str(tmp_path), "--policies", "nope"]) == 2
+    assert "nope" in capsys.readouterr().err
+
+
 def test_cli_rejects_suite_options_on_an_agent_config(tmp_path, capsys):
     from agents.cli import main
 
