@@ -146,3 +146,23 @@ def test_cli_rejects_suite_options_on_an_agent_config(tmp_path, capsys):
 
     assert main(["benchmark", "spm_damper", "--out", str(tmp_path), "--workers", "2"]) == 2
     assert "suite" in capsys.readouterr().err
+
+
+def test_cli_json_prints_one_object_for_a_suite_yaml(tmp_path, capsys):
+    import yaml
+
+    from agents.cli import main
+
+    path = tmp_path / "tiny.yaml"
+    path.write_text(yaml.safe_dump({
+        "name": "tiny", "seeds": [1], "episode_duration": 4.0, "cases": [
+            {"name": "calm", "floater": "spm", "group": "paper_table",
+             "sea": {"kind": "regular", "omega": 12.6, "amplitude": 0.01793}}]}))
+    out = tmp_path / "out"
+    assert main(["benchmark", str(path), "--out", str(out), "--json",
+                 "--policies", "SPMDamper-v1/constant"]) == 0
+    payload = json.loads(capsys.readouterr().out)
+    assert set(payload) == {"results", "suite", "out"}
+    assert {r["policy"] for r in payload["results"]} == {"SPMDamper-v1/constant",
+                                                         "SPMDamper-v1/passive"}
+    assert payload["suite"]["name"] == "tiny" and payload["out"] == str(out)
