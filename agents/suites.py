@@ -9,7 +9,10 @@ A suite has `name`, `description`, `seeds` (reset seeds, each case runs with eve
 `cases` and optional `sweeps`. A case has `name`, `floater` (spm | tlspar), `tether`
 (elastic default; lumped for model-mismatch cells), `group` (GROUPS), `sea` (the env's sea
 dict; a jonswap sea may give `peak_ratio`, its peak frequency over w1, instead of `tp`),
-`pretension_fraction` (1 default) and `initial_pitch`. A `grid:` entry stands for the
+`pretension_fraction` (1 default) and `initial_pitch`. A regular sea may give
+`omega_ratio` (w over the nominal w1) or `installed_omega_ratio` (w over the w1 of the
+case's own installation, at its pretension_fraction: the tongue of a mis-installed
+floater) instead of `omega`. A `grid:` entry stands for the
 regular-wave cells of `omega_ratios` (w / w1) x `amplitude_ratios` (a / a_c): w1 is the
 env's pitch natural frequency of the nominal floater (`agents.baselines.plant`), a_c the
 principal tongue's minimum critical amplitude of the project's Floquet map
@@ -149,13 +152,18 @@ def _case(entry, at: str, default_pitch: float) -> Case:
     group = entry["group"]
     if group not in GROUPS:
         raise ConfigError(f"{at}: group must be one of {', '.join(GROUPS)}, got {group!r}")
-    sea = _sea(entry["sea"], floater, f"{at}.sea")
+    fraction = _number(entry.get("pretension_fraction", 1.0), f"{at}: pretension_fraction", 3.0)
+    sea = entry["sea"]
+    if isinstance(sea, dict) and "installed_omega_ratio" in sea:
+        sea = {k: v for k, v in sea.items() if k != "installed_omega_ratio"}
+        sea["omega"] = _number(entry["sea"]["installed_omega_ratio"],
+                               f"{at}.sea.installed_omega_ratio", 10.0) * \
+            installed_w1(floater, fraction)
+    sea = _sea(sea, floater, f"{at}.sea")
     w1 = _w1(floater)
     ratio = sea["omega"] / w1 if sea["kind"] == "regular" else None
     return Case(name=_text(entry["name"], f"{at}: name"), floater=floater, tether=tether,
-                group=group, sea=sea, omega_ratio=ratio,
-                pretension_fraction=_number(entry.get("pretension_fraction", 1.0),
-                                            f"{at}: pretension_fraction", 3.0),
+                group=group, sea=sea, omega_ratio=ratio, pretension_fraction=fraction,
                 initial_pitch=_number(entry.get("initial_pitch", default_pitch),
                                       f"{at}: initial_pitch", 0.5, zero=True))
 
@@ -278,6 +286,20 @@ def _w1(floater: str) -> float:
     from agents.baselines import plant
 
     return plant(floater).w1
+
+
+@lru_cache(maxsize=32)
+def installed_w1(floater: str, fraction: float) -> float:
+    """rad/s: the coupled pitch frequency of the floater installed at `fraction` of its
+    nominal pretension (as the env installs it; `agents.baselines.plant` at 1)."""
+    from tether_env.config.floater import load_floater
+    from tether_env.dynamics.modes import coupled_modes
+    from tether_env.hydro import database
+
+    cfg = load_floater(floater)
+    pitch, _ = coupled_modes(cfg.with_pretension(fraction * cfg.tether.pretension),
+                             database.load_for(cfg))
+    return float(pitch.omega)
 
 
 @lru_cache(maxsize=4)

@@ -58,6 +58,23 @@ def test_critical_amplitude_is_the_floquet_stability_boundary():
     assert any(p.unstable for p in above)
 
 
+def test_installed_omega_ratio_is_relative_to_the_installations_w1():
+    from tether_env.dynamics.modes import coupled_modes
+    from tether_env.hydro import database
+
+    data = _suite(cases=[{"name": "p", "floater": "tlspar", "group": "pretension",
+                          "pretension_fraction": 0.85,
+                          "sea": {"kind": "regular", "installed_omega_ratio": 2.0,
+                                  "amplitude": 0.03}}])
+    (case,) = parse_suite(data).cases
+    cfg = load_floater("tlspar")
+    pitch, _ = coupled_modes(cfg.with_pretension(0.85 * cfg.tether.pretension),
+                             database.load_for(cfg))
+    assert case.sea["omega"] == pytest.approx(2.0 * pitch.omega, rel=1e-12)
+    assert case.options()["pretension_fraction"] == 0.85
+    assert pitch.omega < plant("tlspar").w1  # a slacker installation pitches slower
+
+
 def test_jonswap_peak_ratio_resolves_to_tp():
     data = _suite(cases=[{"name": "j", "floater": "spm", "group": "jonswap",
                           "sea": {"kind": "jonswap", "hs": 0.02, "peak_ratio": 2.0,
