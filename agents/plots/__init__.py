@@ -1,0 +1,1 @@
+"""Figures of the benchmark suite's report (matplotlib, Agg backend)."""
