@@ -10,7 +10,8 @@ floater: pitch spectra and time series of the series cell (`agents.plots.suite`)
 Paired statistics: d = score(policy) - score(reference) on the same (case, seed); the mean
 is over all shared (case, seed) pairs; the 95 % interval is a Student-t interval over the
 seeds of the per-seed mean of d over the cases (the seeds are the replicates; one seed: no
-interval, "n/a"); the win fraction is the share of cases whose seed-mean d is below zero.
+interval, "n/a"); the win fraction is the number of cases (of those shared) whose seed-mean
+d is below zero.
 """
 
 from __future__ import annotations
@@ -131,7 +132,7 @@ def paired(rows: list[dict], reference: list[dict]) -> dict:
         m = np.array([np.mean(v) for v in seeds.values()])
         half = stats.t.ppf(0.975, len(m) - 1) * np.std(m, ddof=1) / math.sqrt(len(m))
         low, high = float(m.mean() - half), float(m.mean() + half)
-    wins = float(np.mean([np.mean(v) < 0 for v in cases.values()]))
+    wins = int(sum(np.mean(v) < 0 for v in cases.values()))
     return {"n": len(pairs), "mean": float(np.mean([d for *_, d in pairs])), "low": low,
             "high": high, "seeds": len(seeds), "wins": wins, "cases": len(cases)}
 
@@ -159,7 +160,7 @@ def _interval(p: dict) -> str:
     if p["n"] == 0:
         return "n/a | n/a | n/a"
     ci = "n/a (one seed)" if p["low"] is None else f"[{fmt(p['low'], 3)}, {fmt(p['high'], 3)}]"
-    return f"{fmt(p['mean'])} | {ci} | {fmt(p['wins'], 3)} of {p['cases']}"
+    return f"{fmt(p['mean'])} | {ci} | {p['wins']} of {p['cases']}"
 
 
 def env_section(env_id: str, policies: dict, sweeps: set, failed: dict | None,
@@ -171,8 +172,8 @@ def env_section(env_id: str, policies: dict, sweeps: set, failed: dict | None,
     lines = [f"## {env_id}", "",
              f"| policy | episodes | {NAMES['score']} (mean ± std) | {NAMES['reduction']} "
              f"(mean ± std) | worst cell | {NAMES['harmonic_change']} | {NAMES['energy']} | "
-             f"{NAMES['energy_ratio']} | {NAMES['max_tension']} | {NAMES['min_tension']} | "
-             f"{NAMES['slack_time']} | terminations |",
+             f"{NAMES['energy_ratio']} (all episodes) | {NAMES['max_tension']} | "
+             f"{NAMES['min_tension']} | {NAMES['slack_time']} | terminations |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name in main:
         rows = policies[name]
@@ -191,8 +192,8 @@ def env_section(env_id: str, policies: dict, sweeps: set, failed: dict | None,
     lines += ["", f"Paired score differences (policy − reference, lower is better) on the same "
               f"(case, seed); reference passive = `{passive}`, best baseline (lowest mean "
               f"score) = `{best}`.", "",
-              "| policy | vs passive: mean Δscore | 95 % interval | win fraction of cells | "
-              "vs best baseline: mean Δscore | 95 % interval | win fraction of cells |",
+              "| policy | vs passive: mean Δscore | 95 % interval | cells won | "
+              "vs best baseline: mean Δscore | 95 % interval | cells won |",
               "|---|---|---|---|---|---|---|"]
     for name in main:
         if is_passive(name) or not policies[name]:
@@ -202,38 +203,46 @@ def env_section(env_id: str, policies: dict, sweeps: set, failed: dict | None,
         vb = "— | — | —" if name == best or best is None else \
             _interval(paired(policies[name], policies[best]))
         lines.append(f"| {name} | {vp} | {vb} |")
-    swept = [n for n in policies if n in sweeps and policies[n]]
-    if swept:
-        lines += ["", "Parameter sweeps (the Pareto plot's curves):", "",
-                  f"| policy | {NAMES['remaining']} (mean) | {NAMES['energy_ratio']} (mean, "
-                  f"tongue cells) | {NAMES['score']} (mean, all cells) |", "|---|---|---|---|"]
-        for name in swept:
-            rem, ratio = tongue_remaining_energy(policies[name])
-            lines.append(f"| {name} | {fmt(rem)} | {fmt(ratio)} | "
+    pareto = [n for n in policies if not is_passive(n) and tongue_points(policies[n])]
+    if pareto:
+        lines += ["", "Pareto points (the Pareto plot's markers and sweep curves; over the tongue "
+                  "episodes: mean [min, max]):", "",
+                  f"| policy | {NAMES['remaining']} | {NAMES['energy_ratio']} | "
+                  f"{NAMES['score']} (mean, all cells) |", "|---|---|---|---|"]
+        for name in pareto:
+            p = tongue_points(policies[name])
+            lines.append(f"| {name} | {fmt(p['y'])} [{fmt(p['y_lo'], 3)}, {fmt(p['y_hi'], 3)}] "
+                         f"| {fmt(p['x'])} [{fmt(p['x_lo'], 3)}, {fmt(p['x_hi'], 3)}] | "
                          f"{fmt(policy_stats(policies[name])['score'])} |")
     lines += [""] + [f"![{Path(f).stem}]({f})" for f in figures] + [""]
     return lines
 
 
-def tongue_remaining_energy(rows: list[dict]) -> tuple[float | None, float | None]:
-    """Means over the tongue rows of 1 - reduction and of E / E_ref (the Pareto point)."""
+def tongue_points(rows: list[dict]) -> dict | None:
+    """Mean, min and max over the tongue rows of 1 - reduction (y) and E / E_ref (x): the
+    Pareto plot's point of a policy (None without tongue rows)."""
     tongue = [r for r in rows if r.get("in_tongue") and r.get("subharmonic_reduction")
               is not None and r.get("energy_reference")]
     if not tongue:
-        return None, None
-    rem = np.array([1 - r["subharmonic_reduction"] for r in tongue])
-    ratio = np.array([r["actuator_energy"] / r["energy_reference"] for r in tongue])
-    return float(rem.mean()), float(ratio.mean())
+        return None
+    y = np.array([1 - r["subharmonic_reduction"] for r in tongue])
+    x = np.array([r["actuator_energy"] / r["energy_reference"] for r in tongue])
+    return {"x": float(x.mean()), "x_lo": float(x.min()), "x_hi": float(x.max()),
+            "y": float(y.mean()), "y_lo": float(y.min()), "y_hi": float(y.max())}
 
 
 def cases_section(payload: dict) -> list[str]:
     """The cases: group, sea, grid ratios and the passive sub-harmonic per case."""
-    passive = defaultdict(list)
+    cells = {}  # (case, seed) -> (passive sub-harmonic, in tongue), from any row
     for r in payload["results"]:
-        if r.get("passive_subharmonic_pitch") is not None and is_passive(r["policy"]):
-            passive[r["case"]].append((r["passive_subharmonic_pitch"], bool(r.get("in_tongue"))))
+        if r.get("passive_subharmonic_pitch") is not None:
+            cells[(r["case"], r["seed"])] = (r["passive_subharmonic_pitch"],
+                                             bool(r.get("in_tongue")))
+    passive = defaultdict(list)
+    for (case, _), value in cells.items():
+        passive[case].append(value)
     lines = ["## Cases", "", "| case | floater | tether | group | sea | pretension fraction | "
-             "w/w1 | a/a_c | passive sub-harmonic pitch (rad, mean) | in tongue (seeds) |",
+             "ω/ω1 | a/a_c | passive sub-harmonic pitch (rad, mean) | in tongue (seeds) |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     for c in payload["cases"]:
         sea = ", ".join(f"{k} {fmt(v)}" if isinstance(v, float) else f"{v}"
@@ -277,8 +286,8 @@ def write_suite_report(folder: str | Path) -> dict:
              "terminations = episodes ended other than by the time limit",
              "- paired statistics: mean over the shared (case, seed) pairs; 95 % Student-t "
              "interval over the seeds of the per-seed mean difference (n/a with one seed; "
-             "zero width when the seeds do not change the episodes); win fraction = share of "
-             "cases whose seed-mean difference is negative"]
+             "zero width when the seeds do not change the episodes); cells won = cases whose "
+             "seed-mean difference is negative (the win fraction, as k of n)"]
     if payload.get("failed"):
         f = payload["failed"]
         lines.append(f"- **failed**: `{f.get('policy')}`: {f.get('error')} (its missing "

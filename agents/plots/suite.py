@@ -1,0 +1,312 @@
+"""The suite report's figures: reduction heat maps, Pareto plot, pitch spectra, time series.
+
+Every function takes the rows (or series) of one env id or floater and a figure folder, and
+returns the PNG's path (None when there is nothing to draw). Quantities and their names are
+those of the report's tables (`agents.suite_report.NAMES`).
+"""
+
+from __future__ import annotations
+
+import re
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from agents.suite_report import NAMES, is_passive, tongue_points
+from tether_env.experiments.plots import amplitude_spectrum, pyplot, save_figure
+
+FONT = {"font.size": 10, "axes.titlesize": 10, "axes.labelsize": 10, "legend.fontsize": 8}
+FLOOR = 1e-4  # log axes: where zeros are drawn when no positive value sets the floor
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("_")
+
+
+def _short(name: str) -> str:
+    """A policy name without its env id."""
+    return name.split("/", 1)[1] if "/" in name else name
+
+
+def _shown(policies: dict, sweeps: set) -> list[str]:
+    return [n for n, rows in policies.items() if rows and n not in sweeps and not is_passive(n)]
+
+
+def heatmaps(env_id: str, policies: dict, cases: list[dict], sweeps: set, out: Path):
+    """Seed-mean sub-harmonic reduction per grid cell (w/w1 x a/a_c), one panel per policy."""
+    grid = {c["name"]: c for c in cases if c.get("omega_ratio") is not None
+            and c.get("amplitude_ratio") is not None}
+    names = _shown(policies, sweeps)
+    if not grid or not names:
+        return None
+    xs = sorted({c["omega_ratio"] for c in grid.values()})
+    ys = sorted({c["amplitude_ratio"] for c in grid.values()})
+    plt = pyplot()
+    from matplotlib.patches import Rectangle
+
+    cols = min(3, len(names))
+    nrows = -(-len(names) // cols)
+    with plt.rc_context(FONT):
+        fig, axes = plt.subplots(nrows, cols, figsize=(3.9 * cols + 1.2, 3.3 * nrows + 0.6),
+                                 squeeze=False, constrained_layout=True)
+        image = None
+        for ax, name in zip(axes.flat, names, strict=False):
+            value = np.full((len(ys), len(xs)), np.nan)
+            state = np.full((len(ys), len(xs)), "none", object)
+            cell = defaultdict(list)
+            for r in policies[name]:
+                if r["case"] in grid:
+                    cell[r["case"]].append(r)
+            for case, rows in cell.items():
+                j = xs.index(grid[case]["omega_ratio"])
+                i = ys.index(grid[case]["amplitude_ratio"])
+                red = [r["subharmonic_reduction"] for r in rows
+                       if r.get("in_tongue") and r.get("subharmonic_reduction") is not None]
+                if red:
+                    value[i, j] = np.mean(red)
+                    state[i, j] = "in" if len(red) == len(rows) else "part"
+                else:
+                    state[i, j] = "out"
+            image = ax.imshow(value, origin="lower", cmap="viridis", vmin=0, vmax=1,
+                              aspect="auto", extent=(-0.5, len(xs) - 0.5, -0.5, len(ys) - 0.5))
+            for i in range(len(ys)):
+                for j in range(len(xs)):
+                    if state[i, j] in ("in", "part"):
+                        v = value[i, j]
+                        mark = "*" if state[i, j] == "part" else ""
+                        ax.text(j, i, f"{v:.3f}{mark}", ha="center", va="center", fontsize=9,
+                                color="white" if v < 0.6 else "black")
+                    else:
+                        ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, facecolor="0.85",
+                                               hatch="//", edgecolor="0.6", lw=0))
+                        ax.text(j, i, "not in tongue" if state[i, j] == "out" else "no case",
+                                ha="center", va="center", fontsize=8, color="0.2")
+            ax.set_xticks(range(len(xs)), [f"{x:g}" for x in xs])
+            ax.set_yticks(range(len(ys)), [f"{y:g}" for y in ys])
+            ax.set(xlabel="ω/ω1", ylabel="a/a_c", title=_short(name))
+        for ax in axes.flat[len(names):]:
+            ax.set_visible(False)
+        bar = fig.colorbar(image, ax=axes, shrink=0.9, extend="min")
+        bar.set_label("sub-harmonic reduction (seed mean)")
+        fig.suptitle(f"{env_id}: sub-harmonic reduction per grid cell (1 = all removed; "
+                     f"* = some seeds not in the tongue)")
+        return save_figure(fig, out / f"heatmap_{_slug(env_id)}.png")
+
+
+def pareto(env_id: str, policies: dict, sweeps: set, out: Path):
+    """Sub-harmonic remaining vs E / E_ref over the tongue episodes, sweeps as curves."""
+    names = _shown(policies, sweeps)
+    points = {n: tongue_points(policies[n]) for n in names}
+    points = {n: p for n, p in points.items() if p is not None}
+    curves = defaultdict(list)
+    for n in sweeps:
+        rows = policies.get(n) or []
+        p = tongue_points(rows) if rows and rows[0].get("sweep") else None
+        if p is not None:
+            s = rows[0]["sweep"]
+            curves[(s["of"], s["param"])].append((s["value"], p["y"], p["x"]))
+    if not points and not curves:
+        return None
+    positive = [v for p in points.values() for v in (p["x_lo"], p["y_lo"]) if v > 0]
+    positive += [v for pts in curves.values() for _, r, e in pts for v in (r, e) if v > 0]
+    floor = 0.5 * min(positive) if positive else FLOOR
+    plt = pyplot()
+    with plt.rc_context(FONT):
+        fig, ax = plt.subplots(figsize=(10, 5.6), constrained_layout=True)
+        colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        clipped = False
+        for k, (name, p) in enumerate(points.items()):
+            x, y = max(p["x"], floor), max(p["y"], floor)
+            clipped |= p["x_lo"] <= 0 or p["y_lo"] <= 0
+            ax.errorbar(x, y, xerr=[[x - max(p["x_lo"], floor)], [max(p["x_hi"], floor) - x]],
+                        yerr=[[y - max(p["y_lo"], floor)], [max(p["y_hi"], floor) - y]],
+                        fmt="o", ms=7, capsize=3, color=colours[k % len(colours)],
+                        label=_short(name), zorder=3)
+        for k, ((of, param), pts) in enumerate(sorted(curves.items())):
+            pts.sort()
+            xs = [max(e, floor) for _, _, e in pts]
+            ys = [max(r, floor) for _, r, _ in pts]
+            clipped |= min(xs + ys) <= floor
+            ax.plot(xs, ys, "--", marker="s", ms=4, color=("0.35", "tab:brown", "tab:olive")[k % 3],
+                    label=f"sweep {_short(of)}: {param}", zorder=2)
+            for (v, _, _), x, y in zip(pts, xs, ys, strict=True):
+                ax.annotate(f"{param}={v:g}", (x, y), textcoords="offset points", xytext=(4, 4),
+                            fontsize=7, color="0.25")
+        ax.axhline(1.0, color="0.5", lw=1, ls=":", label="passive (remaining 1, E = 0)")
+        ax.set(xscale="log", yscale="log", xlabel=f"{NAMES['energy_ratio']} (tongue episodes)",
+               ylabel="sub-harmonic remaining (1 − reduction)",
+               title=f"{env_id}: sub-harmonic remaining vs actuator energy\n(tongue cells; "
+                     f"marker: mean, bars: min–max over the tongue episodes)")
+        if clipped:
+            ax.text(0.01, 0.01, f"zero values drawn at {floor:.2g}", transform=ax.transAxes,
+                    fontsize=8, color="0.3")
+        ax.grid(True, which="major", alpha=0.3)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        return save_figure(fig, out / f"pareto_{_slug(env_id)}.png")
+
+
+# ------------------------------------------------------------------- series figures
+def series_by_floater(series: list[dict], cases: dict) -> dict[str, list[dict]]:
+    """{floater: series entries} (the floater of each entry's case, else of its env id)."""
+    out = defaultdict(list)
+    for s in series:
+        case = cases.get(s.get("case"), {})
+        floater = case.get("floater") or s.get("env_id", "?").split("Damper")[0].split(
+            "Tensioner")[0].lower()
+        if len(s.get("time", [])) > 1:
+            out[floater].append(s)
+    return dict(out)
+
+
+def _wave_omega(case: dict) -> float | None:
+    sea = case.get("sea") or {}
+    if sea.get("kind") == "regular":
+        return sea.get("omega")
+    return 2 * np.pi / sea["tp"] if sea.get("tp") else None
+
+
+def _w1(floater: str) -> float | None:
+    try:
+        from agents.baselines import plant
+
+        return plant(floater).w1
+    except (ValueError, OSError):
+        return None
+
+
+def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
+    """Pitch amplitude spectra (second half) of passive vs each controlled policy."""
+    passive = next((s for s in entries if is_passive(s["policy"])), None)
+    others = [s for s in entries if not is_passive(s["policy"])]
+    w1 = _w1(floater)
+    if not others or w1 is None:
+        return None
+    plt = pyplot()
+    cols = min(3, len(others))
+    nrows = -(-len(others) // cols)
+
+    def half(s):
+        t, x = np.asarray(s["time"]), np.asarray(s["pitch"])
+        k = len(t) // 2
+        om, amp = amplitude_spectrum(t[k:], x[k:])
+        return om / w1, np.maximum(amp, 1e-7)
+
+    with plt.rc_context(FONT):
+        fig, axes = plt.subplots(nrows, cols, figsize=(4.2 * cols, 3.0 * nrows + 0.5),
+                                 squeeze=False, sharex=True, sharey=True,
+                                 constrained_layout=True)
+        for ax, s in zip(axes.flat, others, strict=False):
+            if passive is not None:
+                ax.plot(*half(passive), color="0.55", lw=1.6, label="passive")
+            ax.plot(*half(s), color="tab:red", lw=1.0, label=_short(s["policy"]))
+            w = _wave_omega(cases.get(s["case"], {}))
+            if w:
+                ax.axvline(w / w1, color="tab:blue", ls="--", lw=0.9, label="wave ω")
+                ax.axvline(w / (2 * w1), color="tab:green", ls="--", lw=0.9, label="ω / 2")
+            ax.set(yscale="log", xlim=(0, 3), title=f"{s['env_id']}: {_short(s['policy'])}")
+            ax.legend(loc="upper right")
+        for ax in axes[-1]:
+            ax.set_xlabel("frequency / ω1")
+        for ax in axes[:, 0]:
+            ax.set_ylabel("pitch amplitude (rad)")
+        for ax in axes.flat[len(others):]:
+            ax.set_visible(False)
+        ref = entries[0]
+        fig.suptitle(f"{floater}: pitch spectrum over the second half, case {ref['case']}, "
+                     f"seed {ref['seed']}")
+        return save_figure(fig, out / f"spectra_{_slug(floater)}.png")
+
+
+def _actuators(s: dict, env_id: str, floater: str) -> list[tuple]:
+    """(label, values, unit, axis limits) of the actuator commands an env id has; the
+    limits are the actuator's range (c_max, +-s_max), else the data's."""
+    try:
+        from agents.baselines import plant
+
+        p = plant(floater)
+        c_max, s_max = p.c_max, 1000 * p.s_max
+    except (ValueError, OSError):
+        c_max = s_max = None
+    out = []
+    if "Damper" in env_id:
+        v = np.asarray(s["damper_command"], float)
+        top = 1.08 * (c_max or float(np.max(v)) or 1.0)
+        out.append(("damper c", v, "N m s/rad", (-0.04 * top, top)))
+    if "Tensioner" in env_id:
+        v = 1000 * np.asarray(s["stroke"], float)
+        top = 1.1 * (s_max or float(np.max(np.abs(v))) or 1.0)
+        out.append(("stroke s", v, "mm", (-top, top)))
+    return out
+
+
+def time_series(floater: str, entries: list[dict], out: Path) -> list[Path]:
+    """Per env id: pitch and actuator command of each policy, whole episode and a 10-s zoom
+    in the second half (steps drawn as steps)."""
+    groups = defaultdict(list)
+    for s in entries:
+        groups[s["env_id"]].append(s)
+    paths = []
+    plt = pyplot()
+    for env_id, group in groups.items():
+        n = len(group)
+        t_end = float(group[0]["time"][-1])
+        z0 = max(0.0, 0.75 * t_end - 5.0)
+        z1 = min(t_end, z0 + 10.0)
+        with plt.rc_context(FONT):
+            fig, axes = plt.subplots(2 * n, 2, figsize=(12, 2.9 * n + 0.6), squeeze=False,
+                                     sharex="col", constrained_layout=True,
+                                     gridspec_kw={"height_ratios": [1.4, 1] * n})
+            pitch_lim = max(np.max(np.abs(s["pitch"])) for s in group) * 1.1 or 1.0
+            for k, s in enumerate(group):
+                t = np.asarray(s["time"])
+                zoom = (t >= z0) & (t <= z1)
+                acts = _actuators(s, env_id, floater)
+                for col, mask in ((0, slice(None)), (1, zoom)):
+                    ax_p, ax_a = axes[2 * k, col], axes[2 * k + 1, col]
+                    ax_p.plot(t[mask], np.asarray(s["pitch"])[mask], color="tab:blue", lw=0.7)
+                    ax_p.set_ylim(-pitch_lim, pitch_lim)
+                    if col == 0:
+                        ax_p.set_ylabel("pitch θ (rad)")
+                    ax_p.set_title(f"{_short(s['policy'])}: "
+                                   + ("whole episode" if col == 0 else f"zoom {z0:g}–{z1:g} s"),
+                                   loc="left")
+                    ax_p.axvspan(z0, z1, color="0.92", zorder=0) if col == 0 else None
+                    for j, (label, v, unit, lim) in enumerate(acts):
+                        ax = ax_a if j == 0 else ax_a.twinx()
+                        colour = ("tab:red", "tab:purple")[j]
+                        if col == 0:
+                            w = max(1, int(round(1.0 / s["control_dt"])))
+                            m = _running_mean(v, w)
+                            ax.fill_between(t, _running(v, np.minimum, w),
+                                            _running(v, np.maximum, w),
+                                            color=colour, alpha=0.15, lw=0)
+                            ax.plot(t, m, color=colour, lw=0.9, label=f"{label} (1-s mean)")
+                        else:
+                            ax.step(t[mask], v[mask], where="post", color=colour, lw=0.9,
+                                    label=label)
+                        ax.set_ylim(*lim)
+                        if col == 0 or j > 0:
+                            ax.set_ylabel(f"{label} ({unit})", color=colour)
+                    if not acts:
+                        ax_a.text(0.5, 0.5, "no actuator", transform=ax_a.transAxes,
+                                  ha="center", va="center")
+                    ax_a.set_xlim(t[mask][0], t[mask][-1])
+            for col in (0, 1):
+                axes[-1, col].set_xlabel("time t (s)")
+            fig.suptitle(f"{env_id}: case {group[0]['case']}, seed {group[0]['seed']} "
+                         f"(whole episode: 1-s mean of the command, band = its 1-s min–max)")
+            paths.append(save_figure(fig, out / f"series_{_slug(env_id)}.png"))
+    return paths
+
+
+def _running_mean(v: np.ndarray, width: int) -> np.ndarray:
+    pad = np.pad(v, (width // 2, width - width // 2 - 1), mode="edge")
+    return np.convolve(pad, np.ones(width) / width, mode="valid")
+
+
+def _running(v: np.ndarray, op, width: int) -> np.ndarray:
+    """Running min or max over `width` samples (op = np.minimum / np.maximum)."""
+    pad = np.pad(v, (width // 2, width - width // 2 - 1), mode="edge")
+    windows = np.lib.stride_tricks.sliding_window_view(pad, width)
+    return op.reduce(windows, axis=1)
