@@ -303,10 +303,11 @@ def write_suite_report(folder: str | Path) -> dict:
                 plots.pareto(env_id, policies, sweeps, fig_dir)]
         made = [m for m in made if m is not None]
         figures += made
+        section = env_section(env_id, policies, sweeps, payload.get("failed"),
+                              [f"{FIGURES}/{m.name}" for m in made])
         if not any(c.get("omega_ratio") is not None for c in floater_cases):
-            lines.append(f"({env_id}: no grid cells, no heat map.)")
-        lines += env_section(env_id, policies, sweeps, payload.get("failed"),
-                             [f"{FIGURES}/{m.name}" for m in made])
+            section.insert(2, f"No grid cells for {env_id}: no heat map.\n")
+        lines += section
     if series is not None:
         lines.append("## Pitch spectra and time series (the series cell of each floater)")
         lines.append("")

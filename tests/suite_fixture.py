@@ -101,7 +101,8 @@ def synthetic_folder(out: Path, seeds=(0, 1, 2), series: bool = True, grid: bool
     cases = (grid_cases(omega_ratios=(1.9, 2.0), amplitude_ratios=(1.0, 2.0)) if grid else []) \
         + other_cases()
     ids = {"SPMDamper-v1": ["passive", "constant", "pitch_scheduled"],
-           "SPMTensioner-v1": ["passive", "detuning"]}
+           "SPMTensioner-v1": ["passive", "detuning"],
+           "SPMDamperTensioner-v1": ["passive", "skyhook_detuning"]}
     policies, rows = [], []
     sweep_of = "SPMDamper-v1/pitch_scheduled"
     sweeps = [{"of": sweep_of, "param": "threshold", "value": v} for v in (0.1, 0.5, 2.0)]
@@ -149,7 +150,8 @@ def _random_series(rng, policy, env_id, case, seed, dt=0.05, n=1200) -> dict:
             "time": t.tolist(), "pitch": pitch.tolist(),
             "elevation": (0.03 * np.sin(9.64 * t)).tolist(),
             "damper_command": (0.01 * (rng.uniform(size=n) > 0.5)).tolist(),
-            "stroke": np.zeros(n).tolist(), "tension": (1.4 + 0.2 * np.sin(9.64 * t)).tolist()}
+            "stroke": (0.004 * np.sin(4.818 * t)).tolist(),
+            "tension": (1.4 + 0.2 * np.sin(9.64 * t)).tolist()}
 
 
 # ----------------------------------------------------------------- real episodes (slow)

@@ -58,7 +58,7 @@ def test_table_numbers_are_the_rows_means(full):
     payload = json.loads((folder / "benchmark.json").read_text())
     text = Path(out["report"]).read_text()
     checked = 0
-    for env_id in ("SPMDamper-v1", "SPMTensioner-v1"):
+    for env_id in ("SPMDamper-v1", "SPMTensioner-v1", "SPMDamperTensioner-v1"):
         lines = _policy_lines(text, env_id)
         for name, cells in lines.items():
             rows = [r for r in payload["results"] if r["policy"] == name]
@@ -78,7 +78,7 @@ def test_table_numbers_are_the_rows_means(full):
             assert _close(cells[9], min(r["min_tension"] for r in rows))
             assert int(cells[11]) == sum(r["termination"] != "time_limit" for r in rows)
             checked += 1
-    assert checked == 5  # the sweep variants are not in the policy table
+    assert checked == 7  # the sweep variants are not in the policy table
 
 
 def test_paired_interval_is_a_t_interval_over_seeds():
@@ -115,7 +115,7 @@ def test_no_grid_and_a_failed_run(tmp_path):
     out = write_suite_report(folder)
     text = Path(out["report"]).read_text()
     assert not any(Path(f).name.startswith("heatmap") for f in out["figures"])
-    assert "no grid cells" in text
+    assert "No grid cells for SPMDamper-v1: no heat map" in text
     assert "**failed**" in text and "SPMTensioner-v1/detuning (**failed**)" in text
     lines = _policy_lines(text, "SPMTensioner-v1")
     payload = json.loads((folder / "benchmark.json").read_text())

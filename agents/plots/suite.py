@@ -20,6 +20,28 @@ FONT = {"font.size": 10, "axes.titlesize": 10, "axes.labelsize": 10, "legend.fon
 FLOOR = 1e-4  # log axes: where zeros are drawn when no positive value sets the floor
 
 
+def _title(fig, text: str) -> None:
+    """A suptitle wrapped to the figure's width (never clipped)."""
+    import textwrap
+
+    width = max(30, int(fig.get_figwidth() * 10))
+    fig.suptitle("\n".join(textwrap.wrap(text, width)))
+
+
+def _plain_log_ticks(axis, lo: float, hi: float) -> None:
+    """Log-axis tick labels as plain numbers; labelled minor ticks at 2 and 5 per decade when
+    the range spans fewer than two decades (so a short axis still has several labels)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    plain = FuncFormatter(lambda v, _: f"{v:g}")
+    axis.set_major_formatter(plain)
+    if hi < 100 * lo:
+        axis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
+        axis.set_minor_formatter(plain)
+    else:
+        axis.set_minor_formatter(NullFormatter())
+
+
 def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", text).strip("_")
 
@@ -51,6 +73,7 @@ def heatmaps(env_id: str, policies: dict, cases: list[dict], sweeps: set, out: P
         fig, axes = plt.subplots(nrows, cols, figsize=(3.9 * cols + 1.2, 3.3 * nrows + 0.6),
                                  squeeze=False, constrained_layout=True)
         image = None
+        cmap = plt.get_cmap("viridis").with_extremes(under="darkred")
         for ax, name in zip(axes.flat, names, strict=False):
             value = np.full((len(ys), len(xs)), np.nan)
             state = np.full((len(ys), len(xs)), "none", object)
@@ -68,7 +91,7 @@ def heatmaps(env_id: str, policies: dict, cases: list[dict], sweeps: set, out: P
                     state[i, j] = "in" if len(red) == len(rows) else "part"
                 else:
                     state[i, j] = "out"
-            image = ax.imshow(value, origin="lower", cmap="viridis", vmin=0, vmax=1,
+            image = ax.imshow(value, origin="lower", cmap=cmap, vmin=0, vmax=1,
                               aspect="auto", extent=(-0.5, len(xs) - 0.5, -0.5, len(ys) - 0.5))
             for i in range(len(ys)):
                 for j in range(len(xs)):
@@ -89,8 +112,9 @@ def heatmaps(env_id: str, policies: dict, cases: list[dict], sweeps: set, out: P
             ax.set_visible(False)
         bar = fig.colorbar(image, ax=axes, shrink=0.9, extend="min")
         bar.set_label("sub-harmonic reduction (seed mean)")
-        fig.suptitle(f"{env_id}: sub-harmonic reduction per grid cell (1 = all removed; "
-                     f"* = some seeds not in the tongue)")
+        _title(fig, f"{env_id}: sub-harmonic reduction per grid cell (1 = all removed; "
+                    f"below 0 = more than passive, dark red; * = some seeds not in the "
+                    f"tongue)")
         return save_figure(fig, out / f"heatmap_{_slug(env_id)}.png")
 
 
@@ -142,6 +166,8 @@ def pareto(env_id: str, policies: dict, sweeps: set, out: Path):
             ax.text(0.01, 0.01, f"zero values drawn at {floor:.2g}", transform=ax.transAxes,
                     fontsize=8, color="0.3")
         ax.grid(True, which="major", alpha=0.3)
+        for axis, lim in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+            _plain_log_ticks(axis, *lim)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
         return save_figure(fig, out / f"pareto_{_slug(env_id)}.png")
 
@@ -196,16 +222,23 @@ def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
         fig, axes = plt.subplots(nrows, cols, figsize=(4.2 * cols, 3.0 * nrows + 0.5),
                                  squeeze=False, sharex=True, sharey=True,
                                  constrained_layout=True)
+        peak = 0.0
         for ax, s in zip(axes.flat, others, strict=False):
             if passive is not None:
-                ax.plot(*half(passive), color="0.55", lw=1.6, label="passive")
-            ax.plot(*half(s), color="tab:red", lw=1.0, label=_short(s["policy"]))
+                om, amp = half(passive)
+                ax.plot(om, amp, color="0.55", lw=1.6, label="passive")
+                peak = max(peak, amp.max())
+            om, amp = half(s)
+            ax.plot(om, amp, color="tab:red", lw=1.0, label="controlled (panel's policy)")
+            peak = max(peak, amp.max())
             w = _wave_omega(cases.get(s["case"], {}))
             if w:
-                ax.axvline(w / w1, color="tab:blue", ls="--", lw=0.9, label="wave ω")
+                ax.axvline(w / w1, color="tab:blue", ls="--", lw=0.9, label="wave frequency ω")
                 ax.axvline(w / (2 * w1), color="tab:green", ls="--", lw=0.9, label="ω / 2")
             ax.set(yscale="log", xlim=(0, 3), title=f"{s['env_id']}: {_short(s['policy'])}")
-            ax.legend(loc="upper right")
+        axes.flat[0].set_ylim(1e-4 * peak, 2 * peak)
+        fig.legend(*axes.flat[0].get_legend_handles_labels(), loc="outside lower center",
+                   ncols=4)
         for ax in axes[-1]:
             ax.set_xlabel("frequency / ω1")
         for ax in axes[:, 0]:
@@ -213,8 +246,8 @@ def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
         for ax in axes.flat[len(others):]:
             ax.set_visible(False)
         ref = entries[0]
-        fig.suptitle(f"{floater}: pitch spectrum over the second half, case {ref['case']}, "
-                     f"seed {ref['seed']}")
+        _title(fig, f"{floater}: pitch amplitude spectrum over the episode's second half, "
+                    f"case {ref['case']}, seed {ref['seed']}; passive in grey")
         return save_figure(fig, out / f"spectra_{_slug(floater)}.png")
 
 
@@ -294,8 +327,9 @@ def time_series(floater: str, entries: list[dict], out: Path) -> list[Path]:
                     ax_a.set_xlim(t[mask][0], t[mask][-1])
             for col in (0, 1):
                 axes[-1, col].set_xlabel("time t (s)")
-            fig.suptitle(f"{env_id}: case {group[0]['case']}, seed {group[0]['seed']} "
-                         f"(whole episode: 1-s mean of the command, band = its 1-s min–max)")
+            _title(fig, f"{env_id}: case {group[0]['case']}, seed {group[0]['seed']} "
+                        f"(whole episode: 1-s mean of the command, band = its 1-s min–max; "
+                        f"zoom: the command as sent, every control step)")
             paths.append(save_figure(fig, out / f"series_{_slug(env_id)}.png"))
     return paths
 
