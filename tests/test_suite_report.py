@@ -24,7 +24,7 @@ def _referenced(report: Path) -> list[str]:
 def _policy_lines(text: str, env_id: str) -> dict[str, list[str]]:
     """{policy: cells} of the first table (the policy table) in the env id's section."""
     section = text.split(f"## {env_id}\n", 1)[1].split("\n## ", 1)[0]
-    table = section.strip().split("\n\n", 1)[0]
+    table = "| policy | episodes" + section.split("| policy | episodes", 1)[1].split("\n\n")[0]
     out = {}
     for line in table.splitlines()[2:]:
         cells = [c.strip() for c in line.strip("|").split("|")]
