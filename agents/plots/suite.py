@@ -203,7 +203,7 @@ def _w1(floater: str) -> float | None:
 
 def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
     """Pitch amplitude spectra (second half) of passive vs each controlled policy."""
-    passive = next((s for s in entries if is_passive(s["policy"])), None)
+    passive = {(s["case"], s["seed"]): s for s in entries if is_passive(s["policy"])}
     others = [s for s in entries if not is_passive(s["policy"])]
     w1 = _w1(floater)
     if not others or w1 is None:
@@ -224,8 +224,9 @@ def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
                                  constrained_layout=True)
         peak = 0.0
         for ax, s in zip(axes.flat, others, strict=False):
-            if passive is not None:
-                om, amp = half(passive)
+            ref = passive.get((s["case"], s["seed"]))  # the same cell's passive episode
+            if ref is not None:
+                om, amp = half(ref)
                 ax.plot(om, amp, color="0.55", lw=1.6, label="passive")
                 peak = max(peak, amp.max())
             om, amp = half(s)
@@ -245,9 +246,9 @@ def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
             ax.set_ylabel("pitch amplitude (rad)")
         for ax in axes.flat[len(others):]:
             ax.set_visible(False)
-        ref = entries[0]
+        cells = sorted({f"case {s['case']}, seed {s['seed']}" for s in others})
         _title(fig, f"{floater}: pitch amplitude spectrum over the episode's second half, "
-                    f"case {ref['case']}, seed {ref['seed']}; passive in grey")
+                    f"{'; '.join(cells)}; passive of the same cell in grey")
         return save_figure(fig, out / f"spectra_{_slug(floater)}.png")
 
 
@@ -283,6 +284,7 @@ def time_series(floater: str, entries: list[dict], out: Path) -> list[Path]:
     plt = pyplot()
     for env_id, group in groups.items():
         n = len(group)
+        many = len({(s["case"], s["seed"]) for s in group}) > 1
         t_end = float(group[0]["time"][-1])
         z0 = max(0.0, 0.75 * t_end - 5.0)
         z1 = min(t_end, z0 + 10.0)
@@ -301,7 +303,8 @@ def time_series(floater: str, entries: list[dict], out: Path) -> list[Path]:
                     ax_p.set_ylim(-pitch_lim, pitch_lim)
                     if col == 0:
                         ax_p.set_ylabel("pitch θ (rad)")
-                    ax_p.set_title(f"{_short(s['policy'])}: "
+                    where = f" ({s['case']}, seed {s['seed']})" if many else ""
+                    ax_p.set_title(f"{_short(s['policy'])}{where}: "
                                    + ("whole episode" if col == 0 else f"zoom {z0:g}–{z1:g} s"),
                                    loc="left")
                     ax_p.axvspan(z0, z1, color="0.92", zorder=0) if col == 0 else None
