@@ -277,9 +277,10 @@ def write_suite_report(folder: str | Path) -> dict:
              f"{' (uncommitted changes)' if payload.get('git_dirty') else ''}, "
              f"tether_env {payload.get('version')}",
              f"- score = sub-harmonic remaining + {fmt(score.get('energy_weight'))} E / E_ref "
-             f"(lower is better; {score.get('definition', 'agents.score')}); tongue cells: "
-             f"passive sub-harmonic pitch ≥ {fmt(score.get('threshold'))} rad; E_ref = "
-             f"c_max (w1 × threshold)² / 2 × episode duration (J)",
+             f"(lower is better); tongue cells: passive sub-harmonic pitch ≥ "
+             f"{fmt(score.get('threshold'))} rad; E_ref = c_max (w1 × threshold)² / 2 × "
+             f"episode duration (J); definition (agents.score): "
+             f"{' '.join(str(score.get('definition', '')).split())}",
              "- spread: std over all (case, seed) episodes of the policy; reduction over the "
              "tongue episodes only; worst cell = the case with the lowest seed-mean "
              "reduction; max / min tension over all episodes; slack time per episode (mean); "

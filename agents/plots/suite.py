@@ -204,7 +204,7 @@ def _w1(floater: str) -> float | None:
 def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
     """Pitch amplitude spectra (second half) of passive vs each controlled policy."""
     passive = {(s["case"], s["seed"]): s for s in entries if is_passive(s["policy"])}
-    others = [s for s in entries if not is_passive(s["policy"])]
+    others, ids = _distinct([s for s in entries if not is_passive(s["policy"])])
     w1 = _w1(floater)
     if not others or w1 is None:
         return None
@@ -236,7 +236,8 @@ def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
             if w:
                 ax.axvline(w / w1, color="tab:blue", ls="--", lw=0.9, label="wave frequency ω")
                 ax.axvline(w / (2 * w1), color="tab:green", ls="--", lw=0.9, label="ω / 2")
-            ax.set(yscale="log", xlim=(0, 3), title=f"{s['env_id']}: {_short(s['policy'])}")
+            ax.set(yscale="log", xlim=(0, 3))
+            ax.set_title(f"{_short(s['policy'])}\n{', '.join(ids[id(s)])}", fontsize=9)
         axes.flat[0].set_ylim(1e-4 * peak, 2 * peak)
         fig.legend(*axes.flat[0].get_legend_handles_labels(), loc="outside lower center",
                    ncols=4)
@@ -250,6 +251,22 @@ def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
         _title(fig, f"{floater}: pitch amplitude spectrum over the episode's second half, "
                     f"{'; '.join(cells)}; passive of the same cell in grey")
         return save_figure(fig, out / f"spectra_{_slug(floater)}.png")
+
+
+def _distinct(entries: list[dict]) -> tuple[list[dict], dict]:
+    """Entries with a distinct (policy short name, case, seed, pitch series), and {id(entry):
+    [env ids sharing it]} (a damper baseline on the damper and the both-actuator id gives
+    the same episode: one panel)."""
+    kept, ids, seen = [], {}, {}
+    for s in entries:
+        key = (_short(s["policy"]), s["case"], s["seed"], tuple(s["pitch"]))
+        if key in seen:
+            ids[id(seen[key])].append(s["env_id"])
+        else:
+            seen[key] = s
+            kept.append(s)
+            ids[id(s)] = [s["env_id"]]
+    return kept, ids
 
 
 def _actuators(s: dict, env_id: str, floater: str) -> list[tuple]:
@@ -275,59 +292,43 @@ def _actuators(s: dict, env_id: str, floater: str) -> list[tuple]:
 
 
 def time_series(floater: str, entries: list[dict], out: Path) -> list[Path]:
-    """Per env id: pitch and actuator command of each policy, whole episode and a 10-s zoom
-    in the second half (steps drawn as steps)."""
+    """Per env id: pitch and each actuator command of each policy (one axis per trace, so
+    none hides another), whole episode and a 10-s zoom in the second half (as steps)."""
     groups = defaultdict(list)
     for s in entries:
         groups[s["env_id"]].append(s)
     paths = []
     plt = pyplot()
     for env_id, group in groups.items():
-        n = len(group)
         many = len({(s["case"], s["seed"]) for s in group}) > 1
         t_end = float(group[0]["time"][-1])
         z0 = max(0.0, 0.75 * t_end - 5.0)
         z1 = min(t_end, z0 + 10.0)
+        per = 1 + len(_actuators(group[0], env_id, floater))  # axes rows per policy
+        ratios = [1.4] + [1.0] * (per - 1)
         with plt.rc_context(FONT):
-            fig, axes = plt.subplots(2 * n, 2, figsize=(12, 2.9 * n + 0.6), squeeze=False,
-                                     sharex="col", constrained_layout=True,
-                                     gridspec_kw={"height_ratios": [1.4, 1] * n})
+            fig, axes = plt.subplots(per * len(group), 2, squeeze=False, sharex="col",
+                                     figsize=(12, 1.25 * sum(ratios) * len(group) + 0.7),
+                                     constrained_layout=True,
+                                     gridspec_kw={"height_ratios": ratios * len(group)})
             pitch_lim = max(np.max(np.abs(s["pitch"])) for s in group) * 1.1 or 1.0
             for k, s in enumerate(group):
                 t = np.asarray(s["time"])
                 zoom = (t >= z0) & (t <= z1)
-                acts = _actuators(s, env_id, floater)
+                where = f" ({s['case']}, seed {s['seed']})" if many else ""
                 for col, mask in ((0, slice(None)), (1, zoom)):
-                    ax_p, ax_a = axes[2 * k, col], axes[2 * k + 1, col]
-                    ax_p.plot(t[mask], np.asarray(s["pitch"])[mask], color="tab:blue", lw=0.7)
-                    ax_p.set_ylim(-pitch_lim, pitch_lim)
+                    ax = axes[per * k, col]
+                    ax.plot(t[mask], np.asarray(s["pitch"])[mask], color="tab:blue", lw=0.7)
+                    ax.set_ylim(-pitch_lim, pitch_lim)
+                    ax.set_title(f"{_short(s['policy'])}{where}: " + (
+                        "whole episode" if col == 0 else f"zoom {z0:g}–{z1:g} s"), loc="left")
                     if col == 0:
-                        ax_p.set_ylabel("pitch θ (rad)")
-                    where = f" ({s['case']}, seed {s['seed']})" if many else ""
-                    ax_p.set_title(f"{_short(s['policy'])}{where}: "
-                                   + ("whole episode" if col == 0 else f"zoom {z0:g}–{z1:g} s"),
-                                   loc="left")
-                    ax_p.axvspan(z0, z1, color="0.92", zorder=0) if col == 0 else None
-                    for j, (label, v, unit, lim) in enumerate(acts):
-                        ax = ax_a if j == 0 else ax_a.twinx()
-                        colour = ("tab:red", "tab:purple")[j]
-                        if col == 0:
-                            w = max(1, int(round(1.0 / s["control_dt"])))
-                            m = _running_mean(v, w)
-                            ax.fill_between(t, _running(v, np.minimum, w),
-                                            _running(v, np.maximum, w),
-                                            color=colour, alpha=0.15, lw=0)
-                            ax.plot(t, m, color=colour, lw=0.9, label=f"{label} (1-s mean)")
-                        else:
-                            ax.step(t[mask], v[mask], where="post", color=colour, lw=0.9,
-                                    label=label)
-                        ax.set_ylim(*lim)
-                        if col == 0 or j > 0:
-                            ax.set_ylabel(f"{label} ({unit})", color=colour)
-                    if not acts:
-                        ax_a.text(0.5, 0.5, "no actuator", transform=ax_a.transAxes,
-                                  ha="center", va="center")
-                    ax_a.set_xlim(t[mask][0], t[mask][-1])
+                        ax.set_ylabel("pitch θ (rad)")
+                        ax.axvspan(z0, z1, color="0.92", zorder=0)
+                    for j, act in enumerate(_actuators(s, env_id, floater), start=1):
+                        _command(axes[per * k + j, col], t, act, mask, col == 0,
+                                 s["control_dt"], ("tab:red", "tab:purple")[(j - 1) % 2])
+                    ax.set_xlim(t[mask][0], t[mask][-1])
             for col in (0, 1):
                 axes[-1, col].set_xlabel("time t (s)")
             _title(fig, f"{env_id}: case {group[0]['case']}, seed {group[0]['seed']} "
@@ -335,6 +336,20 @@ def time_series(floater: str, entries: list[dict], out: Path) -> list[Path]:
                         f"zoom: the command as sent, every control step)")
             paths.append(save_figure(fig, out / f"series_{_slug(env_id)}.png"))
     return paths
+
+
+def _command(ax, t, act, mask, whole: bool, dt: float, colour: str) -> None:
+    """One actuator command: 1-s mean and min-max band (whole episode) or steps (zoom)."""
+    label, v, unit, lim = act
+    if whole:
+        w = max(1, int(round(1.0 / dt)))
+        ax.fill_between(t, _running(v, np.minimum, w), _running(v, np.maximum, w),
+                        color=colour, alpha=0.18, lw=0)
+        ax.plot(t, _running_mean(v, w), color=colour, lw=0.9)
+        ax.set_ylabel(f"{label} ({unit})", color=colour)
+    else:
+        ax.step(t[mask], v[mask], where="post", color=colour, lw=0.9)
+    ax.set_ylim(*lim)
 
 
 def _running_mean(v: np.ndarray, width: int) -> np.ndarray:
