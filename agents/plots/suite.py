@@ -346,7 +346,7 @@ def _command(ax, t, act, mask, whole: bool, dt: float, colour: str) -> None:
         ax.fill_between(t, _running(v, np.minimum, w), _running(v, np.maximum, w),
                         color=colour, alpha=0.18, lw=0)
         ax.plot(t, _running_mean(v, w), color=colour, lw=0.9)
-        ax.set_ylabel(f"{label} ({unit})", color=colour)
+        ax.set_ylabel(f"{label}\n({unit})", color=colour)
     else:
         ax.step(t[mask], v[mask], where="post", color=colour, lw=0.9)
     ax.set_ylim(*lim)
