@@ -153,8 +153,16 @@ def cmd_suite_benchmark(args) -> None:
     suite = load_suite(args.config)
     payload = run_suite(suite, args.out, policies=args.policies, workers=args.workers,
                         use_ray=use_ray, ray_address=args.ray or None, progress=_progress)
-    emit(args, {"results": payload["results"], "suite": payload["suite"], "out": args.out},
-         _suite_table(payload["results"]))
+    report = None
+    if not args.no_report:
+        from agents.suite_report import write_suite_report
+
+        _progress("benchmark: writing the report")
+        report = write_suite_report(args.out)
+    emit(args, {"results": payload["results"], "suite": payload["suite"], "out": args.out,
+                "report": report["report"] if report else None,
+                "figures": report["figures"] if report else []},
+         _suite_table(payload["results"]) + (f"\nreport: {report['report']}" if report else ""))
 
 
 def cmd_benchmark(args) -> None:
@@ -163,8 +171,10 @@ def cmd_benchmark(args) -> None:
     if _is_suite(args.config):
         cmd_suite_benchmark(args)
         return
-    if args.policies is not None or args.workers != 1 or args.ray is not None:
-        raise TetherEnvError("--policies, --workers and --ray belong to a suite benchmark "
+    if args.policies is not None or args.workers != 1 or args.ray is not None or \
+            args.no_report:
+        raise TetherEnvError("--policies, --workers, --ray and --no-report belong to a suite "
+                             "benchmark "
                              f"(SUITE: a built-in suite or a suite YAML); {args.config} is an "
                              "agent config")
     cfg = _config(args)
@@ -178,8 +188,10 @@ def cmd_benchmark(args) -> None:
 
 def cmd_report(args) -> None:
     from agents.report import write_report
+    from agents.suite_report import is_suite_folder, write_suite_report
 
-    result = write_report(args.dir)
+    result = write_suite_report(args.dir) if is_suite_folder(args.dir) else \
+        write_report(args.dir)
     emit(args, result, f"wrote {result['report']}")
 
 
@@ -248,8 +260,11 @@ def build_parser() -> argparse.ArgumentParser:
                        "on an agent config's seeded episodes")
     common(p)
     p.add_argument("--policies", nargs="+", metavar="NAME|PATH",
-                   help="suite: policies to run (default every baseline of every env id; "
+                   help="suite: policies to run (default every baseline of every env id, on the "
+                        "both-actuator ids only their combinations; "
                         "the passive baseline of each env id always runs)")
+    p.add_argument("--no-report", action="store_true",
+                   help="a suite benchmark: do not write DIR/report.md and its figures")
     p.add_argument("--workers", type=count("--workers"), default=1, metavar="N",
                    help="suite: local worker processes (default 1: in this process)")
     p.add_argument("--ray", nargs="?", const="", default=None, metavar="ADDRESS",

@@ -17,6 +17,12 @@ result):
   about 5 (SPM) to 10 (TLSPAR) references in a regular tongue cell, so energy separates
   policies that remove about the same sub-harmonic without outweighing the removal.
 
+A tongue cell is one where the passive floater's sub-harmonic pitch reaches
+TONGUE_THRESHOLD while the wave frequency (a regular wave's, a spectrum's peak) lies within
+WAVE_RATIO_BAND of w1: the sub-harmonic metric measures the pitch within +-25 % of w1, so a
+wave near w1 itself (the paper's SPM_06 to SPM_09) puts its harmonic response in that band
+without any parametric motion; such cells are not tongue cells.
+
 Lower is better; a passive floater scores 1 in every tongue cell.
 """
 
@@ -24,17 +30,22 @@ from __future__ import annotations
 
 TONGUE_THRESHOLD = 0.02  # rad: passive subharmonic_pitch at or above it marks a tongue cell
 ENERGY_WEIGHT = 0.01
+WAVE_RATIO_BAND = (1.5, 2.5)  # w / w1 whose half lies in the metric's band of +-25 % of w1
 
 
-def in_tongue(passive_subharmonic: float) -> bool:
-    """Whether a cell is in the tongue: the passive floater's sub-harmonic pitch (rad)."""
-    return passive_subharmonic >= TONGUE_THRESHOLD
+def in_tongue(passive_subharmonic: float, wave_ratio: float | None = None) -> bool:
+    """Whether a cell is in the tongue: the passive floater's sub-harmonic pitch (rad) and
+    the wave frequency over w1 (None: not checked)."""
+    lo, hi = WAVE_RATIO_BAND
+    return passive_subharmonic >= TONGUE_THRESHOLD and \
+        (wave_ratio is None or lo <= wave_ratio <= hi)
 
 
-def subharmonic_reduction(subharmonic: float, passive_subharmonic: float) -> float | None:
+def subharmonic_reduction(subharmonic: float, passive_subharmonic: float,
+                          wave_ratio: float | None = None) -> float | None:
     """Fraction of the passive sub-harmonic pitch removed (1: all; negative: more than
-    passive); None outside the tongue."""
-    if not in_tongue(passive_subharmonic):
+    passive); None outside the tongue (`in_tongue`)."""
+    if not in_tongue(passive_subharmonic, wave_ratio):
         return None
     return 1.0 - subharmonic / passive_subharmonic
 

@@ -35,6 +35,16 @@ NAMES = {"score": "score", "reduction": "sub-harmonic reduction (tongue cells)",
          "min_tension": "min tension (N)", "slack_time": "slack time (s)"}
 
 
+def is_suite_folder(folder: str | Path) -> bool:
+    """Whether `folder` holds a suite benchmark's results (not a config benchmark's): its
+    results file names a suite."""
+    path = Path(folder) / RESULTS
+    if not path.is_file():
+        return False
+    payload = read_json(path, "benchmark results (JSON)")
+    return isinstance(payload, dict) and isinstance(payload.get("suite"), dict)
+
+
 def load(folder: str | Path) -> tuple[dict, list | None]:
     """(benchmark payload, series list or None) of a suite results folder; TetherEnvError
     naming the file and what is missing."""

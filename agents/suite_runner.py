@@ -80,7 +80,7 @@ def _specs(suite: Suite, names: list[str] | None, say) -> list[PolicySpec]:
 
     floaters = {c.floater for c in suite.cases}
     specs = []
-    for name in names if names is not None else [p["name"] for p in policy_list()]:
+    for name in names if names is not None else default_policies(policy_list()):
         env_id = _env_id(name)
         specs.append(PolicySpec(name=name, env_id=env_id, base=name))
     for sweep in suite.sweeps:
@@ -99,6 +99,20 @@ def _specs(suite: Suite, names: list[str] | None, say) -> list[PolicySpec]:
                for e in dict.fromkeys(s.env_id for s in specs)]
     out = list({s.name: s for s in passive + specs}.values())
     return [s for s in out if ENVS[s.env_id][0] in floaters]
+
+
+def default_policies(listed: list[dict]) -> list[str]:
+    """The baselines run when none are named: every baseline of `listed` (the registry's
+    list), except the single-actuator laws on the both-actuator ids, whose episodes are
+    those of the same law on the single-actuator id (the other actuator passive, the same
+    floater): there only the combinations and passive run by default."""
+    from agents.policies import COMBINED
+
+    def kept(p: dict) -> bool:
+        law = p["name"].rsplit("/", 1)[1]
+        return ENVS[p["env_id"]][1] != "damper_tensioner" or law in COMBINED or \
+            law == "passive"
+    return [p["name"] for p in listed if kept(p)]
 
 
 def _env_id(name: str) -> str:
@@ -149,7 +163,7 @@ class SuiteRun:
                 for case in self._cases(spec, tether):
                     self.fps[spec.name, case.name] = fingerprint(
                         {"env_settings": dataclasses.asdict(settings), **self.payload}, BAND,
-                        policy, f"{case.name}:{content_hash(case.options())}")
+                        policy, f"{case.name}:{content_hash(case.to_dict())}")
         self.payload["policies"] = [
             {"name": s.name, "env_id": s.env_id,
              "kind": "trained" if isinstance(self.policies[s.name], TrainedPolicy) else "baseline",
@@ -175,6 +189,10 @@ class SuiteRun:
         floater = ENVS[spec.env_id][0]
         return [c for c in self.suite.cases
                 if c.floater == floater and (tether is None or c.tether == tether)]
+
+    def case(self, name: str):
+        """The suite's case called `name`."""
+        return next(c for c in self.suite.cases if c.name == name)
 
     def _stored_series(self) -> dict:
         if not self.series_path.exists():
@@ -210,7 +228,7 @@ class SuiteRun:
                 for cells, k in batches:
                     tasks.append({"spec": dataclasses.asdict(spec), "settings": settings,
                                   "cells": cells, "seeds": [s for _, s in cells], "keep": k,
-                                  "options": [cases[c].options() for c, _ in cells]})
+                                  "options": [cases[c].options(s) for c, s in cells]})
         return tasks
 
     def finish(self, task: dict, result: dict) -> None:
@@ -248,14 +266,15 @@ class SuiteRun:
                     if episode is None:
                         continue
                     passive = self.cells.get((f"{spec.env_id}/passive", case.name, seed))
-                    rows.append(_row(spec, case.name, seed, episode, passive, reference))
+                    rows.append(_row(spec, case, seed, episode, passive, reference))
         return rows
 
     def series_cells(self) -> dict:
         """{floater: (case, seed)}: the tongue cell with the largest passive sub-harmonic."""
         best = {}
         for (name, case, seed), e in self.cells.items():
-            if not name.endswith("/passive") or not S.in_tongue(e["subharmonic_pitch"]):
+            if not name.endswith("/passive") or not S.in_tongue(
+                    e["subharmonic_pitch"], self.case(case).wave_ratio):
                 continue
             floater = ENVS[name.split("/")[0]][0]
             if floater not in best or e["subharmonic_pitch"] > best[floater][0]:
@@ -279,14 +298,15 @@ def _row(spec, case, seed, episode, passive, reference) -> dict:
     sub = episode["subharmonic_pitch"]
     p_sub = passive["subharmonic_pitch"] if passive else None
     p_harm = passive["harmonic_pitch"] if passive else None
-    row = {"policy": spec.name, "env_id": spec.env_id, "case": case, "seed": seed,
+    row = {"policy": spec.name, "env_id": spec.env_id, "case": case.name, "seed": seed,
            **{k: v for k, v in episode.items() if k != "seed"}, "sweep": spec.sweep,
            "passive_subharmonic_pitch": p_sub, "energy_reference": reference,
            "in_tongue": None, "subharmonic_reduction": None, "harmonic_change": None,
            "score": None}
     if passive is not None:
-        row.update(in_tongue=S.in_tongue(p_sub),
-                   subharmonic_reduction=S.subharmonic_reduction(sub, p_sub),
+        ratio = case.wave_ratio
+        row.update(in_tongue=S.in_tongue(p_sub, ratio),
+                   subharmonic_reduction=S.subharmonic_reduction(sub, p_sub, ratio),
                    harmonic_change=episode["harmonic_pitch"] / p_harm - 1 if p_harm else None,
                    score=S.score(sub, p_sub, episode["actuator_energy"], reference))
     return row

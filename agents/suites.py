@@ -29,6 +29,8 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
+import numpy as np
+
 from tether_env.config.schema import read_yaml, resolve_yaml
 from tether_env.errors import ConfigError
 
@@ -38,6 +40,7 @@ FLOATERS = ("spm", "tlspar")
 TETHERS = ("elastic", "lumped")
 MAX_BREAKING = 0.9  # grid cells stay at or below this fraction of the breaking amplitude
 TONGUE_SCAN = (1.9, 2.1, 21)  # w / w1 range and points searched for the tongue's minimum
+SEED_PITCH_STREAM = 20261217  # the generator stream of the seed pitch (with the seed)
 SUITE_KEYS = {"name", "description", "seeds", "episode_duration", "initial_pitch", "cases",
               "sweeps"}
 CASE_KEYS = {"name", "floater", "tether", "group", "sea", "pretension_fraction",
@@ -61,10 +64,21 @@ class Case:
     amplitude_ratio: float | None = None  # a / a_c (grid cells)
     critical_amplitude: float | None = None  # m, a_c of the floater (grid cells)
 
-    def options(self) -> dict:
-        """The env's reset options of this case."""
+    def options(self, seed: int) -> dict:
+        """The env's reset options of this case's episode of `seed`: its seed pitch is
+        `initial_pitch` times a factor drawn from the seed (uniform in [0.5, 1.5], either
+        sign), so that the seeds of a regular-wave cell are distinct episodes."""
+        draw = np.random.default_rng([SEED_PITCH_STREAM, seed])
+        pitch = self.initial_pitch * draw.uniform(0.5, 1.5) * draw.choice((-1.0, 1.0))
         return {"sea": dict(self.sea), "pretension_fraction": self.pretension_fraction,
-                "initial_pitch": self.initial_pitch}
+                "initial_pitch": float(pitch)}
+
+    @property
+    def wave_ratio(self) -> float:
+        """The wave frequency (a regular wave's, a spectrum's peak) over the nominal w1."""
+        omega = self.sea["omega"] if self.sea["kind"] == "regular" else 2 * math.pi / \
+            self.sea["tp"]
+        return omega / _w1(self.floater)
 
     def to_dict(self) -> dict:
         return {"name": self.name, "floater": self.floater, "tether": self.tether,
@@ -72,7 +86,7 @@ class Case:
                 "pretension_fraction": self.pretension_fraction,
                 "initial_pitch": self.initial_pitch, "omega_ratio": self.omega_ratio,
                 "amplitude_ratio": self.amplitude_ratio,
-                "critical_amplitude": self.critical_amplitude}
+                "critical_amplitude": self.critical_amplitude, "wave_ratio": self.wave_ratio}
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,8 @@ import json
 import pytest
 
 from agents.benchmark import run_episodes
-from agents.policies import load_policy
-from agents.suite_runner import BAND, run_suite
+from agents.policies import load_policy, policy_list
+from agents.suite_runner import BAND, default_policies, run_suite
 from agents.suites import parse_suite
 from tether_env.envs.settings import EnvSettings
 
@@ -45,6 +45,25 @@ def test_an_episode_is_the_same_alone_or_in_a_batch():
     assert alone[0] == batch[1]
 
 
+def test_a_single_actuator_law_on_the_both_actuator_id_is_the_same_episode():
+    """Why the default policies leave those out (agents.suite_runner.default_policies)."""
+    options = [{"sea": {"kind": "regular", "omega_ratio": 2.0, "amplitude": 0.04},
+                "initial_pitch": 0.01}]
+    episodes = []
+    for control, env_id in (("damper", "SPMDamper-v1"), ("damper_tensioner",
+                                                         "SPMDamperTensioner-v1")):
+        settings = EnvSettings(floater="spm", control=control, episode_duration=4.0)
+        policy = load_policy(f"{env_id}/skyhook", settings)
+        episodes.append(run_episodes(policy, settings, [2], BAND, options=options)[0][0])
+    physics = ("subharmonic_pitch", "harmonic_pitch", "rms_pitch", "actuator_energy",
+               "max_tension", "min_tension")
+    assert all(episodes[0][k] == episodes[1][k] for k in physics)
+    names = default_policies(policy_list())
+    assert "SPMDamper-v1/skyhook" in names and "SPMDamperTensioner-v1/skyhook" not in names
+    assert "SPMDamperTensioner-v1/skyhook_detuning" in names
+    assert "SPMDamperTensioner-v1/passive" in names
+
+
 def test_rows_resume_and_workers(tmp_path):
     suite = tiny()
     messages = []
@@ -60,7 +79,8 @@ def test_rows_resume_and_workers(tmp_path):
         passive = next(p for p in rows if p["policy"] == f"{r['env_id']}/passive"
                        and (p["case"], p["seed"]) == (r["case"], r["seed"]))
         assert r["passive_subharmonic_pitch"] == passive["subharmonic_pitch"]
-        assert r["in_tongue"] == (passive["subharmonic_pitch"] >= 0.02)
+        in_band = r["case"] == "tongue"  # w/w1 1.95; "calm" is at 10.4 / 3.22 = 3.2 w1
+        assert r["in_tongue"] == (passive["subharmonic_pitch"] >= 0.02 and in_band)
         if r["in_tongue"]:
             assert r["subharmonic_reduction"] == pytest.approx(
                 1 - r["subharmonic_pitch"] / passive["subharmonic_pitch"])
@@ -162,7 +182,7 @@ def test_cli_json_prints_one_object_for_a_suite_yaml(tmp_path, capsys):
     assert main(["benchmark", str(path), "--out", str(out), "--json",
                  "--policies", "SPMDamper-v1/constant"]) == 0
     payload = json.loads(capsys.readouterr().out)
-    assert set(payload) == {"results", "suite", "out"}
+    assert set(payload) == {"results", "suite", "out", "report", "figures"}
     assert {r["policy"] for r in payload["results"]} == {"SPMDamper-v1/constant",
                                                          "SPMDamper-v1/passive"}
     assert payload["suite"]["name"] == "tiny" and payload["out"] == str(out)

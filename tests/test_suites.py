@@ -71,7 +71,7 @@ def test_installed_omega_ratio_is_relative_to_the_installations_w1():
     pitch, _ = coupled_modes(cfg.with_pretension(0.85 * cfg.tether.pretension),
                              database.load_for(cfg))
     assert case.sea["omega"] == pytest.approx(2.0 * pitch.omega, rel=1e-12)
-    assert case.options()["pretension_fraction"] == 0.85
+    assert case.options(0)["pretension_fraction"] == 0.85
     assert pitch.omega < plant("tlspar").w1  # a slacker installation pitches slower
 
 
