@@ -13,9 +13,12 @@ elevation / r_wl, elevation rate / (r_wl w1), ... A policy reads only the channe
 env's `control_dt` (s) and `pitch_scale` (rad) where its law depends on them (defaults: the
 EnvSettings defaults). Actions: damper -1 -> c = 0, +1 -> c_max; stroke -1 -> -s_max,
 +1 -> +s_max (+ pays out line, lowering the tension). An actuator a policy does not command
-stays passive: damper off (-1), stroke 0.
+stays passive: damper off (-1), stroke 0. A law's gains may also be (n,) arrays, one value
+per member of an n-episode batch (how `agents.tuning` runs a whole grid in one batch).
 
-Default gains were set by a quick check (not a tuning search), each stated in its class.
+The class defaults are untuned starting values; `agents.load_policy` builds each baseline
+with the gains the tuning search (`agents.tuning`, `tether-agents tune`) shipped in
+`agents/gains.json`.
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ from tether_env.envs.settings import CONTROLS, OBSERVATIONS
 
 PITCH = OBSERVATIONS.index("pitch")
 PASSIVE = {"damper": -1.0, "tensioner": 0.0}  # action of an actuator left alone
+SUB_Q = 2.0  # quality factor of each of the two resonators isolating the sub-harmonic
 
 
 def _shaped(action: np.ndarray, obs: np.ndarray) -> np.ndarray:
@@ -162,14 +166,34 @@ class Baseline:
         last[:] = np.clip(last + np.clip(target - last, -step, step), -1.0, 1.0)
         return last.copy()
 
+    def _subharmonic(self, pitch: np.ndarray, rate: np.ndarray) -> tuple:
+        """(pitch, pitch rate) channels band-passed around w1 (memory): each through two
+        cascaded resonators (unit gain and zero phase at w1, quality factor SUB_Q) at the
+        control rate, so the sub-harmonic passes and the harmonic at 2 w1 is attenuated
+        about 10x."""
+        w0 = self.plant.w1 * self.control_dt
+        alpha = math.sin(w0) / (2.0 * SUB_Q)
+        b0, a1, a2 = alpha / (1 + alpha), -2 * math.cos(w0) / (1 + alpha), \
+            (1 - alpha) / (1 + alpha)
+        state = self._remember("subharmonic", np.zeros((2, 2, 4, pitch.size)))
+        out = []
+        for k, x in enumerate((pitch, rate)):
+            for section in state[k]:
+                x1, x2, y1, y2 = section.copy()
+                y = b0 * (x - x2) - a1 * y1 - a2 * y2
+                section[:] = (x, x1, y, y1)
+                x = y
+            out.append(x)
+        return out[0], out[1]
+
     def _remember(self, key: str, initial: np.ndarray) -> np.ndarray:
         """The memory `key` of the current batch ((n,) array, `initial` after a reset)."""
         if self._memory is None:
             self._memory = {}
         value = self._memory.setdefault(key, np.array(initial, np.float64))
         if value.shape != np.shape(initial):
-            raise ValueError(f"{type(self).__name__} remembers {value.shape[0]} episodes "
-                             f"but got {np.shape(initial)[0]} observations: call reset(n)")
+            raise ValueError(f"{type(self).__name__} remembers {value.shape[-1]} episodes "
+                             f"but got {np.shape(initial)[-1]} observations: call reset(n)")
         return value
 
 
@@ -184,7 +208,7 @@ class Passive(Baseline):
 @dataclass
 class ConstantDamper(Baseline):
     """Damper held at c = fraction x c_max (fraction 1: fully on, about 20 % of critical
-    pitch damping for the SPM buoy on top of its own 3.5 %)."""
+    pitch damping for the SPM buoy on top of its own 3.5 %). A fixed reference, not tuned."""
 
     fraction: float = 1.0
     actuator = "damper"
@@ -195,51 +219,55 @@ class ConstantDamper(Baseline):
 
 @dataclass
 class PitchScheduledDamper(Baseline):
-    """c = c_max min(1, |pitch| / threshold), threshold in units of the observation's pitch
-    scale (0.5: full damping from 0.05 rad at the default pitch_scale 0.1 rad)."""
+    """Damper scheduled on the sub-harmonic pitch amplitude.
+
+    A = sqrt(y^2 + v^2) with y, v the pitch and pitch-rate channels band-passed around w1
+    (`_subharmonic`: two resonators, Q = SUB_Q; the harmonic pitch at 2 w1, about 0.1 rad
+    in tongue seas, is attenuated 10x), in pitch_scale units; c = c_max
+    clip((A - deadband) / threshold, 0, 1): off while the sub-harmonic is below `deadband`,
+    fully on once it exceeds deadband + threshold (both in pitch_scale units)."""
 
     threshold: float = 0.5
+    deadband: float = 0.0
     actuator = "damper"
 
     def needs(self):
-        return ("pitch",)
+        return ("pitch", "pitch_rate")
 
     def command(self, ch, n):
-        frac = np.minimum(1.0, np.abs(ch["pitch"]) / self.threshold)
+        y, v = self._subharmonic(ch["pitch"], ch["pitch_rate"])
+        frac = np.clip((np.hypot(y, v) - self.deadband) / self.threshold, 0.0, 1.0)
         return {"damper": 2.0 * frac - 1.0}
 
 
 @dataclass
 class SkyhookDamper(Baseline):
-    """On-off skyhook on the rotation rate across the keel damper.
+    """On-off skyhook on the sub-harmonic pitch rate, against the rotation across the damper.
 
     The damper's moment on the hull is -c (theta2' - theta1'), theta2' the pitch rate,
-    theta1' the tether angle's rate (rad/s). A sky-hooked damper would give -c theta2';
-    the semi-active damper can only dissipate, so it is on (c = c_max) while
-    theta2' (theta2' - theta1') > 0, i.e. while its moment opposes the pitch rate, and off
-    otherwise; also off while |theta2'| < deadband pitch_scale w1 (rad/s; 0: never).
-    theta1' is the backward difference of the tether-angle channel between control steps
-    (memory: call reset(n)); the first step after a reset takes theta1' = 0.
-    Default deadband 0: on a quick check (SPM, 2 w1, 3.44 cm, 60 s) deadbands 0.1 and 0.3
-    saved 0.6 % and 2.5 % of the energy. In these seas the tether angle's rate is small and
-    in phase with the pitch rate, so the damper is on nearly always and dissipates almost
-    what constant c_max does (0.02 % less on SPM and TLSPAR).
-    """
+    theta1' the tether angle's rate. The semi-active damper can only dissipate, so it is on
+    (c = level c_max) while v (theta2' - theta1') > 0 and |v| > deadband, v the pitch rate
+    band-passed around w1 (`_subharmonic`), i.e. while its moment opposes the sub-harmonic
+    motion; off otherwise (deadband and v in pitch_scale w1 units). Below the deadband the
+    damper stays off, so it spends nothing until a sub-harmonic appears. theta1' is the
+    backward difference of the tether-angle channel between control steps (memory: call
+    reset(n)); the first step after a reset takes theta1' = 0."""
 
     deadband: float = 0.0
+    level: float = 1.0
     actuator = "damper"
 
     def needs(self):
-        return ("pitch_rate", "tether_angle")
+        return ("pitch", "pitch_rate", "tether_angle")
 
     def command(self, ch, n):
         rate, angle = ch["pitch_rate"], ch["tether_angle"]
+        _, v = self._subharmonic(ch["pitch"], rate)
         last = self._remember("tether_angle", angle)
         angle_rate = (angle - last) / (self.control_dt * self.plant.w1)  # pitch_scale w1
         last[:] = angle
-        relative = rate - angle_rate
-        on = (rate * relative > 0) & (np.abs(rate) >= self.deadband)
-        return {"damper": np.where(on, 1.0, -1.0)}
+        on = (v * (rate - angle_rate) > 0) & (np.abs(v) > self.deadband)
+        return {"damper": np.where(on, 2.0 * self.level - 1.0, -1.0)}
 
 
 # ----------------------------------------------------------------------------- tensioner
@@ -252,14 +280,12 @@ class TensionRegulation(Baseline):
     target s = clip(gain dT / k_T, +-s_max), dT = (tension channel) x T0 the measured
     dynamic tension (N), k_T the quasi-static tension drop per metre paid out
     (`Plant.k_tension`, N/m), T0 the nominal pretension (or `pretension`, N); the command
-    moves toward it by at most `slew` s_max per s (`_slewed`, below the ram's own rate
-    limit). Paying out (s > 0) when the tension is high: gain 1 would cancel the measured
-    deviation if the ram were instantaneous; the loop closes through the tension itself, so
-    gain < 1 keeps it stable against the control step and the ram's lag.
-    Defaults gain 0.5, slew 0.5 /s from a quick check (SPM, regular wave at 2 w1, 3.44 cm,
-    60 s, seed 0) of gain 0.25, 0.5, 1 x slew 0.5, 2 /s: the RMS dynamic tension fell
-    from 0.312 N (passive) to 0.286 N; at slew 2 /s the ram rang the line slack (1.5 N).
-    """
+    moves toward it by at most `slew` s_max per s (`_slewed`; the ram's own limit is
+    s_rate / s_max, 10 /s on both floaters). Paying out (s > 0) when the tension is high:
+    gain 1 would cancel the measured deviation if the ram were instantaneous; the loop
+    closes through the tension itself, one control step late, so a lower gain keeps it
+    stable. The dynamic tension it fights is at the wave frequency (2 w1), where a stroke
+    of s_max needs 2 w1 s_max of rate and the control step is 1/7 to 1/10 of a period."""
 
     gain: float = 0.5
     slew: float = 0.5
@@ -278,102 +304,148 @@ class TensionRegulation(Baseline):
 
 @dataclass
 class AntiPumping(Baseline):
-    """Parametric anti-pumping: stroke s = -s_max clip(gain (theta/ps) (theta'/(ps w1)),
-    +-1) (ps the pitch scale, rad). Pulling in (s < 0) raises the tension and with it the
-    pitch stiffness while the pitch moves away from upright (theta theta' > 0) and lets it
-    drop on the way back, so the stiffness modulation takes energy out of the pitch mode
-    instead of pumping it. The command moves by at most `slew` s_max per s (`_slewed`).
-    Defaults gain 5 (full stroke once |theta theta'| reaches 0.2 ps^2 w1) and slew 0.5 /s
-    from a quick check (SPM, 2 w1, 3.44 cm, 60 s) of gain 5, 20, 80 x slew 0.5, 2 /s: at
-    slew 2 /s the sub-harmonic fell by 67-85 % but the ram rang the line slack; gain 5 at
-    0.5 /s removed 29 % and kept the tension above 0.4 N (weak: see the report)."""
+    """Parametric anti-pumping: a stiffness modulation that takes energy out of the pitch.
+
+    With y, v the pitch and pitch rate band-passed around w1 (`_subharmonic`, pitch_scale
+    units) of a sub-harmonic y = A sin(phi), v = A cos(phi): y v = A^2 sin(2 phi) / 2 and
+    (v^2 - y^2) / 2 = A^2 cos(2 phi) / 2. Stroke target s = -s_max clip(gain
+    (y v cos(lead) + (v^2 - y^2) sin(lead) / 2), +-1): with lead 0, pulling in (s < 0)
+    raises the tension and the pitch stiffness while the pitch moves away from upright
+    (y v > 0) and lowers it on the way back, so d(energy)/dt = k'(t) theta^2 / 2 < 0 on
+    average; `lead` (rad of the modulation at 2 phi) advances it against the control step
+    and the ram's lag. The command moves by at most `slew` s_max per s (`_slewed`)."""
 
     gain: float = 5.0
     slew: float = 0.5
+    lead: float = 0.0
     actuator = "tensioner"
 
     def needs(self):
         return ("pitch", "pitch_rate")
 
     def command(self, ch, n):
-        target = -np.clip(self.gain * ch["pitch"] * ch["pitch_rate"], -1, 1)
+        y, v = self._subharmonic(ch["pitch"], ch["pitch_rate"])
+        phase = y * v * np.cos(self.lead) + 0.5 * (v * v - y * y) * np.sin(self.lead)
+        target = -np.clip(self.gain * phase, -1.0, 1.0)
         return {"tensioner": self._slewed(target, self.slew)}
 
 
 @dataclass
 class Detuning(Baseline):
-    """Stroke offset that detunes the floater from the Mathieu tongue of the present wave.
+    """Stroke offset that detunes the installation from the Mathieu tongue of the wave.
 
-    A stroke offset s changes the installation's pretension to T0 - k_T s and so its pitch
-    frequency w1(s) and tongues. At construction, for `offsets` strokes across the ram's
-    range, the project's Floquet map (`tether_env.analysis.stability`, linear model of the
-    floater installed at T0 - k_T s) gives the critical wave amplitude a_c(w; s) on a grid
-    of wave frequencies w; the offset kept for each w is the one with the largest a_c
-    (stable up to `RANK_LIMIT` x the breaking limit counts as infinite), ties broken by the
-    distance |w / (2 w1(s)) - 1| from the principal tongue's centre. Online, the wave
-    frequency is w_hat = w1 sqrt(<eta'^2> / <eta^2>) from exponential averages (time
-    constant `tau`, s) of the elevation and elevation-rate channels (memory: call
-    reset(n)); in an irregular sea it is the mean frequency sqrt(m2/m0), not the peak.
-    The stroke target is the kept offset at the nearest grid frequency (0 until a wave is
-    seen); the command moves toward it by at most `slew` s_max per s (`_slewed`: 0.1 /s,
-    full stroke in 10 s, keeps the SPM line's ringing near +-0.1 N). `pretension` (N): the
-    installation's (default nominal); the policy cannot see an installation error.
-    Default tau 5 s: 3 wave periods of TLSPAR at 2 w1 and 15 of SPM.
-    """
+    A stroke s (m, + pays out) changes the line tension to T - k_T s, T the installation's
+    pretension, and so its pitch frequency and tongues. The project's Floquet map
+    (`tether_env.analysis.stability`, linear model installed at each tension of a grid
+    spanning 0.7 T0 - k_T s_max to 1.3 T0 + k_T s_max) gives the critical amplitude
+    a_c(w; tension); for an estimated pretension T_hat and wave frequency w_hat the target
+    is the offset, of `OFFSETS` across +-s_max, whose tension T_hat - k_T s has the largest
+    a_c (stable up to `RANK_LIMIT` x the breaking limit counts as infinite), ties broken by
+    the distance |w / (2 w1) - 1| from the principal tongue's centre (`detuning_table`).
+
+    Online estimates (memory: call reset(n)), from exponential averages of time constant
+    `tau` (s): w_hat = w1 sqrt(<eta'^2> / <eta^2>) from the elevation channels (in an
+    irregular sea the mean frequency sqrt(m2/m0)); T_hat from the tension channel, which
+    is T_line / T - 1: its average is (d - k_T s) / T, d the wave's mean tension drift, so
+    a least-squares fit of <tension> = a <eta^2> + b <s> over the episode (the stroke
+    channel gives s) yields T_hat = -k_T s_max / b once the stroke has moved (until then,
+    and when the fit is ill-conditioned, the nominal T0 or `pretension`; clipped to
+    0.7-1.3 T0). The command moves toward the target by at most `slew` s_max per s
+    (`_slewed`); 0 until a wave is seen."""
 
     tau: float = 5.0
     slew: float = 0.1
     pretension: float | None = None
-    offsets: int = 7
     actuator = "tensioner"
     table: tuple = field(init=False, repr=False, compare=False, default=())
 
     def __post_init__(self):
         super().__post_init__()
-        self.table = detuning_table(self.floater, self.pretension, self.offsets)
+        self.table = detuning_table(self.floater)
 
     def needs(self):
-        return ("elevation", "elevation_rate")
+        return ("tension", "stroke", "elevation", "elevation_rate")
 
     def wave_frequency(self, ch: dict) -> np.ndarray:
         """w_hat (rad/s, NaN before any wave) of each member, updating the averages."""
-        e2 = self._remember("elevation2", np.zeros_like(ch["elevation"]))
-        r2 = self._remember("rate2", np.zeros_like(ch["elevation"]))
-        alpha = 1.0 - math.exp(-self.control_dt / self.tau)
-        e2 += alpha * (ch["elevation"] ** 2 - e2)
-        r2 += alpha * (ch["elevation_rate"] ** 2 - r2)
+        e2 = self._average("elevation2", ch["elevation"] ** 2)
+        r2 = self._average("rate2", ch["elevation_rate"] ** 2)
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(e2 > 0, self.plant.w1 * np.sqrt(r2 / e2), np.nan)
 
+    def pretension_estimate(self, ch: dict) -> np.ndarray:
+        """T_hat (N) of each member (class docstring), updating the fit's sums."""
+        p = self.plant
+        x1 = self._memory["elevation2"]  # <eta^2>, updated by wave_frequency first
+        x2 = self._average("stroke", ch["stroke"])
+        y = self._average("tension", ch["tension"])
+        sums = self._remember("fit", np.zeros((6, x1.size)))
+        sums += np.array([x1 * x1, x1 * x2, x2 * x2, x1 * y, x2 * y, np.ones_like(x1)])
+        s11, s12, s22, v1, v2, count = sums
+        det = s11 * s22 - s12 * s12
+        ok = (s22 > FIT_STROKE ** 2 * count) & (det > 1e-6 * s11 * s22)
+        b = np.where(ok, (s11 * v2 - s12 * v1) / np.where(ok, det, 1.0), 0.0)
+        t_hat = np.where(b < 0, -p.k_tension * p.s_max / np.where(b < 0, b, -1.0),
+                         self.pretension or p.pretension)
+        return np.clip(t_hat, PRETENSION_SPAN[0] * p.pretension,
+                       PRETENSION_SPAN[1] * p.pretension)
+
     def command(self, ch, n):
         w = self.wave_frequency(ch)
-        omegas, strokes = self.table
-        k = np.abs(np.nan_to_num(w, nan=-1.0)[:, None] - np.asarray(omegas)[None, :]).argmin(1)
-        s = np.where(np.isfinite(w), np.asarray(strokes)[k], 0.0)
+        t_hat = self.pretension_estimate(ch)
+        s = detuning_offset(self.table, np.nan_to_num(w, nan=-1.0), t_hat)
+        s = np.where(np.isfinite(w), s, 0.0)
         return {"tensioner": self._slewed(s / self.plant.s_max, self.slew)}
 
+    def _average(self, key: str, x: np.ndarray) -> np.ndarray:
+        """Exponential average (time constant tau, s) of x, kept in memory `key`."""
+        mean = self._remember(key, np.zeros_like(x))
+        mean += (1.0 - np.exp(-self.control_dt / np.asarray(self.tau))) * (x - mean)
+        return mean
 
+
+FIT_STROKE = 0.2  # Detuning fits the pretension once the RMS averaged stroke / s_max exceeds it
 RANK_LIMIT = 4.0  # Detuning ranks offsets by a_c up to this many breaking limits
 DETUNING_OMEGAS = 31  # wave-frequency grid of the detuning table
 DETUNING_SEARCH = {"levels": 8, "bisections": 6}  # a_c to about 2 %: enough to rank offsets
+OFFSETS = 7  # stroke offsets of Detuning across +-s_max (the tension grid's step is
+# k_T s_max / 3, so each offset lands on a grid tension)
+PRETENSION_SPAN = (0.7, 1.3)  # installation pretensions the table covers, fraction of T0
 
 
 @lru_cache(maxsize=8)
-def detuning_table(floater: str, pretension: float | None, offsets: int) -> tuple:
-    """(wave frequencies (rad/s), best stroke offset at each (m)) of `Detuning`: the grid
-    spans 1.5 w1 of the lowest installation to 2.5 w1 of the highest (within the hydro
-    database's band); computed once per floater, pretension and number of offsets."""
-    tongue = _tongue_map(floater, pretension, offsets)
-    strokes, w1s, omegas, crit = tongue
+def detuning_table(floater: str) -> tuple:
+    """(tensions (m,) N, wave frequencies (k,) rad/s, best stroke (m, k) m) of `Detuning`:
+    the stroke to apply at each installation pretension of the grid and wave frequency;
+    computed once per floater. Rows whose offsets leave the grid use the offsets within it."""
+    tensions, w1s, omegas, crit = _tongue_map(floater)
+    p = plant(floater)
+    half = OFFSETS // 2
+    strokes = np.arange(-half, half + 1) * p.s_max / half
     distance = np.abs(omegas[None, :] / (2.0 * w1s[:, None]) - 1.0)
     margin = np.where(np.isfinite(crit), crit, np.inf)
-    best = [int(np.lexsort((distance[:, i], margin[:, i]))[-1]) for i in range(omegas.size)]
-    return tuple(omegas.tolist()), tuple(float(strokes[j]) for j in best)
+    best = np.zeros((tensions.size, omegas.size))
+    for i in range(tensions.size):
+        rows = i - np.arange(-half, half + 1)  # tension T_i - k_T s_j is grid row i - j
+        valid = np.flatnonzero((rows >= 0) & (rows < tensions.size))
+        for w in range(omegas.size):
+            order = np.lexsort((distance[rows[valid], w], margin[rows[valid], w]))
+            best[i, w] = strokes[valid[order[-1]]]
+    return tensions, omegas, best
 
 
-def _tongue_map(floater: str, pretension: float | None, offsets: int) -> tuple:
-    """(strokes m, w1 at each rad/s, wave frequencies rad/s, a_c (strokes, omegas) m, NaN
-    where stable up to RANK_LIMIT breaking limits) of the floater at T0 - k_T s."""
+def detuning_offset(table: tuple, omega: np.ndarray, pretension: np.ndarray) -> np.ndarray:
+    """Stroke (m) of `detuning_table` at the nearest grid pretension and wave frequency."""
+    tensions, omegas, best = table
+    i = np.abs(pretension[:, None] - tensions[None, :]).argmin(1)
+    k = np.abs(omega[:, None] - omegas[None, :]).argmin(1)
+    return best[i, k]
+
+
+def _tongue_map(floater: str) -> tuple:
+    """(tensions N, w1 at each rad/s, wave frequencies rad/s, a_c (tensions, omegas) m, NaN
+    where stable up to RANK_LIMIT breaking limits) of the floater installed at each tension
+    of a grid of step k_T s_max / (OFFSETS // 2) around PRETENSION_SPAN x T0."""
     from tether_env.analysis.linear import linear_model
     from tether_env.analysis.stability import (
         floquet_critical_amplitude,
@@ -388,21 +460,22 @@ def _tongue_map(floater: str, pretension: float | None, offsets: int) -> tuple:
 
     p = plant(floater)
     cfg = load_floater(floater)
-    t0 = pretension or p.pretension
     db = database.load_for(cfg)
     radiation = fit_for_floater(cfg, db)  # the hull's: the same at every installation
-    strokes = np.linspace(-p.s_max, p.s_max, offsets)
+    step = p.k_tension * p.s_max / (OFFSETS // 2)
+    lo = PRETENSION_SPAN[0] * p.pretension - p.k_tension * p.s_max
+    hi = PRETENSION_SPAN[1] * p.pretension + p.k_tension * p.s_max
+    tensions = lo + step * np.arange(int(math.ceil((hi - lo) / step)) + 1)
     systems = [floquet_system(linear_model(model=build_model(
-        cfg.with_pretension(t0 - p.k_tension * s), db=db, state_space=radiation), db=db))
-        for s in strokes]
+        cfg.with_pretension(t), db=db, state_space=radiation), db=db)) for t in tensions]
     w1s = np.array([system_modes(s)["pitch"]["omega"] for s in systems])
-    lo = max(1.5 * w1s.min(), float(db.omega[0]))
-    hi = min(2.5 * w1s.max(), float(db.omega[-1]))
-    omegas = np.linspace(lo, hi, DETUNING_OMEGAS)
+    lo_w = max(1.5 * w1s.min(), float(db.omega[0]))
+    hi_w = min(2.5 * w1s.max(), float(db.omega[-1]))
+    omegas = np.linspace(lo_w, hi_w, DETUNING_OMEGAS)
     limit = RANK_LIMIT * np.array([amplitude_limit(w, cfg.water_depth, cfg.g) for w in omegas])
     crit = np.array([floquet_critical_amplitude(s, omegas, limit=limit, **DETUNING_SEARCH)
                      ["critical_amplitude"] for s in systems])
-    return strokes, w1s, omegas, crit
+    return tensions, w1s, omegas, crit
 
 
 # ----------------------------------------------------------------------------- both

@@ -160,6 +160,45 @@ def cmd_policies(args) -> None:
     emit(args, {"policies": rows}, _policies_table(rows))
 
 
+def cmd_tune(args) -> None:
+    """Grid-search the baselines' gains (agents.tuning); write or --check gains.json."""
+    import json
+
+    from agents import policies, tuning
+    from tether_env.files import make_dir, write_json
+    from tether_env.provenance import provenance
+
+    names = tuning.tunable(args.baseline)
+    shipped = policies.shipped_gains()
+    revision = provenance().get("git_revision")
+    results, diffs = {}, {}
+    for name in names:
+        env_id, baseline = name.split("/", 1)
+        result = tuning.search(env_id, baseline, progress=_progress)
+        results[name] = result
+        if args.check:
+            diffs[name] = tuning.differences(result, shipped.get(name))
+    entries = {name: tuning.entry(r, revision) for name, r in results.items()}
+    if args.out is not None:
+        out = make_dir(args.out)
+        write_json(out / "gains.json", {**shipped, **entries})
+        write_json(out / "points.json", {name: r["points"] for name, r in results.items()})
+    payload = {"gains": {n: {"params": e["params"], "score": e["score"],
+                             "trials": e["trials"]} for n, e in entries.items()},
+               "check": None if not args.check else {
+                   "reproduced": not any(diffs.values()),
+                   "differences": {n: d for n, d in diffs.items() if d}},
+               "file": None if args.out is None else str(Path(args.out) / "gains.json")}
+    lines = [f"{n}: {json.dumps(e['params'])} score {e['score']:.4g}"
+             for n, e in entries.items()]
+    if args.check:
+        lines += [f"{n}: differs: {'; '.join(d)}" for n, d in diffs.items() if d] or \
+            ["the search reproduces the shipped gains"]
+    emit(args, payload, "\n".join(lines))
+    if args.check and any(diffs.values()):
+        raise SystemExit(1)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog=PROG, description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
@@ -201,6 +240,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--env", metavar="ENV_ID", help="only the policies of this env id")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.set_defaults(func=cmd_policies)
+
+    p = sub.add_parser("tune", help="grid-search the baselines' gains on the tuning cells")
+    p.add_argument("baseline", nargs="*", metavar="BASELINE",
+                   help="a baseline (e.g. skyhook: on every id) or <env_id>/<baseline>; "
+                        "default: every tunable one")
+    p.add_argument("--out", metavar="DIR", help="write DIR/gains.json (the shipped entries "
+                   "with these replaced) and DIR/points.json (every grid point's result)")
+    p.add_argument("--check", action="store_true", help="exit 1, listing the differences, "
+                   "unless the search reproduces the shipped agents/gains.json")
+    p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    p.set_defaults(func=cmd_tune)
 
     p = sub.add_parser("run", help="train, benchmark and report: the main job")
     common(p)

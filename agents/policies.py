@@ -13,28 +13,30 @@ actuator passive) and the combinations skyhook_detuning and skyhook_anti_pumping
 from __future__ import annotations
 
 import dataclasses
+import json
 from collections.abc import Callable
+from functools import lru_cache
 from pathlib import Path
 
 from agents import baselines as B
 from tether_env.envs.registration import ENVS
 from tether_env.envs.settings import CONTROLS
 
-DAMPER = {  # name -> (class, parameters, description)
+DAMPER = {  # name -> (class, fixed parameters, description); tuned gains from gains.json
     "constant": (B.ConstantDamper, {"fraction": 1.0}, "damper held at c_max"),
     "constant_half": (B.ConstantDamper, {"fraction": 0.5}, "damper held at c_max / 2"),
-    "skyhook": (B.SkyhookDamper, {}, "on-off skyhook damper: c_max while the hinge moment "
-                "opposes the pitch rate (relative rate from the tether angle's difference)"),
-    "pitch_scheduled": (B.PitchScheduledDamper, {},
-                        "damper c = c_max min(1, |pitch| / (0.5 pitch_scale))"),
+    "skyhook": (B.SkyhookDamper, {}, "on-off skyhook damper: on while the hinge moment "
+                "opposes the sub-harmonic pitch rate beyond a deadband (tuned)"),
+    "pitch_scheduled": (B.PitchScheduledDamper, {}, "damper scheduled on the sub-harmonic "
+                        "pitch amplitude, with a deadband (tuned)"),
 }
 TENSIONER = {
-    "detuning": (B.Detuning, {}, "stroke offset out of the Floquet tongue of the wave "
-                 "frequency estimated from the elevation"),
+    "detuning": (B.Detuning, {}, "stroke offset out of the Floquet tongue of the estimated "
+                 "wave frequency and installation pretension (tuned)"),
     "tension_regulation": (B.TensionRegulation, {}, "stroke against the measured dynamic "
-                           "tension, within the ram's stroke and rate limits"),
-    "anti_pumping": (B.AntiPumping, {}, "stroke -s_max clip(gain theta theta'): stiffness "
-                     "modulation that takes energy out of the pitch"),
+                           "tension, within the ram's stroke and rate limits (tuned)"),
+    "anti_pumping": (B.AntiPumping, {}, "stroke -s_max clip(gain theta theta'), sub-harmonic "
+                     "band, phase lead: stiffness modulation against the pitch (tuned)"),
 }
 COMBINED = {  # both-actuator ids: (damper baseline, tensioner baseline)
     "skyhook_detuning": ("skyhook", "detuning"),
@@ -43,18 +45,37 @@ COMBINED = {  # both-actuator ids: (damper baseline, tensioner baseline)
 PASSIVE = (B.Passive, {}, "every actuator passive (damper off, stroke 0)")
 
 
-def _build(entry: tuple, env_id: str, env: dict):
-    """One baseline of `entry` for `env_id`, with the env keywords its class has."""
+GAINS = Path(__file__).with_name("gains.json")  # the tuned gains (agents.tuning)
+
+
+@lru_cache(maxsize=1)
+def shipped_gains() -> dict:
+    """{"<env_id>/<baseline>": {"params": {...}, ...}} of `agents/gains.json` ({} if absent)."""
+    if not GAINS.is_file():
+        return {}
+    return json.loads(GAINS.read_text())
+
+
+def tuned_params(env_id: str, name: str) -> dict:
+    """The shipped tuned parameters of baseline `name` on `env_id` ({} if not tuned)."""
+    return dict(shipped_gains().get(f"{env_id}/{name}", {}).get("params", {}))
+
+
+def _build(entry: tuple, env_id: str, env: dict, name: str):
+    """One baseline `name` of `entry` for `env_id`: its fixed parameters, then its tuned
+    gains, then the env keywords its class has."""
     cls, params, _ = entry
     fields = {f.name for f in dataclasses.fields(cls) if f.init}
-    return cls(env_id=env_id, **params, **{k: v for k, v in env.items() if k in fields})
+    return cls(env_id=env_id, **{**params, **tuned_params(env_id, name)},
+               **{k: v for k, v in env.items() if k in fields})
 
 
 def _combined(damper: str, tensioner: str) -> tuple[Callable, str]:
-    """(factory(env_id, env keywords), description) of a damper and a tensioner law."""
+    """(factory(env_id, env keywords), description) of a damper and a tensioner law, each
+    with its own tuned gains on the id."""
     def make(env_id: str, env: dict):
-        return B.Combined(env_id=env_id, damper=_build(DAMPER[damper], env_id, env),
-                          tensioner=_build(TENSIONER[tensioner], env_id, env),
+        return B.Combined(env_id=env_id, damper=_build(DAMPER[damper], env_id, env, damper),
+                          tensioner=_build(TENSIONER[tensioner], env_id, env, tensioner),
                           **{k: v for k, v in env.items() if k != "pretension"})
     return make, f"{DAMPER[damper][2]}; and {TENSIONER[tensioner][2]}"
 
@@ -66,7 +87,7 @@ def _entries(control: str) -> dict[str, tuple[Callable, str]]:
         single.update(DAMPER)
     if "tensioner" in CONTROLS[control]:
         single.update(TENSIONER)
-    out = {name: (lambda env_id, env, e=entry: _build(e, env_id, env), entry[2])
+    out = {name: (lambda env_id, env, e=entry, n=name: _build(e, env_id, env, n), entry[2])
            for name, entry in single.items()}
     if control == "damper_tensioner":
         out.update({name: _combined(*parts) for name, parts in COMBINED.items()})
