@@ -377,8 +377,8 @@ class Detuning(Baseline):
         """T_hat (N) of each member (class docstring), updating the fit's sums."""
         p = self.plant
         x1 = self._memory["elevation2"]  # <eta^2>, updated by wave_frequency first
-        x2 = self._average("stroke", ch["stroke"])
-        y = self._average("tension", ch["tension"])
+        x2 = self._average("stroke_mean", ch["stroke"])
+        y = self._average("tension_mean", ch["tension"])
         sums = self._remember("fit", np.zeros((6, x1.size)))
         sums += np.array([x1 * x1, x1 * x2, x2 * x2, x1 * y, x2 * y, np.ones_like(x1)])
         s11, s12, s22, v1, v2, count = sums

@@ -171,18 +171,20 @@ def cmd_tune(args) -> None:
     names = tuning.tunable(args.baseline)
     shipped = policies.shipped_gains()
     revision = provenance().get("git_revision")
-    results, diffs = {}, {}
+    results, searched, diffs = {}, {}, {}
     for name in names:
-        env_id, baseline = name.split("/", 1)
-        result = tuning.search(env_id, baseline, progress=_progress)
-        results[name] = result
+        src = tuning.source(name)
+        if src not in searched:
+            searched[src] = tuning.search(*src.split("/", 1), progress=_progress)
+        results[name] = searched[src]
         if args.check:
-            diffs[name] = tuning.differences(result, shipped.get(name))
-    entries = {name: tuning.entry(r, revision) for name, r in results.items()}
+            diffs[name] = tuning.differences(results[name], shipped.get(name))
+    entries = {name: tuning.entry(r, revision, tuning.source(name))
+               for name, r in results.items()}
     if args.out is not None:
         out = make_dir(args.out)
         write_json(out / "gains.json", {**shipped, **entries})
-        write_json(out / "points.json", {name: r["points"] for name, r in results.items()})
+        write_json(out / "points.json", {name: r["points"] for name, r in searched.items()})
     payload = {"gains": {n: {"params": e["params"], "score": e["score"],
                              "trials": e["trials"]} for n, e in entries.items()},
                "check": None if not args.check else {

@@ -14,7 +14,10 @@ per member), so a search is deterministic: the same grid, cells and seeds give t
 
 Episodes last DURATION s from INITIAL_PITCH rad of pitch, long enough for the passive
 sub-harmonic to grow in every cell (`check` below reports the passive in_tongue per cell).
-The combined baselines of the both-actuator ids use their parts' gains tuned on that id.
+A both-actuator id runs the same floater, so a damper (tensioner) baseline on it, the
+other actuator passive, is the damper (tensioner) id's episode: its gains are searched once,
+on the single-actuator id (`source`), and shipped for both ids; the combined baselines use
+their parts' gains. A full tune (10 searches) takes about 8 min on 2 shared cores.
 """
 
 from __future__ import annotations
@@ -27,10 +30,11 @@ import numpy as np
 
 from agents import score as S
 from agents.baselines import Passive, env_name, plant
-from agents.policies import registry
+from agents.policies import DAMPER, registry
 from tether_env.envs.metrics import BAND
 from tether_env.envs.registration import ENVS
 from tether_env.envs.settings import EnvSettings
+from tether_env.errors import ConfigError
 
 DURATION = 90.0  # s per tuning episode
 INITIAL_PITCH = 0.01  # rad, std of the initial pitch perturbation
@@ -41,11 +45,12 @@ SPACES = {
     "skyhook": {"deadband": (0.001, 1.0, 10, "log"), "level": (0.1, 1.0, 5, "log")},
     "pitch_scheduled": {"threshold": (0.01, 1.0, 8, "log"),
                         "deadband": (0.005, 0.5, 7, "log")},
-    "detuning": {"tau": (1.0, 30.0, 8, "log"), "slew": (0.02, 2.0, 7, "log")},
+    "detuning": {"tau": (2.0, 60.0, 8, "log"), "slew": (0.02, 2.0, 7, "log")},
     "tension_regulation": {"gain": (0.05, 5.0, 8, "log"), "slew": (0.2, 20.0, 7, "log")},
-    "anti_pumping": {"gain": (1.0, 100.0, 5, "log"), "slew": (0.5, 20.0, 4, "log"),
-                     "lead": (-1.0, 1.0, 3, "linear")},
-}
+    "anti_pumping": {"gain": (10.0, 1000.0, 5, "log"), "slew": (2.0, 20.0, 3, "log"),
+                     "lead": (-2.0, 0.0, 4, "linear")},
+}  # a slew above the ram's own rate limit (s_rate / s_max = 10 /s on both floaters) is
+# no limit: the ram's binds
 
 # floater -> tuning cells (omega / w1, amplitude m, pretension / nominal T0); a/a_c from
 # the Floquet map at the installation's pretension (nominal SPM a_c: 2.6 cm at 1.95, 2.3 cm
@@ -163,7 +168,7 @@ def search(env_id: str, baseline: str, space: dict | None = None, cells=None,
 
 def tunable(names: list[str] | None = None) -> list[str]:
     """The "<env_id>/<baseline>" names to tune: every registered baseline with a search
-    space, or those of `names` (ValueError for one without)."""
+    space, or those of `names` (ConfigError, a ValueError, for one without)."""
     every = [n for n in registry() if n.split("/", 1)[1] in SPACES]
     if not names:
         return every
@@ -175,15 +180,27 @@ def tunable(names: list[str] | None = None) -> list[str]:
         elif key in SPACES:
             out += [n for n in every if n.endswith("/" + key)]
         else:
-            raise ValueError(f"cannot tune {name!r}: tunable are {', '.join(SPACES)} or "
+            raise ConfigError(f"cannot tune {name!r}: tunable are {', '.join(SPACES)} or "
                              f"<env_id>/<baseline> among {', '.join(every)}")
     return list(dict.fromkeys(out))
 
 
-def entry(result: dict, git_revision: str | None) -> dict:
+def source(name: str) -> str:
+    """The "<env_id>/<baseline>" whose search gives the gains of `name`: the single-actuator
+    id of the same floater for a both-actuator id, else `name` itself."""
+    env_id, baseline = name.split("/", 1)
+    floater, control = ENVS[env_id]
+    if control != "damper_tensioner":
+        return name
+    actuator = "damper" if baseline in DAMPER else "tensioner"
+    return next(f"{e}/{baseline}" for e, (f, c) in ENVS.items()
+                if f == floater and c == actuator)
+
+
+def entry(result: dict, git_revision: str | None, tuned_on: str | None = None) -> dict:
     """The gains.json entry of a search result (without the per-point table)."""
     return {**{k: v for k, v in result.items() if k != "points"},
-            "git_revision": git_revision}
+            "tuned_on": tuned_on, "git_revision": git_revision}
 
 
 def differences(result: dict, shipped: dict | None, rel: float = 1e-9) -> list[str]:
