@@ -7,7 +7,9 @@ runs pickle: trusted files only). No trained policy is shipped yet, so every lis
 a baseline. Every env id has `passive` and at least two baselines besides it: the damper ids
 constant, constant_half, skyhook, pitch_scheduled; the tensioner ids detuning,
 tension_regulation, anti_pumping; the both-actuator ids all of those (each leaving the other
-actuator passive) and the combinations skyhook_detuning and skyhook_anti_pumping.
+actuator passive) and the combinations skyhook_detuning and skyhook_anti_pumping. The
+tunable baselines take their gains from `agents/gains.json` (written by `tether-agents tune
+--out`, `agents.tuning`); constant and constant_half are fixed references.
 """
 
 from __future__ import annotations

@@ -219,3 +219,25 @@ def differences(result: dict, shipped: dict | None, rel: float = 1e-9) -> list[s
         if result[key] != shipped.get(key):
             out.append(f"{key} changed")
     return out
+
+
+def assess(name: str, cells, seeds: list[int], duration: float = DURATION,
+           passive: list[dict] | None = None) -> dict:
+    """Baseline `name` (its shipped gains) against passive on `cells` and `seeds`: per cell
+    (`cell_scores`) and over the tongue cells the mean and worst reduction, mean energy
+    (J) and mean score. `passive`: the passive rows of these cells, if already run."""
+    from agents.policies import load_policy
+
+    env_id = name.split("/", 1)[0]
+    if passive is None:
+        passive = run_cells(env_id, Passive(env_id=env_id), cells, seeds=seeds,
+                            duration=duration)[0]
+    rows = run_cells(env_id, load_policy(name), cells, seeds=seeds, duration=duration)[0]
+    per_cell = cell_scores(env_id, rows, passive, duration)
+    tongue = [c for c in per_cell if c["in_tongue"]]
+    return {"name": name, "cells": per_cell, "tongue_cells": len(tongue),
+            "mean_reduction": float(np.mean([c["reduction"] for c in tongue])) if tongue
+            else None,
+            "worst_reduction": min((c["reduction"] for c in tongue), default=None),
+            "mean_energy": float(np.mean([c["energy"] for c in tongue])) if tongue else None,
+            "mean_score": float(np.mean([c["score"] for c in tongue])) if tongue else None}

@@ -58,24 +58,32 @@ def test_reset_clears_the_memory(name):
 
 
 def test_skyhook_remembers_and_checks_the_batch_size():
-    """The skyhook's relative rate uses the previous tether angle: the same observation
-    after another one gives another action; a batch of another size needs reset(n)."""
-    policy = load_policy("SPMDamper-v1/skyhook")
-    obs = np.zeros((1, 11), np.float32)
-    obs[0, 1] = 1.0  # pitch rate 1 (pitch_scale w1)
-    first = policy(obs)  # tether angle rate 0: relative rate = pitch rate -> on
-    moved = obs.copy()
-    moved[0, 6] = 1.0  # tether angle jumps by 0.1 rad in 0.05 s: relative rate < 0 -> off
-    assert first[0, 0] == 1.0 and policy(moved)[0, 0] == -1.0
+    """The skyhook's relative rate uses the previous tether angle: after the same history,
+    the same observation after a jump of the tether angle gives another action; a batch of
+    another size needs reset(n)."""
+    w1 = SkyhookDamper(deadband=0.01).plant.w1
+    history = np.zeros((601, 1, 11), np.float32)
+    t = np.arange(601) * 0.05  # 23 periods of w1 and a step: the phase is back near 0
+    history[:, 0, 0] = np.sin(w1 * t)  # a sub-harmonic at w1, pitch_scale units
+    history[:, 0, 1] = np.cos(w1 * t)  # its rate, pitch_scale w1 units
+    policies = [load_policy("SPMDamper-v1/skyhook", deadband=0.01) for _ in range(2)]
+    for policy in policies:
+        policy.reset(1)
+        for obs in history[:-1]:
+            policy(obs)
+    step = history[-1].copy()  # rate near +1: the damper opposes it (on)
+    moved = step.copy()
+    moved[0, 6] = history[-1, 0, 6] + 1.0  # tether angle jumps 0.1 rad in 0.05 s: off
+    assert policies[0](step)[0, 0] > -1.0 and policies[1](moved)[0, 0] == -1.0
     with pytest.raises(ValueError, match="reset"):
-        policy(np.zeros((2, 11), np.float32))
-    policy.reset(2)
-    assert policy(np.zeros((2, 11), np.float32)).shape == (2, 1)
+        policies[0](np.zeros((2, 11), np.float32))
+    policies[0].reset(2)
+    assert policies[0](np.zeros((2, 11), np.float32)).shape == (2, 1)
 
 
 def test_a_policy_reads_the_envs_channel_subset():
-    env = gym.make("tether_env:SPMDamper-v1", observations=["tether_angle", "pitch_rate"],
-                   episode_duration=1.0)
+    env = gym.make("tether_env:SPMDamper-v1",
+                   observations=["tether_angle", "pitch_rate", "pitch"], episode_duration=1.0)
     policy = load_policy("SPMDamper-v1/skyhook", env=env)
     obs, _ = env.reset(seed=0)
     assert policy(obs).shape == (1,)
