@@ -7,8 +7,11 @@ w/w1 1.8-2.1 and a/a_c about 1.2-3 by the project's Floquet map, some with insta
 pretension errors), one episode per cell with seed TUNING_SEED + cell index (evaluation
 suites use seeds 0-99). The passive floater on the same cells and seeds is the reference.
 A point's objective is the mean over the cells of `agents.score.score` (sub-harmonic left
-relative to passive plus the fixed energy weight); the kept gains are the grid point of the
-lowest mean (ties: the first in grid order). All points of a search run as one batch of
+relative to passive plus the fixed energy weight), subject to the line surviving: points
+are ranked first by how many of their episodes end before the time limit (the tether
+breaking or the floater capsizing ends an episode early, which would otherwise read as a
+small sub-harmonic), then by the mean score; the kept gains are the first point of that
+order (ties: grid order). All points of a search run as one batch of
 the vector env (`agents.benchmark.run_episodes`; the baseline's gains are arrays, one value
 per member), so a search is deterministic: the same grid, cells and seeds give the same result.
 
@@ -153,14 +156,17 @@ def search(env_id: str, baseline: str, space: dict | None = None, cells=None,
         reductions = [c["reduction"] for c in per_cell if c["reduction"] is not None]
         results.append({"params": point,
                         "score": float(np.mean([c["score"] for c in per_cell])),
+                        "terminated": sum(c["termination"] != "time_limit" for c in per_cell),
                         "energy": float(np.mean([c["energy"] for c in per_cell])),
                         "reduction": float(np.mean(reductions)) if reductions else None})
-    best = min(range(len(results)), key=lambda j: (results[j]["score"], j))
+    best = min(range(len(results)),
+               key=lambda j: (results[j]["terminated"], results[j]["score"], j))
     say(f"tune: {name}: best {results[best]['params']} score {results[best]['score']:.4g}")
     return {"params": results[best]["params"], "score": results[best]["score"],
-            "trials": len(points),
+            "terminated": results[best]["terminated"], "trials": len(points),
             "search": {"kind": "grid", "space": {k: list(v) for k, v in space.items()},
-                       "objective": "mean agents.score.score over the cells"},
+                       "objective": "fewest episodes ending before the time limit, then "
+                                    "the mean agents.score.score over the cells"},
             "cells": [list(c) for c in cells],
             "seeds": list(range(TUNING_SEED, TUNING_SEED + len(cells))),
             "duration": DURATION, "initial_pitch": INITIAL_PITCH,

@@ -90,9 +90,8 @@ def test_search_is_deterministic_on_a_tiny_space():
     second = tuning.search("SPMDamper-v1", "skyhook", space=space, cells=cells)
     assert first == second
     assert first["trials"] == 2 and len(first["points"]) == 2
-    scores = [p["score"] for p in first["points"]]
-    assert first["score"] == min(scores)
-    assert first["params"] == first["points"][int(np.argmin(scores))]["params"]
+    order = sorted(first["points"], key=lambda p: (p["terminated"], p["score"]))
+    assert first["params"] == order[0]["params"] and first["score"] == order[0]["score"]
     assert tuning.differences(first, tuning.entry(second, "x")) == []
     changed = {**tuning.entry(second, "x"), "params": {"deadband": 0.5}}
     assert tuning.differences(first, changed) and tuning.differences(first, None)
@@ -106,6 +105,7 @@ def test_shipped_gains_are_the_load_policy_defaults():
         for key, value in entry["params"].items():
             assert getattr(policy, key) == value, name
         assert entry["trials"] >= 50 and entry["seeds"][0] >= 100
+        assert entry["terminated"] == 0, name  # the tuned gains keep the line intact
     both = load_policy("SPMDamperTensioner-v1/skyhook_detuning")
     assert both.damper.deadband == gains["SPMDamperTensioner-v1/skyhook"]["params"]["deadband"]
     assert both.tensioner.tau == gains["SPMDamperTensioner-v1/detuning"]["params"]["tau"]
