@@ -285,7 +285,11 @@ class TensionRegulation(Baseline):
     gain 1 would cancel the measured deviation if the ram were instantaneous; the loop
     closes through the tension itself, one control step late, so a lower gain keeps it
     stable. The dynamic tension it fights is at the wave frequency (2 w1), where a stroke
-    of s_max needs 2 w1 s_max of rate and the control step is 1/7 to 1/10 of a period."""
+    of s_max needs 2 w1 s_max of rate and the control step is 1/7 to 1/10 of a period.
+    It cannot remove the sub-harmonic without ringing the line: with slews of 9-20 /s it
+    removed most of it only by breaking the tether (SPM, gain 0.36, slew 20 /s: every
+    tuning episode ended "breaking"); among gains that keep the line intact, the tuned ones
+    remove 26 % on average on held-out SPM tongue cells (worst -51 %) and -2 % on TLSPAR."""
 
     gain: float = 0.5
     slew: float = 0.5
@@ -313,7 +317,9 @@ class AntiPumping(Baseline):
     raises the tension and the pitch stiffness while the pitch moves away from upright
     (y v > 0) and lowers it on the way back, so d(energy)/dt = k'(t) theta^2 / 2 < 0 on
     average; `lead` (rad of the modulation at 2 phi) advances it against the control step
-    and the ram's lag. The command moves by at most `slew` s_max per s (`_slewed`)."""
+    and the ram's lag. The command moves by at most `slew` s_max per s (`_slewed`).
+    Tuned (line intact): removes 99 % of the held-out SPM sub-harmonic but spends 10x the
+    damper's energy; on TLSPAR 48 % on average, worse than passive in some cells."""
 
     gain: float = 5.0
     slew: float = 0.5
