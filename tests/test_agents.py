@@ -80,9 +80,11 @@ def test_unknown_config_name():
 @pytest.mark.parametrize("policy", [Passive(), ConstantDamper(0.3), PitchScheduledDamper()])
 def test_baselines_act_on_batches_as_on_single_observations(policy):
     obs = np.random.default_rng(0).normal(0, 0.6, (7, 11)).astype(np.float32)
+    policy.reset(7)  # the pitch-scheduled damper filters the pitch: it has memory
     batch = policy(obs)
     assert batch.shape == (7, 1) and batch.dtype == np.float32
     for i in range(7):
+        policy.reset(1)
         single = policy(obs[i])
         assert single.shape == (1,)
         np.testing.assert_array_equal(batch[i], single)
