@@ -35,6 +35,7 @@ from tether_env.dynamics.lanes import (
     R_MID,
     R_SN,
     R_TARGET,
+    R_TARGET_C,
     R_TENSION,
     R_TIME,
     R_W2,
@@ -82,6 +83,7 @@ from tether_env.dynamics.layout import (
     LN_TA,
     LN_WREL,
     LUMPED_BLOCK,
+    N_EVENTS,
     N_LANE,
     N_PARAM,
     P_AW,
@@ -764,15 +766,82 @@ def _write_back(ys, times, e, y_all, t_all, f):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
+def _lane_lags(ys, pc, lane, dt, w):
+    """`_actuators_at` of every column over dt / 2 (rows R_HALF..) and dt (rows R_END..):
+    the exponential lag in one loop over the block (vectorised), the ram on its rate limit
+    (`_lag`'s other branch) in another."""
+    for e in range(w):
+        ds, dc = lane[R_DECAY_S, e], lane[R_DECAY_C, e]
+        err_s = lane[R_TARGET, e] - ys[Y_STROKE, e]
+        err_c = lane[R_TARGET_C, e] - ys[Y_DAMPER, e]
+        lane[R_HALF, e] = lane[R_TARGET, e] - err_s * ds
+        lane[R_END, e] = lane[R_TARGET, e] - err_s * (ds * ds)
+        lane[R_HALF + 1, e] = lane[R_TARGET_C, e] - err_c * dc
+        lane[R_END + 1, e] = lane[R_TARGET_C, e] - err_c * (dc * dc)
+    for e in range(w):
+        tau, rate = pc[P_TAU_S, e], pc[P_RATE, e]
+        s0, target = ys[Y_STROKE, e], lane[R_TARGET, e]
+        if abs(target - s0) > rate * tau:
+            ds = lane[R_DECAY_S, e]
+            lane[R_HALF, e] = _lag(s0, target, tau, rate, 0.5 * dt, ds)
+            lane[R_END, e] = _lag(s0, target, tau, rate, dt, ds * ds)
+        tau_c, c0, target_c = pc[P_TAU_C, e], ys[Y_DAMPER, e], lane[R_TARGET_C, e]
+        if abs(target_c - c0) > math.inf * tau_c:
+            dc = lane[R_DECAY_C, e]
+            lane[R_HALF + 1, e] = _lag(c0, target_c, tau_c, math.inf, 0.5 * dt, dc)
+            lane[R_END + 1, e] = _lag(c0, target_c, tau_c, math.inf, dt, dc * dc)
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
+def _lane_events(ys, pc, lane, ev, dt, w):
+    """`_update_events` (elastic tether) and `_add_energy` of every live column after a
+    step that starts with the anchor tension lane[R_TENSION] and ends with the actuator
+    states in rows R_END..; ev (N_EVENTS, W) the block's events by column. One loop of
+    selects over the block."""
+    for e in range(w):
+        live = lane[R_ALIVE, e] != 0.0
+        tension = lane[R_TENSION, e]
+        t_min, t_max = ev[E_TMIN, e], ev[E_TMAX, e]
+        first, clock = ev[E_FIRST_SLACK, e], ev[E_CLOCK, e]
+        slack_t, n_slack = ev[E_SLACK_TIME, e], ev[E_SLACK_EVENTS, e]
+        was, since, snap = ev[E_WAS_SLACK, e], ev[E_SINCE_SLACK, e], ev[E_SNAP_MAX, e]
+        slack = tension <= 0.0
+        new_first = clock if slack and first < 0.0 else first
+        new_slack_t = slack_t + dt if slack else slack_t
+        new_n = n_slack + 1.0 if slack and was == 0.0 else n_slack
+        new_was = 1.0 if slack else (0.0 if was > 0.0 else was)
+        snapping = not slack and n_slack > 0.0 and since < SNAP_WINDOW
+        new_snap = max(snap, tension) if snapping else snap
+        new_since = 0.0 if slack else since + dt
+        c_mean = lane[R_TARGET_C, e] + (ys[Y_DAMPER, e] - lane[R_END + 1, e]) * pc[
+            P_TAU_C, e] / dt
+        energy = ev[E_DAMPER_ENERGY, e] + max(c_mean, 0.0) * lane[R_W2, e] * dt
+        work = ev[E_RAM_WORK, e] + max(-tension * (lane[R_END, e] - ys[Y_STROKE, e]), 0.0)
+        ev[E_TMIN, e] = min(t_min, tension) if live else t_min
+        ev[E_TMAX, e] = max(t_max, tension) if live else t_max
+        ev[E_FIRST_SLACK, e] = new_first if live else first
+        ev[E_SLACK_TIME, e] = new_slack_t if live else slack_t
+        ev[E_SLACK_EVENTS, e] = new_n if live else n_slack
+        ev[E_WAS_SLACK, e] = new_was if live else was
+        ev[E_SNAP_MAX, e] = new_snap if live else snap
+        ev[E_SINCE_SLACK, e] = new_since if live else since
+        ev[E_CLOCK, e] = clock + dt if live else clock
+        ev[E_DAMPER_ENERGY, e] = energy if live else ev[E_DAMPER_ENERGY, e]
+        ev[E_RAM_WORK, e] = work if live else ev[E_RAM_WORK, e]
+
+
+@njit(cache=True, _nrt=False, error_model="numpy")
 def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps,
-                   rec, rec_every, events, out, ys, acc, tmp, k, pc, lane):
+                   rec, rec_every, events, out, ys, acc, tmp, k, pc, lane, ev):
     """RK4 steps of the floaters e0 .. e0 + W - 1 on an elastic massless tether without
     hull strips, together in SIMD lanes (`lanes.stage`; W = ys.shape[1]): the steps of
     `_advance_one`, with the states held by column (ys, acc, tmp, k (ny, W)), the
-    parameter rows in pc (N_PARAM, W) and per-floater scratch in lane (N_SCRATCH, W, rows
-    lanes.R_*). A floater whose state turns non-finite or capsizes is written back, flagged
-    and left behind. A non-empty out (n, 5) receives the channels after the last step (as
-    `observe`), from one more stage while the block is at hand."""
+    parameter rows in pc (N_PARAM, W), the events in ev (N_EVENTS, W) and per-floater
+    scratch in lane (N_SCRATCH, W, rows lanes.R_*). The wave forces are interpolated
+    once per distinct stage time (11 times in 5 steps, not 20). A floater whose state
+    turns non-finite or capsizes is written back, flagged and left behind. A non-empty out
+    (n, 5) receives the channels after the last step (as `observe`), from one more stage
+    while the block is at hand."""
     ny, w = ys.shape
     n_rec = rec.shape[1]
     hydro = flags[1]
@@ -780,27 +849,22 @@ def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
     _load_lanes(e0, y_all, t_all, p_all, cmd, dt, ys, pc, lane)
     n_alive = 0
     for e in range(w):
-        lane[R_ALIVE, e] = 0.0 if events[e0 + e, E_NONFINITE] > 0.0 else 1.0
+        for i in range(N_EVENTS):
+            ev[i, e] = events[e0 + e, i]
+        lane[R_ALIVE, e] = 0.0 if ev[E_NONFINITE, e] > 0.0 else 1.0
         n_alive += int(lane[R_ALIVE, e])
+    cached = False  # rows R_EX.. hold the forces at the columns' clocks
     for step in range(n_steps):
         if n_alive == 0:
             break
-        record = rec_every > 0 and step % rec_every == 0 and step // rec_every < n_rec
-        stage(ys, R_TIME, e0, tables, dte, pc, shared, hydro, k, lane, w)
-        for e in range(w):
-            if lane[R_ALIVE, e] == 0.0:
-                continue
-            f = e0 + e
-            p = p_all[f]
-            tension = lane[R_TENSION, e]
-            if record:
-                _record(rec, f, step // rec_every, ys[:, e], tension, _lane_angle(ys, pc, lane, e))
-            _update_events(events[f], tension, dt, False)
-            ds, dc = lane[R_DECAY_S, e], lane[R_DECAY_C, e]
-            _actuators_at(ys[:, e], cmd[f, 0], cmd[f, 1], p, 0.5 * dt, ds, dc, half[:, e])
-            _actuators_at(ys[:, e], cmd[f, 0], cmd[f, 1], p, dt, ds * ds, dc * dc, end[:, e])
-            _add_energy(events[f], p, cmd[f, 1], ys[Y_DAMPER, e], end[1, e], lane[R_W2, e],
-                        tension, end[0, e] - ys[Y_STROKE, e], dt)
+        stage(ys, R_TIME, e0, tables, dte, pc, shared, hydro, k, lane, w, not cached)
+        if rec_every > 0 and step % rec_every == 0 and step // rec_every < n_rec:
+            for e in range(w):
+                if lane[R_ALIVE, e] != 0.0:
+                    _record(rec, e0 + e, step // rec_every, ys[:, e], lane[R_TENSION, e],
+                            _lane_angle(ys, pc, lane, e))
+        _lane_lags(ys, pc, lane, dt, w)
+        _lane_events(ys, pc, lane, ev, dt, w)
         for i in range(ny):
             for e in range(w):
                 acc[i, e] = k[i, e]
@@ -808,14 +872,14 @@ def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
         for e in range(w):
             tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = half[0, e], half[1, e]
             lane[R_MID, e] = lane[R_TIME, e] + 0.5 * dt
-        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w)
+        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w, True)
         for i in range(ny):
             for e in range(w):
                 acc[i, e] = acc[i, e] + 2.0 * k[i, e]
                 tmp[i, e] = ys[i, e] + 0.5 * dt * k[i, e]
         for e in range(w):
             tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = half[0, e], half[1, e]
-        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w)
+        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w, False)
         for i in range(ny):
             for e in range(w):
                 acc[i, e] = acc[i, e] + 2.0 * k[i, e]
@@ -823,7 +887,8 @@ def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
         for e in range(w):
             tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = end[0, e], end[1, e]
             lane[R_MID, e] = lane[R_TIME, e] + dt
-        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w)
+        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w, True)
+        cached = True  # the clock moves on by the same sum: R_TIME + dt
         for e in range(w):
             lane[R_MID, e] = 0.0  # the sum of the new states: finite or not
         for i in range(ny):
@@ -836,23 +901,25 @@ def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
             ys[Y_STROKE, e], ys[Y_DAMPER, e] = end[0, e], end[1, e]
             lane[R_TIME, e] += dt
             if not math.isfinite(lane[R_MID, e]) or abs(ys[2, e]) > MAX_PITCH:
-                events[e0 + e, E_NONFINITE] = 1.0
+                ev[E_NONFINITE, e] = 1.0
                 lane[R_ALIVE, e] = 0.0
                 n_alive -= 1
                 _write_back(ys, lane[R_TIME], e, y_all, t_all, e0 + e)
     for e in range(w):
         if lane[R_ALIVE, e] > 0.0:
             _write_back(ys, lane[R_TIME], e, y_all, t_all, e0 + e)
+        for i in range(N_EVENTS):
+            events[e0 + e, i] = ev[i, e]
     if out.shape[0] > 0:
-        _lane_channels(e0, ys, tables, dte, pc, shared, hydro, k, lane, out)
+        _lane_channels(e0, ys, tables, dte, pc, shared, hydro, k, lane, out, not cached)
 
 
 @njit(cache=True, _nrt=False)
-def _lane_channels(e0, ys, tables, dte, pc, shared, hydro, dys, lane, out):
+def _lane_channels(e0, ys, tables, dte, pc, shared, hydro, dys, lane, out, fresh):
     """The channels (pitch, surge, heave, tether angle, tension) of a block's columns at
-    their clocks -> rows e0.. of out (dys: scratch)."""
+    their clocks -> rows e0.. of out (dys: scratch; fresh as `lanes.stage`)."""
     w = ys.shape[1]
-    stage(ys, R_TIME, e0, tables, dte, pc, shared, hydro, dys, lane, w)
+    stage(ys, R_TIME, e0, tables, dte, pc, shared, hydro, dys, lane, w, fresh)
     for e in range(w):
         f = e0 + e
         out[f, C_PITCH] = ys[2, e]
@@ -865,7 +932,7 @@ def _lane_channels(e0, ys, tables, dte, pc, shared, hydro, dys, lane, out):
 @njit(cache=True, _nrt=False)
 def _load_lanes(e0, y_all, t_all, p_all, cmd, dt, ys, pc, lane):
     """A block's columns from the floaters' rows: states, parameters, clocks, the actuator
-    lags' decays over dt / 2 and the ram's stroke command within its limit."""
+    lags' decays over dt / 2 and the actuators' commands within their limits."""
     ny, w = ys.shape
     for e in range(w):
         f = e0 + e
@@ -877,6 +944,7 @@ def _load_lanes(e0, y_all, t_all, p_all, cmd, dt, ys, pc, lane):
         lane[R_DECAY_S, e] = math.exp(-0.5 * dt / p_all[f, P_TAU_S])
         lane[R_DECAY_C, e] = math.exp(-0.5 * dt / p_all[f, P_TAU_C])
         lane[R_TARGET, e] = _stroke_target(cmd[f, 0], p_all[f])
+        lane[R_TARGET_C, e] = _damper_target(cmd[f, 1], p_all[f])
 
 
 @njit(cache=True, _nrt=False)
@@ -897,7 +965,7 @@ def _run_lanes(b, width, y_all, t_all, p_all, tables, dte, cmd, shared, flags, d
     _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps,
                    rec, rec_every, events, out, np.empty((ny, w)), np.empty((ny, w)),
                    np.empty((ny, w)), np.empty((ny, w)), np.empty((N_PARAM, w)),
-                   np.empty((N_SCRATCH, w)))
+                   np.empty((N_SCRATCH, w)), np.empty((N_EVENTS, w)))
 
 
 @njit(cache=True)
@@ -1001,7 +1069,7 @@ def _observe_lanes(e0, w, y_all, t_all, p_all, tables, dte, cmd, shared, flags, 
     ys, dys, pc = np.empty((ny, w)), np.empty((ny, w)), np.empty((N_PARAM, w))
     lane = np.empty((N_SCRATCH, w))
     _load_lanes(e0, y_all, t_all, p_all, cmd, 1.0, ys, pc, lane)
-    _lane_channels(e0, ys, tables, dte, pc, shared, flags[1], dys, lane, out)
+    _lane_channels(e0, ys, tables, dte, pc, shared, flags[1], dys, lane, out, True)
 
 
 @njit(cache=True, parallel=True)

@@ -56,7 +56,9 @@ R_Q = 13  # 3 rows: generalised force without the tether (N, N, N m)
 R_FB, R_MHS, R_D, R_TN, R_VOL, R_MOM, R_IW = range(16, 23)  # buoyancy N, its moment N m;
 # draft along the axis m, tan(theta); volume m^3, its moment m^4, waterline inertia m^4
 R_TARGET = 23  # m, the ram's stroke command within its stroke limit
-N_SCRATCH = 24
+R_TARGET_C = 24  # N m s/rad, the damper's coefficient command within [0, c_max]
+R_EX = 25  # 3 rows: the wave forces (N, N, N m) at the time of the last fresh stage
+N_SCRATCH = 28
 
 # Taylor coefficients: sin to x^23, cos to x^24; the first term left out is below 1e-20 at
 # |x| = 1.2, so the sums are exact to round-off there.
@@ -100,7 +102,7 @@ def _trig(ys, lane, w):
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _excitation(tables, e0, lane, t_row, dte, w):
-    """Rows R_Q.. <- the Catmull-Rom interpolated wave forces of every column (as
+    """Rows R_EX.. <- the Catmull-Rom interpolated wave forces of every column (as
     `kernel.excitation_at`) at its time lane[t_row]."""
     n = tables.shape[1]
     for e in range(w):
@@ -118,7 +120,7 @@ def _excitation(tables, e0, lane, t_row, dte, w):
         w2 = -1.5 * f3 + 2.0 * f2 + 0.5 * f
         w3 = 0.5 * f3 - 0.5 * f2
         for c in range(3):
-            lane[R_Q + c, e] = (w0 * tables[e0 + e, j0, c] + w1 * tables[e0 + e, j1, c]
+            lane[R_EX + c, e] = (w0 * tables[e0 + e, j0, c] + w1 * tables[e0 + e, j1, c]
                                 + w2 * tables[e0 + e, j2, c] + w3 * tables[e0 + e, j3, c])
 
 
@@ -166,19 +168,19 @@ def _buoyancy(ys, pc, lane, zb, area, inertia, mode, w):
 
 @njit(cache=True, _nrt=False, error_model="numpy")
 def _hull(ys, pc, lane, dys, w):
-    """Positions' rates; wave forces plus buoyancy less weight less linear damping into
-    rows R_Q.."""
+    """Positions' rates; wave forces (rows R_EX..) plus buoyancy less weight less linear
+    damping into rows R_Q.."""
     for e in range(w):
         dys[0, e], dys[1, e], dys[2, e] = ys[3, e], ys[4, e], ys[5, e]
         dys[Y_STROKE, e] = 0.0  # the caller integrates the actuator lags exactly
         dys[Y_DAMPER, e] = 0.0
     for e in range(w):
         vx, vz, vth = ys[3, e], ys[4, e], ys[5, e]
-        lane[R_Q, e] = lane[R_Q, e] - (pc[P_DAMP, e] * vx + pc[P_DAMP + 1, e] * vz
+        lane[R_Q, e] = lane[R_EX, e] - (pc[P_DAMP, e] * vx + pc[P_DAMP + 1, e] * vz
                                        + pc[P_DAMP + 2, e] * vth)
-        lane[R_Q + 1, e] = lane[R_Q + 1, e] + lane[R_FB, e] - pc[P_WEIGHT, e] - (
+        lane[R_Q + 1, e] = lane[R_EX + 1, e] + lane[R_FB, e] - pc[P_WEIGHT, e] - (
             pc[P_DAMP + 3, e] * vx + pc[P_DAMP + 4, e] * vz + pc[P_DAMP + 5, e] * vth)
-        lane[R_Q + 2, e] = lane[R_Q + 2, e] + lane[R_MHS, e] - (
+        lane[R_Q + 2, e] = lane[R_EX + 2, e] + lane[R_MHS, e] - (
             pc[P_DAMP + 6, e] * vx + pc[P_DAMP + 7, e] * vz + pc[P_DAMP + 8, e] * vth)
 
 
@@ -247,15 +249,20 @@ def _tether(ys, pc, lane, dys, w):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def stage(ys, t_row, e0, tables, dte, pc, shared, hydro, dys, lane, w):
+def stage(ys, t_row, e0, tables, dte, pc, shared, hydro, dys, lane, w, fresh):
     """dys/dt of the block's w columns at the times in lane[t_row] (kernel.rhs, elastic
     tether, no hull strips), with the anchor tension (N) into lane[R_TENSION] and the
     squared rotation rate across the keel damper (rad^2/s^2) into lane[R_W2].
 
+    fresh: interpolate the wave forces; False reuses rows R_EX.. of the last fresh stage,
+    for a stage at the same times (RK4's second and third stages, a step's first stage
+    and the last one of the step before: the same operations give the same times).
+
     ys, dys (ny, W) by column; pc (N_PARAM, W) the parameter rows; lane (N_SCRATCH, W) with
     the stroke command in R_TARGET."""
     _trig(ys, lane, w)
-    _excitation(tables, e0, lane, t_row, dte, w)
+    if fresh:
+        _excitation(tables, e0, lane, t_row, dte, w)
     _buoyancy(ys, pc, lane, shared[0], shared[1], shared[2], hydro, w)
     _hull(ys, pc, lane, dys, w)
     _radiation(ys, lane, dys, shared[5], shared[6], shared[7], shared[8], w)
