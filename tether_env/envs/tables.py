@@ -47,14 +47,12 @@ def _block(omega, phase, c_re, c_im, n, t0, dt, g0, ramp, out):
     """out[k, j] = r(t_g) Re sum_{i < n} (c_re + i c_im)[j, i] e^{-i (omega_i t_g + phase_i)}
     for t_g = t0 + g dt, g = g0 + k.
 
-    The phasors of up to BLOCK rows at a time are rotated first, then the rows are summed
-    together (so the loops run over components, or rows, as vector instructions); each
-    row's sum still runs over the components in order, so the values are those of the row
-    by row evaluation."""
-    zr = np.empty((n, CHUNK))
-    zi = np.empty((n, CHUNK))
-    rot_r = np.empty((CHUNK, n))  # the phasors row by row: rotated as vectors over components
-    rot_i = np.empty((CHUNK, n))
+    The phasors of up to CHUNK rows at a time are rotated as vectors over the components
+    and stored by component (z[i, q]); the rows' sums then run as vectors over the rows,
+    every output column j in one pass over the components. Each row's sum still runs over
+    the components in order, so the values are those of the row by row evaluation."""
+    zr = np.zeros((n, CHUNK))  # zeros: the columns past a short chunk stay finite
+    zi = np.zeros((n, CHUNK))
     wr = np.empty(n)
     wi = np.empty(n)
     cr = np.empty(n)
@@ -74,26 +72,21 @@ def _block(omega, phase, c_re, c_im, n, t0, dt, g0, ramp, out):
                 a = omega[i] * (t0 + g * dt) + phase[i]
                 cr[i] = math.cos(a)
                 ci[i] = -math.sin(a)
-        for i in range(n):
-            rot_r[0, i], rot_i[0, i] = cr[i], ci[i]
-        for q in range(1, rows):
+        for q in range(rows):  # after the last row: the next chunk's first phasor
             for i in range(n):
-                rot_r[q, i] = rot_r[q - 1, i] * wr[i] - rot_i[q - 1, i] * wi[i]
-                rot_i[q, i] = rot_r[q - 1, i] * wi[i] + rot_i[q - 1, i] * wr[i]
-        for i in range(n):
-            last_r, last_i = rot_r[rows - 1, i], rot_i[rows - 1, i]
-            cr[i] = last_r * wr[i] - last_i * wi[i]  # the next row's phasor
-            ci[i] = last_r * wi[i] + last_i * wr[i]
-        for i in range(n):
-            for q in range(rows):
-                zr[i, q] = rot_r[q, i]
-                zi[i, q] = rot_i[q, i]
+                zr[i, q] = cr[i]
+                zi[i, q] = ci[i]
+            for i in range(n):
+                x_r, x_i = cr[i], ci[i]
+                cr[i] = x_r * wr[i] - x_i * wi[i]
+                ci[i] = x_r * wi[i] + x_i * wr[i]
         for j in range(m):
-            for q in range(rows):
+            for q in range(CHUNK):
                 acc[j, q] = 0.0
-            for i in range(n):
+        for i in range(n):
+            for j in range(m):
                 a_re, a_im = c_re[j, i], c_im[j, i]
-                for q in range(rows):
+                for q in range(CHUNK):
                     acc[j, q] += a_re * zr[i, q] - a_im * zi[i, q]
         for q in range(rows):
             r[q] = _ramp(t0 + (g + q) * dt, ramp)
