@@ -60,8 +60,8 @@ def main(n: int) -> None:
         t0 = lap("actions", t0)
         b._refill()
         t0 = lap("wave tables (blocks synthesised as the episode runs)", t0)
-        b.sim.advance(b.substeps)
-        t0 = lap("kernel: advance one control step", t0)
+        ch = b.sim.advance_observed(b.substeps, b._channels)
+        t0 = lap("kernel: one control step and the observation's stage", t0)
         out = np.empty(n), np.empty((3, n)), np.empty(n, bool), np.empty(n, bool)
         shell.finish_step(b.sim.y, b.sim.events, b._effort, b._clipped, b.steps, b.horizon,
                           b.termination, s.max_pitch, s.pitch_scale, s.action_cost,
@@ -69,8 +69,6 @@ def main(n: int) -> None:
                           tr.squares, tr.sums, tr.counts, tr.sum_sq, tr.max_abs, tr.clipped,
                           tr.returns)
         t0 = lap("ends, rewards, episode metrics", t0)
-        ch = b.sim.observe()
-        t0 = lap("kernel: observe (tension, tether angle)", t0)
         shell.raw_channels(b.sim.y, ch, b._eta, b.steps, b._k0, b.horizon + 1, RATE_DT,
                            b._raw)
         b.sensors.measure(b._raw, b.pretension, None)

@@ -112,31 +112,3 @@ def test_reset_many_equals_one_reset_each():
         np.testing.assert_array_equal(getattr(a.sim, name), getattr(b.sim, name))
     np.testing.assert_array_equal(a._eta, b._eta)
     np.testing.assert_array_equal(a.tracker.sections, b.tracker.sections)
-
-
-def test_parallel_finish_step_gives_the_serial_values(monkeypatch):
-    """The vector env's step with finish_step shared among threads (forced from 1 member)
-    equals the serial one in every output and episode statistic, across the horizon."""
-    from tether_env.envs import shell
-
-    def run(threshold):
-        monkeypatch.setattr(shell, "PARALLEL_MEMBERS", threshold)
-        b = FloaterBatch(EnvSettings(floater="spm", control="damper"), 40)
-        b.set_horizon(50)
-        b.reset_many(np.arange(40), [np.random.default_rng(i) for i in range(40)],
-                     [b.options({"sea": {"kind": "regular", "omega": 9.6,
-                                         "amplitude": 0.01 + 0.0008 * i}})
-                      for i in range(40)])
-        rng = np.random.default_rng(3)
-        out = []
-        for _ in range(120):
-            r, terms, term, trunc = b.step(rng.uniform(-1.2, 1.2, (40, 1)))
-            out += [r, *terms.values(), term, trunc]
-        t = b.tracker
-        return out + [b.termination, b.steps, t.sums, t.counts, t.sum_sq, t.max_abs,
-                      t.clipped, t.returns, t.squares]
-
-    serial, parallel = run(1 << 30), run(1)
-    assert serial[6 * 49 + 5].all() and not serial[6 * 48 + 5].any()  # truncated at 50
-    for a, c in zip(serial, parallel, strict=True):
-        np.testing.assert_array_equal(a, c)

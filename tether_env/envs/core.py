@@ -257,9 +257,7 @@ class FloaterBatch:
         else:
             rewards, terms = np.empty(n), np.empty((3, n))
             terminated, truncated = np.empty(n, bool), np.empty(n, bool)
-        finish = shell.finish_step_parallel if n >= shell.PARALLEL_MEMBERS else \
-            shell.finish_step
-        most = finish(
+        most = shell.finish_step(
             self.sim.y, self.sim.events, self._effort, self._clipped, self.steps,
             self.horizon, self.termination, s.max_pitch, s.pitch_scale, s.action_cost,
             self.worst_step, self.breaking_load, rewards, terms, terminated, truncated,

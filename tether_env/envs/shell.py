@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange, types
+from numba import njit, types
 from numba.experimental import structref
 
 from tether_env.analysis.online import track_one
@@ -89,37 +89,6 @@ def _failure(y, ev, max_pitch, breaking_load):
 
 
 @njit(cache=True)
-def _finish_member(e, y, ev, effort, clipped, steps, horizon, termination, max_pitch,
-                   pitch_scale, action_cost, worst_step, breaking_load, rewards, terms,
-                   terminated, truncated, sections, state, squares, sums, counts, sum_sq,
-                   max_abs, n_clipped, returns):
-    """`finish_step` of member e; returns its sample count."""
-    steps[e] += 1
-    reason = _failure(y[e], ev[e], max_pitch, breaking_load)
-    failed = reason > 0 and termination[e] == 0
-    if failed:
-        termination[e] = reason
-    terminated[e] = failed
-    trunc = steps[e] >= horizon and not failed
-    if trunc:
-        termination[e] = TIME_LIMIT
-    truncated[e] = trunc
-    th = y[e, Y_TH]
-    pitch = max_pitch if math.isnan(th) else min(max(th, -max_pitch), max_pitch)
-    cost = 0.0
-    for j in range(effort.shape[1]):
-        cost += effort[e, j] ** 2
-    terms[0, e] = -((pitch / pitch_scale) ** 2)
-    terms[1, e] = -action_cost * cost
-    terms[2, e] = -worst_step * max(horizon - steps[e], 0) if failed else 0.0
-    rewards[e] = terms[0, e] + terms[1, e] + terms[2, e]
-    track_one(e, pitch, sections, state, squares, sums, counts, sum_sq, max_abs)
-    returns[e] += rewards[e]
-    n_clipped[e] += clipped[e]
-    return counts[e]
-
-
-@njit(cache=True)
 def finish_step(y, ev, effort, clipped, steps, horizon, termination, max_pitch, pitch_scale,
                 action_cost, worst_step, breaking_load, rewards, terms, terminated, truncated,
                 sections, state, squares, sums, counts, sum_sq, max_abs, n_clipped, returns):
@@ -127,32 +96,33 @@ def finish_step(y, ev, effort, clipped, steps, horizon, termination, max_pitch, 
     into termination; truncated: at the horizon), reward terms (3, n) = (pitch, effort,
     terminal) and rewards (n,), and the episode statistics (metrics.EpisodeTracker's arrays).
     Returns the largest sample count, so the caller can grow `squares` in time."""
+    n = y.shape[0]
     most = 0
-    for e in range(y.shape[0]):
-        most = max(most, _finish_member(
-            e, y, ev, effort, clipped, steps, horizon, termination, max_pitch, pitch_scale,
-            action_cost, worst_step, breaking_load, rewards, terms, terminated, truncated,
-            sections, state, squares, sums, counts, sum_sq, max_abs, n_clipped, returns))
+    for e in range(n):
+        steps[e] += 1
+        reason = _failure(y[e], ev[e], max_pitch, breaking_load)
+        failed = reason > 0 and termination[e] == 0
+        if failed:
+            termination[e] = reason
+        terminated[e] = failed
+        trunc = steps[e] >= horizon and not failed
+        if trunc:
+            termination[e] = TIME_LIMIT
+        truncated[e] = trunc
+        th = y[e, Y_TH]
+        pitch = max_pitch if math.isnan(th) else min(max(th, -max_pitch), max_pitch)
+        cost = 0.0
+        for j in range(effort.shape[1]):
+            cost += effort[e, j] ** 2
+        terms[0, e] = -((pitch / pitch_scale) ** 2)
+        terms[1, e] = -action_cost * cost
+        terms[2, e] = -worst_step * max(horizon - steps[e], 0) if failed else 0.0
+        rewards[e] = terms[0, e] + terms[1, e] + terms[2, e]
+        track_one(e, pitch, sections, state, squares, sums, counts, sum_sq, max_abs)
+        returns[e] += rewards[e]
+        n_clipped[e] += clipped[e]
+        most = max(most, counts[e])
     return most
-
-
-@njit(cache=True, parallel=True)
-def finish_step_parallel(y, ev, effort, clipped, steps, horizon, termination, max_pitch,
-                         pitch_scale, action_cost, worst_step, breaking_load, rewards, terms,
-                         terminated, truncated, sections, state, squares, sums, counts,
-                         sum_sq, max_abs, n_clipped, returns):
-    """`finish_step` with the members shared among the threads (the same values: every
-    member's work is its own)."""
-    most = 0
-    for e in prange(y.shape[0]):
-        most = max(most, _finish_member(
-            e, y, ev, effort, clipped, steps, horizon, termination, max_pitch, pitch_scale,
-            action_cost, worst_step, breaking_load, rewards, terms, terminated, truncated,
-            sections, state, squares, sums, counts, sum_sq, max_abs, n_clipped, returns))
-    return most
-
-
-PARALLEL_MEMBERS = 1024  # members from which the vector env's finish_step uses both threads
 
 
 @njit(cache=True)
