@@ -165,9 +165,11 @@ def file_hash(path: Path) -> str:
 
 def training_hash(config_dict: dict) -> str:
     """Hash of what a training run is made of: the config without its length
-    (total_timesteps), checkpoint spacing, source file and benchmark settings."""
+    (total_timesteps), checkpoint spacing, source file, benchmark and validation settings
+    (neither changes what is trained)."""
     keep = {k: v for k, v in config_dict.items()
-            if k not in ("total_timesteps", "checkpoint_every", "source", "benchmark")}
+            if k not in ("total_timesteps", "checkpoint_every", "source", "benchmark",
+                         "validation")}
     text = json.dumps(keep, sort_keys=True, default=list)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 

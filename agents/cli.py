@@ -26,6 +26,11 @@ def _progress(message: str) -> None:
     sys.stderr.flush()
 
 
+def _raw_stderr(text: str) -> None:
+    sys.stderr.write(text)
+    sys.stderr.flush()
+
+
 def _config(args):
     from agents.config import load_config
 
@@ -39,13 +44,16 @@ def _config(args):
 
 def _train_payload(result) -> dict:
     from agents.train import UNITS
+    from agents.validation import UNITS as CURVE_UNITS
 
     return {"model": str(result.model_path),
             "vecnormalize": str(result.vecnormalize_path) if result.vecnormalize_path else None,
             "log": str(result.log_path), "timesteps": result.timesteps,
             "wall_time": result.wall_time, "episodes": result.episodes,
             "final_mean_return": result.final_mean_return,
-            "units": {**UNITS, "wall_time": "s", "final_mean_return": "reward per episode"}}
+            "validation": result.validation, "validation_baselines": result.validation_baselines,
+            "units": {**UNITS, "wall_time": "s", "final_mean_return": "reward per episode",
+                      "validation": CURVE_UNITS}}
 
 
 def _model_path(args, out: Path) -> Path | None:
@@ -90,7 +98,8 @@ def _train(cfg, args):
     from agents.train import TrainingInterrupted, train
 
     try:
-        return train(cfg, args.out, progress=_progress, resume=args.resume)
+        return train(cfg, args.out, progress=_progress, resume=args.resume,
+                     line_writer=_raw_stderr, tty=sys.stderr.isatty())
     except TrainingInterrupted as exc:
         sys.stderr.write(f"{PROG}: {exc}\n")
         raise SystemExit(exc.exit_code) from None
@@ -196,20 +205,32 @@ def cmd_report(args) -> None:
 
 
 def cmd_run(args) -> None:
-    from agents.benchmark import run_benchmark
-    from agents.report import write_report
+    """Train from scratch (or --resume), benchmark on the config's suite restricted to the
+    trained id (the model and the id's tuned baselines), write the suite report with the
+    learning curve appended (`agents.mainjob`)."""
+    import time
+
+    from agents import mainjob
 
     cfg = _config(args)
     require("stable_baselines3", "train", "tether-agents run")
     out = Path(args.out)
+    t0 = time.perf_counter()
     trained = _train(cfg, args)
-    payload = run_benchmark(cfg, out, model_path=trained.model_path, progress=_progress)
-    report = write_report(out)
-    bench = _bench_payload(payload, out)
-    emit(args, {"train": _train_payload(trained), "results": bench["results"],
-                "report": report["report"], "figures": report["figures"],
-                "git_revision": payload["git_revision"], "units": bench["units"]},
-         _human_table(bench["results"]) + f"\nreport: {report['report']}")
+    t1 = time.perf_counter()
+    bench = mainjob.benchmark(cfg, out, trained.model_path, _progress)
+    t2 = time.perf_counter()
+    curve = mainjob.append_curve(out, trained)
+    report = bench["report"]
+    figures = list(report["figures"]) + ([curve] if curve else [])
+    payload = bench["payload"]
+    emit(args, {"train": _train_payload(trained), "suite": payload["suite"],
+                "results": payload["results"], "report": report["report"],
+                "figures": figures, "git_revision": payload.get("git_revision"),
+                "wall_time": {"train": t1 - t0, "benchmark_and_report": t2 - t1,
+                              "total": time.perf_counter() - t0},
+                "units": {"wall_time": "s"}},
+         _suite_table(payload["results"]) + f"\nreport: {report['report']}")
 
 
 def _policies_table(rows: list[dict]) -> str:
@@ -339,12 +360,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.set_defaults(func=cmd_tune)
 
-    p = sub.add_parser("run", help="train, benchmark and report: the main job")
+    p = sub.add_parser("run", help="train, benchmark on the config's suite (its id only) and "
+                       "report with the learning curve: the main job")
     common(p)
     p.add_argument("--timesteps", type=count("--timesteps"), metavar="N",
                    help="override total_timesteps")
-    p.add_argument("--episodes", type=count("--episodes"), metavar="N",
-                   help="override benchmark.episodes")
     add_resume(p)
     p.set_defaults(func=cmd_run)
     return parser

@@ -35,12 +35,14 @@ MAX_WIDTH = 4096
 LOG_STD_BOUND = 20.0  # |log std| of the Gaussian policy (actions live in [-1, 1])
 MAX_EPISODES = 65_536  # benchmark episodes, integrated together
 MAX_SERIES = 2**24  # benchmark episodes x control steps (three float64 series each)
+MAX_EVALUATIONS = 1000  # validation evaluations per run
+MAX_VALIDATION_CELLS = 4096  # validation seeds (episodes per case)
 MAX_PRETENSION = 3.0  # env.pretension_range, fraction of the nominal pretension
 COUNTS = {"total_timesteps": (1, MAX_TIMESTEPS), "n_envs": (1, MAX_ENVS), "seed": (0, MAX_SEED),
           "torch_threads": (1, MAX_THREADS), "checkpoint_every": (1, MAX_TIMESTEPS),
           "ppo.n_steps": (2, MAX_ROLLOUT), "ppo.batch_size": (2, MAX_ROLLOUT),
           "ppo.n_epochs": (1, MAX_EPOCHS), "benchmark.episodes": (1, MAX_EPISODES),
-          "benchmark.first_seed": (0, MAX_SEED)}
+          "benchmark.first_seed": (0, MAX_SEED), "validation.evaluations": (0, MAX_EVALUATIONS)}
 
 
 @dataclass(frozen=True)
@@ -72,6 +74,18 @@ class BenchmarkSettings:
     # first policy (Passive) shows the most sub-harmonic pitch
     representative: int = -1
     band: float = 0.25  # half-width of the sub-harmonic band around w1, fraction of w1
+    suite: str = "quick"  # the suite `tether-agents run` benchmarks the trained model on
+
+
+@dataclass(frozen=True)
+class ValidationSettings:
+    """The learning curve's fixed validation cells (`agents.validation`): evaluated
+    `evaluations` times over the run (and at its end) with the policy of that moment."""
+
+    suite: str = "quick"  # suite whose regular-wave tongue cells of the floater are used
+    cases: tuple[str, ...] = ()  # case names of that suite instead (elastic tether)
+    seeds: tuple[int, ...] = (7001, 7002)  # reset seeds, disjoint from the suite's
+    evaluations: int = 8  # evaluations during training (0: no validation)
 
 
 @dataclass(frozen=True)
@@ -86,6 +100,7 @@ class AgentConfig:
     checkpoint_every: int = 100_000  # timesteps between checkpoints
     ppo: PPOSettings = field(default_factory=PPOSettings)
     benchmark: BenchmarkSettings = field(default_factory=BenchmarkSettings)
+    validation: ValidationSettings = field(default_factory=ValidationSettings)
     env: dict = field(default_factory=dict)  # EnvSettings overrides
     source: str = ""  # file the config was loaded from
 
@@ -241,6 +256,12 @@ def validate(cfg: AgentConfig) -> None:
              f"{b.representative}")
     _within(b.band, 0, 0.5, s, "benchmark.band", lo_open=True)
     _within(b.first_seed, 0, MAX_SEED + 1 - b.episodes, s, "benchmark.first_seed")
+    v = cfg.validation
+    _within(v.evaluations, 0, MAX_EVALUATIONS, s, "validation.evaluations")
+    _within(len(v.seeds), 1 if v.evaluations else 0, MAX_VALIDATION_CELLS, s,
+            "validation.seeds (number of seeds)")
+    for k, seed in enumerate(v.seeds):
+        _within(seed, 0, MAX_SEED, s, f"validation.seeds[{k}]")
     env_spec(cfg)
     _check_episode_length(cfg)
 

@@ -4,8 +4,12 @@ Writes into `out_dir`: `model.zip` (+ `vecnormalize.pkl` when observations and r
 normalised, + the sidecar `model.json`), `checkpoints/model_N.zip` (+ `vecnormalize_N.pkl`,
 `model_N.json`) every `checkpoint_every` timesteps, on SIGINT / SIGTERM and (as
 `model_failed_N`) on failure, the log `train_log.csv` (one row per rollout, appended and
-fsync'd as it goes) and `train_summary.json`. Every file but the log is written atomically
-(see `agents.checkpoint` for the files of one saved model).
+fsync'd as it goes), the learning curve `validation.csv` (timesteps, mean score, reduction
+and energy of the deterministic policy on the validation cells, `agents.validation`: at
+the start, every total / `validation.evaluations` timesteps and at the end), with
+`validation.json` (the cells and the tuned baselines' scores on them), and
+`train_summary.json`. Progress: one line (`agents.progress.ProgressLine`). Every file but
+the logs is written atomically (see `agents.checkpoint` for the files of one saved model).
 
 Interruption: SIGINT (Ctrl-C) and SIGTERM set a flag that the training callback checks at
 every environment step; training stops at that step, a checkpoint of the model (policy,
@@ -54,6 +58,8 @@ VECNORMALIZE = "vecnormalize.pkl"
 LOG = "train_log.csv"
 SUMMARY = "train_summary.json"
 CHECKPOINTS = "checkpoints"
+VALIDATION = "validation.csv"
+VALIDATION_INFO = "validation.json"
 LOG_COLUMNS = ("timesteps", "episodes", "mean_return", "mean_return_last100", "wall_time_s")
 UNITS = {"timesteps": "control steps (all envs)", "mean_return": "reward per episode",
          "wall_time_s": "s"}
@@ -69,6 +75,8 @@ class TrainResult:
     wall_time: float  # s
     episodes: int
     final_mean_return: float | None  # mean of the last (up to) 100 training episodes
+    validation: list[dict] | None = None  # the learning curve's rows (validation.COLUMNS)
+    validation_baselines: dict | None = None  # {baseline: its scores on the same cells}
 
 
 class TrainingInterrupted(Exception):
@@ -135,8 +143,54 @@ def make_training_env(config: AgentConfig, stats: Path | None = None):
     return norm
 
 
-def _callback(config: AgentConfig, out: Path, progress: Callable[[str], None] | None,
-              start: Progress, stop: StopFlag, identity: dict):
+class Curve:
+    """The learning curve: the validation set, its rows (kept across a resume) and the
+    timesteps of the next evaluation."""
+
+    def __init__(self, config: AgentConfig, out: Path, timesteps: int, say):
+        from agents.validation import COLUMNS, ValidationSet
+
+        v = config.validation
+        say(f"train: validation cells of {v.suite} (passive and the tuned baselines)")
+        self.set = ValidationSet(config.env_id, v.suite, v.seeds, v.cases,
+                                 env_settings(config).observations)
+        self.baselines = self.set.baselines()
+        write_json(out / VALIDATION_INFO, {**self.set.describe(), "suite": v.suite,
+                                           "baselines": self.baselines})
+        self.path, self.columns = out / VALIDATION, COLUMNS
+        prepare_log(self.path, timesteps, say, COLUMNS)
+        self.rows = [dict(zip(COLUMNS, (int(r[0]), *map(float, r[1:])), strict=True))
+                     for r in list(csv.reader(io.StringIO(read_text(self.path))))[1:]]
+        self.every = config.total_timesteps / v.evaluations
+        self.next = self._after(timesteps - 1 if not self.rows else timesteps)
+
+    def _after(self, timesteps: int) -> int:
+        """The first evaluation point (k * every) above `timesteps`."""
+        k = math.floor(timesteps / self.every) + 1 if timesteps >= 0 else 0
+        return int(round(k * self.every))
+
+    def evaluate(self, model, timesteps: int) -> dict:
+        from agents.validation import LivePolicy
+
+        result = {"timesteps": int(timesteps),
+                  **self.set.evaluate(LivePolicy(model, model.get_vec_normalize_env()))}
+        self.rows = [r for r in self.rows if r["timesteps"] < timesteps] + [result]
+        with open(self.path, "a", newline="") as file:
+            csv.writer(file).writerow([result["timesteps"], *(
+                f"{result[c]:.10g}" for c in self.columns[1:])])
+            file.flush()
+            os.fsync(file.fileno())
+        self.next = self._after(timesteps)
+        return result
+
+    def best_baseline(self) -> tuple[str, dict] | None:
+        if not self.baselines:
+            return None
+        return min(self.baselines.items(), key=lambda item: item[1]["score"])
+
+
+def _callback(config: AgentConfig, out: Path, line, start: Progress, stop: StopFlag,
+              identity: dict, curve: Curve | None):
     from stable_baselines3.common.callbacks import BaseCallback
 
     class LogAndCheckpoint(BaseCallback):
@@ -173,7 +227,19 @@ def _callback(config: AgentConfig, out: Path, progress: Callable[[str], None] | 
                 save_checkpoint(self.model, out, self.info())
                 while self.next_checkpoint <= self.num_timesteps:
                     self.next_checkpoint += config.checkpoint_every
+            note = None
+            if curve is not None and self.num_timesteps >= curve.next and \
+                    self.num_timesteps < config.total_timesteps:
+                note = _note(curve.evaluate(self.model, self.num_timesteps))
+            if line is not None:
+                line.update(self.num_timesteps, note)
             return True
+
+        def _on_training_start(self) -> None:
+            if curve is not None and curve.next <= self.num_timesteps:
+                note = _note(curve.evaluate(self.model, self.num_timesteps))
+                if line is not None:
+                    line.update(self.num_timesteps, note)
 
         def _on_rollout_end(self) -> None:
             self.episodes += len(self.returns)
@@ -184,16 +250,16 @@ def _callback(config: AgentConfig, out: Path, progress: Callable[[str], None] | 
                                                         else v) for v in row])
             self.file.flush()
             os.fsync(self.file.fileno())
-            if progress is not None:
-                last = "" if row[3] is None else f", mean return (last 100) {row[3]:.2f}"
-                progress(f"train: {self.num_timesteps}/{config.total_timesteps} steps, "
-                         f"{self.episodes} episodes{last}, {row[4]:.0f} s")
             self.returns = []
 
         def close(self) -> None:
             self.file.close()
 
     return LogAndCheckpoint()
+
+
+def _note(row: dict) -> str:
+    return f"validation score {row['score']:.3f} (reduction {row['reduction']:.2f})"
 
 
 def _mean(values) -> float | None:
@@ -253,28 +319,30 @@ def _identity(config: AgentConfig) -> dict:
     """Sidecar fields naming the training config."""
     cfg = config.to_dict()
     keep = {k: v for k, v in cfg.items()
-            if k not in ("total_timesteps", "checkpoint_every", "source", "benchmark")}
+            if k not in ("total_timesteps", "checkpoint_every", "source", "benchmark",
+                         "validation")}
     return {"env_id": config.env_id, "config_hash": checkpoint.training_hash(cfg),
             "training_config": keep}
 
 
-def prepare_log(path: Path, timesteps: int, progress: Callable[[str], None] | None) -> None:
+def prepare_log(path: Path, timesteps: int, progress: Callable[[str], None] | None,
+                columns: tuple[str, ...] = LOG_COLUMNS) -> None:
     """Keep the log's rows up to `timesteps` (rows after the resumed step, or cut short by a
     kill, are dropped in one atomic rewrite); a new log gets its header."""
-    header = ",".join(LOG_COLUMNS) + "\n"
+    header = ",".join(columns) + "\n"
     if not path.is_file():
         write_text(path, header)
         return
     rows = list(csv.reader(io.StringIO(read_text(path, "training log (CSV)"))))
-    if not rows or tuple(rows[0]) != LOG_COLUMNS:
+    if not rows or tuple(rows[0]) != columns:
         raise TetherEnvError(f"{path}: not a training log (expected the header "
-                             f"{','.join(LOG_COLUMNS)})")
-    keep = [r for r in rows[1:] if len(r) == len(LOG_COLUMNS) and r[0].isdigit()
+                             f"{','.join(columns)})")
+    keep = [r for r in rows[1:] if len(r) == len(columns) and r[0].isdigit()
             and int(r[0]) <= timesteps]
     if len(keep) == len(rows) - 1 and read_text(path).endswith("\n"):
         return
     buffer = io.StringIO()
-    csv.writer(buffer).writerows([LOG_COLUMNS, *keep])
+    csv.writer(buffer).writerows([columns, *keep])
     write_text(path, buffer.getvalue())
     if progress is not None:
         progress(f"train: {path.name}: dropped {len(rows) - 1 - len(keep)} row(s) after the "
@@ -312,21 +380,31 @@ def _start(config: AgentConfig, out: Path, resume: bool,
 
 
 def train(config: AgentConfig, out_dir: str | Path,
-          progress: Callable[[str], None] | None = None, resume: bool = False) -> TrainResult:
+          progress: Callable[[str], None] | None = None, resume: bool = False,
+          line_writer: Callable[[str], None] | None = None, tty: bool = False) -> TrainResult:
     """Train PPO as configured; everything goes into `out_dir` (see the module docstring).
-    Raises TrainingInterrupted after saving a checkpoint on SIGINT / SIGTERM."""
+    `progress`: messages (one line each); `line_writer`: the raw text of the one progress
+    line (rewritten with '\r' when `tty`). Raises TrainingInterrupted after saving a
+    checkpoint on SIGINT / SIGTERM."""
     import torch
+
+    from agents.progress import ProgressLine
 
     out = make_dir(out_dir)
     torch.set_num_threads(config.torch_threads)
     model, venv, start = _start(config, out, resume, progress)
     identity = _identity(config)
     remaining = config.total_timesteps - int(model.num_timesteps)
+    say = progress or (lambda message: None)
+    curve = Curve(config, out, int(model.num_timesteps), say) \
+        if config.validation.evaluations > 0 else None
+    line = None if line_writer is None else ProgressLine(
+        "train", config.total_timesteps, line_writer, tty, start=int(model.num_timesteps))
     callback = None
     try:
         with StopFlag() as stop:
             if remaining > 0:
-                callback = _callback(config, out, progress, start, stop, identity)
+                callback = _callback(config, out, line, start, stop, identity, curve)
                 try:
                     model.learn(total_timesteps=remaining, callback=callback,
                                 reset_num_timesteps=False)
@@ -339,11 +417,22 @@ def train(config: AgentConfig, out_dir: str | Path,
         if stop.signum is not None and model.num_timesteps < config.total_timesteps:
             path = save_checkpoint(model, out, callback.info())
             raise TrainingInterrupted(stop.signum, path, int(model.num_timesteps))
+        if curve is not None and (not curve.rows or
+                                  curve.rows[-1]["timesteps"] < model.num_timesteps):
+            note = _note(curve.evaluate(model, int(model.num_timesteps)))
+            if line is not None:
+                line.update(int(model.num_timesteps), note)
     finally:
+        if line is not None:
+            line.close()
         if callback is not None:
             callback.close()
         venv.close()
-    return _finish(config, out, model, identity, episodes, wall, progress)
+    result = _finish(config, out, model, identity, episodes, wall, progress)
+    if curve is None:
+        return result
+    return dataclasses.replace(result, validation=curve.rows,
+                               validation_baselines=curve.baselines)
 
 
 def _finish(config: AgentConfig, out: Path, model, identity: dict, episodes: int,

@@ -1,20 +1,40 @@
-# PPO on the TLSPAR spar's semi-active keel damper, benchmarked against the baseline dampers.
-# The project's main job. Sized like spm_damper: `tether-agents run tlspar_damper` took
-# 6.8 minutes on a 2-core machine (6 M steps at about 15k steps/s).
+# The main job (`tether-agents run tlspar_damper --out DIR`): PPO from scratch on the TLSPAR
+# spar's semi-active keel damper, benchmarked on the `quick` suite's TLSPAR cells beside the
+# tuned damper baselines, with a validation learning curve.
+# Flagship id: on the validation cells (quick's regular tongue cells, seeds 7001-7002) the
+# best tuned baseline of TLSPARDamper-v1 (skyhook) scores 0.038, that of SPMDamper-v1 (also
+# skyhook) 0.013 and the constant / pitch-scheduled dampers 0.24-0.45 on TLSPAR: the TLSPAR
+# damper leaves PPO the most room over the best baseline among the ids it can learn within
+# the main job's budget (the damper's score is mostly energy; the spar's fully-on damper
+# spends about 10 energy references, the buoy's about 5).
 env_id: tether_env:TLSPARDamper-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
-  episode_duration: 120.0  # s: 2400 control steps of 0.05 s, time for sub-harmonic growth
+  episode_duration: 60.0   # s, as the quick suite: 1200 control steps of 0.05 s
+  # Training seas aimed at the tongue (w1 = 3.2171 rad/s, a_c = 2.381 cm): 80 % regular waves
+  # across the principal tongue, w/w1 1.9-2.1 and a = 2.86-7.14 cm (a/a_c 1.2-3.0: the spar's
+  # tongue edges at w/w1 1.9 and 2.1 only grow within 60 s at a/a_c 3, see quick.yaml), 20 %
+  # JONSWAP seas peaked at 1.9-2.1 w1 (Tp 0.93-1.03 s, Hs 4-9 cm, gamma 1-10: no parametric
+  # growth, they teach the policy not to spend energy where there is none to remove). Each
+  # number is drawn uniformly per episode (tether_env/envs/tasks.py).
+  sea:
+    kind: mixture
+    seas:
+      - {kind: regular, omega_ratio: [1.9, 2.1], amplitude: [0.0286, 0.0714]}
+      - {kind: jonswap, hs: [0.04, 0.09], tp: [0.93, 1.03], gamma: [1.0, 10.0]}
+    weights: [0.8, 0.2]
+  pretension_range: [0.85, 1.15]  # installation pretension drawn per episode: T0 +-15 %
+  initial_pitch: 0.01      # rad, std of the random initial pitch (the suite's 0.005-0.015)
 n_envs: 16
-total_timesteps: 6000000
+total_timesteps: 2000000   # what fits the main job's 10 minutes (about 4 min of training)
 seed: 0
 torch_threads: 1           # one torch thread: reproducible on CPU
 checkpoint_every: 500000
 ppo:
   learning_rate: 3.0e-4
-  n_steps: 512             # 8192 steps per rollout
+  n_steps: 256             # 4096 steps per rollout
   batch_size: 1024
-  n_epochs: 10
-  gamma: 0.995             # ~10 s horizon at 0.05 s per step
+  n_epochs: 5
+  gamma: 0.99              # ~5 s horizon at 0.05 s per step
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
@@ -23,9 +43,13 @@ ppo:
   net_arch: [64, 64]
   log_std_init: -1.0
   normalize: true
+validation:                # the learning curve (agents/validation.py)
+  suite: quick             # its regular-wave tongue cells of the TLSPAR floater
+  seeds: [7001, 7002]      # not quick's seed 0; training draws from its own generator
+  evaluations: 8
 benchmark:
-  first_seed: 1000000      # episode k: reset(seed=first_seed + k), disjoint from training
+  suite: quick             # the main job's benchmark: quick's TLSPAR cells
+  first_seed: 1000000      # `tether-agents benchmark CONFIG` (the config's own episodes)
   episodes: 64
-  representative: -1       # the report's time series: the episode where Passive shows the
-                           # most sub-harmonic pitch (chosen on Passive alone)
+  representative: -1
   band: 0.25
