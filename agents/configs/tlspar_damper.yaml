@@ -24,6 +24,8 @@ env:                       # EnvSettings overrides (the env's defaults otherwise
     weights: [0.8, 0.2]
   pretension_range: [0.85, 1.15]  # installation pretension drawn per episode: T0 +-15 %
   initial_pitch: 0.01      # rad, std of the random initial pitch (the suite's 0.005-0.015)
+  action_cost: 0.1         # reward weight of (c/c_max)^2: ten times the default, so that
+                           # the reward, like the score, charges the energy spent
 n_envs: 16
 total_timesteps: 2000000   # what fits the main job's 10 minutes (about 4 min of training)
 seed: 0
