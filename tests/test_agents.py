@@ -18,7 +18,8 @@ from tether_env.errors import ConfigError
 TINY = {"env_id": "tether_env:SPMDamper-v1", "env": {"episode_duration": 2.0},
         "n_envs": 4, "total_timesteps": 2048, "seed": 3, "checkpoint_every": 1024,
         "ppo": {"n_steps": 64, "batch_size": 128, "n_epochs": 2, "net_arch": [16, 16]},
-        "benchmark": {"first_seed": 500, "episodes": 2, "representative": 1}}
+        "benchmark": {"first_seed": 500, "episodes": 2, "representative": 1},
+        "validation": {"evaluations": 0}}
 
 
 def _write(path, data):

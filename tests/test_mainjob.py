@@ -161,3 +161,19 @@ def test_validation_seeds_must_differ_from_the_suite_seeds(paths):
 
     with pytest.raises(TetherEnvError, match="validation.seeds"):
         ValidationSet("TLSPARDamper-v1", str(paths[0]), (0, 3))
+
+
+def test_resume_keeps_the_curve_up_to_the_resumed_step(paths, tmp_path):
+    pytest.importorskip("stable_baselines3")
+    from agents.config import load_config
+    from agents.train import train
+
+    cfg = load_config(paths[1]).with_timesteps(1024)
+    first = train(cfg, tmp_path)
+    assert [r["timesteps"] for r in first.validation] == [0, 512, 1024]
+    again = train(cfg.with_timesteps(2048), tmp_path, resume=True)
+    steps = [r["timesteps"] for r in again.validation]
+    assert steps == [0, 512, 1024, 2048]
+    assert again.validation[:3] == first.validation
+    with open(tmp_path / "validation.csv") as f:
+        assert [int(r["timesteps"]) for r in csv.DictReader(f)] == steps
