@@ -161,7 +161,7 @@ class Curve:
         prepare_log(self.path, timesteps, say, COLUMNS)
         self.rows = [dict(zip(COLUMNS, (int(r[0]), *map(float, r[1:])), strict=True))
                      for r in list(csv.reader(io.StringIO(read_text(self.path))))[1:]]
-        self.every = config.total_timesteps / v.evaluations
+        self.every = max(1.0, config.total_timesteps / v.evaluations)
         self.next = self._after(timesteps - 1 if not self.rows else timesteps)
 
     def _after(self, timesteps: int) -> int:

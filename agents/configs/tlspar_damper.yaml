@@ -1,12 +1,13 @@
 # The main job (`tether-agents run tlspar_damper --out DIR`): PPO from scratch on the TLSPAR
 # spar's semi-active keel damper, benchmarked on the `quick` suite's TLSPAR cells beside the
 # tuned damper baselines, with a validation learning curve.
-# Flagship id: on the validation cells (quick's regular tongue cells, seeds 7001-7002) the
-# best tuned baseline of TLSPARDamper-v1 (skyhook) scores 0.038, that of SPMDamper-v1 (also
-# skyhook) 0.013 and the constant / pitch-scheduled dampers 0.24-0.45 on TLSPAR: the TLSPAR
-# damper leaves PPO the most room over the best baseline among the ids it can learn within
-# the main job's budget (the damper's score is mostly energy; the spar's fully-on damper
-# spends about 10 energy references, the buoy's about 5).
+# Flagship id: best tuned baseline's score on the validation cells (quick's regular tongue
+# cells, seeds 7001-7002; lower is better, passive 1): SPMDamper 0.013 (skyhook),
+# TLSPARDamper 0.038 (skyhook), SPMTensioner 0.040 (detuning), TLSPARTensioner 0.068
+# (detuning). The TLSPAR damper leaves the most room over the best baseline among the damper
+# ids (a damper's score is mostly its energy: the spar's baselines spend 0.15-5.5 J there);
+# the TLSPAR tensioner leaves more, but a +-5 mm ram policy is not learnt within the main
+# job's minutes (that belongs to the shipped policies' full training).
 env_id: tether_env:TLSPARDamper-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 60.0   # s, as the quick suite: 1200 control steps of 0.05 s
