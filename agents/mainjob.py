@@ -62,7 +62,7 @@ def plot_curve(rows: list[dict], baseline: tuple[str, dict] | None, path: Path) 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4.2))
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
     ax.plot([r["timesteps"] for r in rows], [r["score"] for r in rows], "o-", color="C0",
             label="PPO (deterministic, validation cells)")
     ax.axhline(1.0, color="0.4", ls=":", label="passive (1)")
@@ -71,10 +71,10 @@ def plot_curve(rows: list[dict], baseline: tuple[str, dict] | None, path: Path) 
                    label=f"best tuned baseline: {baseline[0].split('/')[-1]} "
                          f"({baseline[1]['score']:.3f})")
     ax.set_xlabel("training timesteps (control steps, all envs)")
-    ax.set_ylabel("mean validation score (lower is better)")
-    ax.set_ylim(bottom=0)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper right")
+    ax.set_ylabel("mean validation score (lower is better, log)")
+    ax.set_yscale("log")  # scores span passive's 1 to a few hundredths
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
