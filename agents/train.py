@@ -177,16 +177,11 @@ class Curve:
         self.rows = [r for r in self.rows if r["timesteps"] < timesteps] + [result]
         with open(self.path, "a", newline="") as file:
             csv.writer(file).writerow([result["timesteps"], *(
-                f"{result[c]:.10g}" for c in self.columns[1:])])
+                repr(float(result[c])) for c in self.columns[1:])])  # exact round trip
             file.flush()
             os.fsync(file.fileno())
         self.next = self._after(timesteps)
         return result
-
-    def best_baseline(self) -> tuple[str, dict] | None:
-        if not self.baselines:
-            return None
-        return min(self.baselines.items(), key=lambda item: item[1]["score"])
 
 
 def _callback(config: AgentConfig, out: Path, line, start: Progress, stop: StopFlag,
