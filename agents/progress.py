@@ -42,7 +42,8 @@ class ProgressLine:
         """The line for `done` units at this moment (no '\\r' or '\\n')."""
         pct = 100.0 * min(done, self.total) / self.total
         elapsed = self.clock() - self.t0
-        rate = (done - self.start) / elapsed if elapsed > 0 and done > self.start else None
+        moved = done - self.start  # the rate is only trusted after 1 % of the total
+        rate = moved / elapsed if elapsed > 0 and moved >= max(1, self.total // 100) else None
         eta = (self.total - done) / rate if rate else None
         note = f", {self.note}" if self.note else ""
         return f"{self.label}: {pct:5.1f}% ({done:,}/{self.total:,}){note}, {format_eta(eta)}"

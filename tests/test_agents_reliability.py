@@ -61,7 +61,7 @@ def test_sigterm_checkpoints_and_resume_continues_the_log(tmp_path):
                                          "checkpoint_every": 100_000})
     out = tmp_path / "run"
     proc = _start("train", str(cfg), "--out", str(out))
-    err = _kill_when(proc, "train: 768/")
+    err = _kill_when(proc, "train:  10.0%")  # the progress line, after 6,000 steps
     assert proc.returncode == 143, err
     assert err.strip().splitlines()[-1].startswith("tether-agents: interrupted by SIGTERM")
     assert "Traceback" not in err
