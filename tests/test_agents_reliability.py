@@ -57,11 +57,11 @@ def _log(out):
 
 
 def test_sigterm_checkpoints_and_resume_continues_the_log(tmp_path):
-    cfg = _yaml(tmp_path / "tiny.yaml", {**TINY, "total_timesteps": 60_000,
+    cfg = _yaml(tmp_path / "tiny.yaml", {**TINY, "total_timesteps": 20_000,
                                          "checkpoint_every": 100_000})
     out = tmp_path / "run"
     proc = _start("train", str(cfg), "--out", str(out))
-    err = _kill_when(proc, "train:  10.0%")  # the progress line, after 6,000 steps
+    err = _kill_when(proc, "train:  10.0%")  # the progress line, after 2,000 steps
     assert proc.returncode == 143, err
     assert err.strip().splitlines()[-1].startswith("tether-agents: interrupted by SIGTERM")
     assert "Traceback" not in err
@@ -75,12 +75,12 @@ def test_sigterm_checkpoints_and_resume_continues_the_log(tmp_path):
 
     # without --resume an existing run is refused; with it, training continues to the end
     assert main(["train", str(cfg), "--out", str(out), "--timesteps", "2048"]) == 2
-    assert main(["train", str(cfg), "--out", str(out), "--timesteps", "2048",
+    assert main(["train", str(cfg), "--out", str(out), "--timesteps", "4096",
                  "--resume"]) == 0
     after = _log(out)
     assert after[:len(before)] == before  # the log was appended to, not truncated
     assert after == sorted(after) and len(set(after)) == len(after)
-    assert after[-1] >= 2048 and after[len(before)] > step
+    assert after[-1] >= 4096 and after[len(before)] > step
     final = json.loads((out / "model.json").read_text())
     assert final["timesteps"] == after[-1]
 
