@@ -6,8 +6,8 @@
 # TLSPARDamper 0.038 (skyhook), SPMTensioner 0.040 (detuning), TLSPARTensioner 0.068
 # (detuning). The TLSPAR damper leaves the most room over the best baseline among the damper
 # ids (a damper's score is mostly its energy: the spar's baselines spend 0.15-5.5 J there);
-# the TLSPAR tensioner leaves more, but a +-5 mm ram policy is not learnt within the main
-# job's minutes (that belongs to the shipped policies' full training).
+# the TLSPAR tensioner leaves more, but PPO on it was not tried within the main job's
+# minutes (a damper id was chosen as the safer bet; not measured).
 env_id: tether_env:TLSPARDamper-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 60.0   # s, as the quick suite: 1200 control steps of 0.05 s
@@ -28,7 +28,7 @@ env:                       # EnvSettings overrides (the env's defaults otherwise
   action_cost: 0.1         # reward weight of (c/c_max)^2: ten times the default, so that
                            # the reward, like the score, charges the energy spent
 n_envs: 16
-total_timesteps: 2000000   # what fits the main job's 10 minutes (about 4 min of training)
+total_timesteps: 2000000   # meant to fit 10 minutes at ~9,000 steps/s (not measured: see README)
 seed: 0
 torch_threads: 1           # one torch thread: reproducible on CPU
 checkpoint_every: 500000
