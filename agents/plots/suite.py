@@ -17,15 +17,37 @@ from agents.suite_report import NAMES, is_passive, tongue_points
 from tether_env.experiments.plots import amplitude_spectrum, pyplot, save_figure
 
 FONT = {"font.size": 10, "axes.titlesize": 10, "axes.labelsize": 10, "legend.fontsize": 8}
+DPI = 100  # the report's PNGs: 10-pt text stays readable, fewer pixels to draw
 FLOOR = 1e-4  # log axes: where zeros are drawn when no positive value sets the floor
 
 
-def _title(fig, text: str) -> None:
-    """A suptitle wrapped to the figure's width (never clipped)."""
+def _wrap(text: str, width_in: float) -> list[str]:
+    """A figure title's lines at the figure's width (inches): never clipped."""
     import textwrap
 
-    width = max(30, int(fig.get_figwidth() * 10))
-    fig.suptitle("\n".join(textwrap.wrap(text, width)))
+    return textwrap.wrap(text, max(30, int(width_in * 10)))
+
+
+def _frame(ncols: int, width: float, heights: list[float], left: float, right: float,
+           bottom: float, top: float, wgap: float, hgap: float) -> tuple[tuple, dict]:
+    """(figsize, gridspec keywords) for panels `width` x `heights[row]` wide and high at
+    fixed margins and gaps (all inches): a fixed layout, so that saving the figure does not
+    measure every artist as constrained_layout does (most of the report's time)."""
+    w = left + right + ncols * width + (ncols - 1) * wgap
+    h = bottom + top + sum(heights) + (len(heights) - 1) * hgap
+    grid = {"left": left / w, "right": 1 - right / w, "bottom": bottom / h, "top": 1 - top / h,
+            "wspace": wgap / width, "hspace": hgap * len(heights) / sum(heights),
+            "height_ratios": list(heights)}
+    return (w, h), grid
+
+
+def _suptitle(fig, lines: list[str]) -> None:
+    fig.suptitle("\n".join(lines), y=1 - 0.06 / fig.get_figheight(), va="top")
+
+
+def _title_space(lines: list[str]) -> float:
+    """Inches the figure title's lines take (12-pt font)."""
+    return 0.1 + 0.22 * len(lines)
 
 
 def _plain_log_ticks(axis, lo: float, hi: float) -> None:
@@ -69,9 +91,13 @@ def heatmaps(env_id: str, policies: dict, cases: list[dict], sweeps: set, out: P
 
     cols = min(3, len(names))
     nrows = -(-len(names) // cols)
+    width = 3.3 * cols + 1.2 * (cols - 1) + 2.2
+    lines = _wrap(f"{env_id}: sub-harmonic reduction per grid cell (1 = all removed; below 0 "
+                  f"= more than passive, dark red; * = some seeds not in the tongue)", width)
+    size, grid = _frame(cols, 3.3, [2.5] * nrows, left=1.0, right=1.2, bottom=0.55,
+                        top=_title_space(lines) + 0.3, wgap=1.2, hgap=0.85)
     with plt.rc_context(FONT):
-        fig, axes = plt.subplots(nrows, cols, figsize=(3.9 * cols + 1.2, 3.3 * nrows + 0.6),
-                                 squeeze=False, constrained_layout=True)
+        fig, axes = plt.subplots(nrows, cols, figsize=size, squeeze=False, gridspec_kw=grid)
         image = None
         cmap = plt.get_cmap("viridis").with_extremes(under="darkred")
         for ax, name in zip(axes.flat, names, strict=False):
@@ -110,12 +136,12 @@ def heatmaps(env_id: str, policies: dict, cases: list[dict], sweeps: set, out: P
             ax.set(xlabel="ω/ω1", ylabel="a/a_c", title=_short(name))
         for ax in axes.flat[len(names):]:
             ax.set_visible(False)
-        bar = fig.colorbar(image, ax=axes, shrink=0.9, extend="min")
+        w, h = size
+        cax = fig.add_axes((1 - 1.0 / w, grid["bottom"], 0.18 / w, grid["top"] - grid["bottom"]))
+        bar = fig.colorbar(image, cax=cax, extend="min")
         bar.set_label("sub-harmonic reduction (seed mean)")
-        _title(fig, f"{env_id}: sub-harmonic reduction per grid cell (1 = all removed; "
-                    f"below 0 = more than passive, dark red; * = some seeds not in the "
-                    f"tongue)")
-        return save_figure(fig, out / f"heatmap_{_slug(env_id)}.png")
+        _suptitle(fig, lines)
+        return save_figure(fig, out / f"heatmap_{_slug(env_id)}.png", dpi=DPI)
 
 
 def pareto(env_id: str, policies: dict, sweeps: set, out: Path):
@@ -137,7 +163,9 @@ def pareto(env_id: str, policies: dict, sweeps: set, out: Path):
     floor = 0.5 * min(positive) if positive else FLOOR
     plt = pyplot()
     with plt.rc_context(FONT):
-        fig, ax = plt.subplots(figsize=(10, 5.6), constrained_layout=True)
+        size, grid = _frame(1, 6.2, [4.3], left=0.75, right=3.05, bottom=0.6, top=0.6,
+                            wgap=0, hgap=0)
+        fig, ax = plt.subplots(figsize=size, gridspec_kw=grid)
         colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
         clipped = False
         for k, (name, p) in enumerate(points.items()):
@@ -169,7 +197,7 @@ def pareto(env_id: str, policies: dict, sweeps: set, out: Path):
         for axis, lim in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
             _plain_log_ticks(axis, *lim)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
-        return save_figure(fig, out / f"pareto_{_slug(env_id)}.png")
+        return save_figure(fig, out / f"pareto_{_slug(env_id)}.png", dpi=DPI)
 
 
 # ------------------------------------------------------------------- series figures
@@ -218,10 +246,15 @@ def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
         om, amp = amplitude_spectrum(t[k:], x[k:])
         return om / w1, np.maximum(amp, 1e-7)
 
+    cells = sorted({f"case {s['case']}, seed {s['seed']}" for s in others})
+    lines = _wrap(f"{floater}: pitch amplitude spectrum over the episode's second half, "
+                  f"{'; '.join(cells)}; passive of the same cell in grey",
+                  3.6 * cols + 0.3 * (cols - 1) + 1.0)
+    size, grid = _frame(cols, 3.6, [2.3] * nrows, left=0.8, right=0.2, bottom=0.85,
+                        top=_title_space(lines) + 0.45, wgap=0.3, hgap=0.8)
     with plt.rc_context(FONT):
-        fig, axes = plt.subplots(nrows, cols, figsize=(4.2 * cols, 3.0 * nrows + 0.5),
-                                 squeeze=False, sharex=True, sharey=True,
-                                 constrained_layout=True)
+        fig, axes = plt.subplots(nrows, cols, figsize=size, squeeze=False, sharex=True,
+                                 sharey=True, gridspec_kw=grid)
         peak = 0.0
         for ax, s in zip(axes.flat, others, strict=False):
             ref = passive.get((s["case"], s["seed"]))  # the same cell's passive episode
@@ -239,18 +272,18 @@ def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
             ax.set(yscale="log", xlim=(0, 3))
             ax.set_title(f"{_short(s['policy'])}\n{', '.join(ids[id(s)])}", fontsize=9)
         axes.flat[0].set_ylim(1e-4 * peak, 2 * peak)
-        fig.legend(*axes.flat[0].get_legend_handles_labels(), loc="outside lower center",
-                   ncols=4)
-        for ax in axes[-1]:
+        fig.legend(*axes.flat[0].get_legend_handles_labels(), loc="lower center",
+                   bbox_to_anchor=(0.5, 0.05 / size[1]), ncols=4)
+        for j in range(cols):  # the lowest panel of each column carries the frequency axis
+            ax = axes[(len(others) - 1 - j) // cols, j]
+            ax.xaxis.set_tick_params(labelbottom=True)
             ax.set_xlabel("frequency / ω1")
         for ax in axes[:, 0]:
             ax.set_ylabel("pitch amplitude (rad)")
         for ax in axes.flat[len(others):]:
             ax.set_visible(False)
-        cells = sorted({f"case {s['case']}, seed {s['seed']}" for s in others})
-        _title(fig, f"{floater}: pitch amplitude spectrum over the episode's second half, "
-                    f"{'; '.join(cells)}; passive of the same cell in grey")
-        return save_figure(fig, out / f"spectra_{_slug(floater)}.png")
+        _suptitle(fig, lines)
+        return save_figure(fig, out / f"spectra_{_slug(floater)}.png", dpi=DPI)
 
 
 def _distinct(entries: list[dict]) -> tuple[list[dict], dict]:
@@ -305,12 +338,23 @@ def time_series(floater: str, entries: list[dict], out: Path) -> list[Path]:
         z0 = max(0.0, 0.75 * t_end - 5.0)
         z1 = min(t_end, z0 + 10.0)
         per = 1 + len(_actuators(group[0], env_id, floater))  # axes rows per policy
-        ratios = [1.4] + [1.0] * (per - 1)
+        # inches: pitch, commands, then a spacer row (no axes) for the next policy's title
+        heights = ([1.3] + [0.9] * (per - 1) + [0.24]) * len(group)
+        lines = _wrap(f"{env_id}: case {group[0]['case']}, seed {group[0]['seed']} (whole "
+                      f"episode: 1-s mean of the command, band = its 1-s min–max; zoom: the "
+                      f"command as sent, every control step)", 12)
+        size, grid = _frame(2, 5.1, heights[:-1], left=1.0, right=0.15, bottom=0.5,
+                            top=_title_space(lines) + 0.3, wgap=0.65, hgap=0.1)
         with plt.rc_context(FONT):
-            fig, axes = plt.subplots(per * len(group), 2, squeeze=False, sharex="col",
-                                     figsize=(12, 1.25 * sum(ratios) * len(group) + 0.7),
-                                     constrained_layout=True,
-                                     gridspec_kw={"height_ratios": ratios * len(group)})
+            fig = plt.figure(figsize=size)
+            spec = fig.add_gridspec(len(heights) - 1, 2, **grid)
+            rows = [r for r in range(len(heights) - 1) if (r + 1) % (per + 1)]
+            axes = np.empty((len(rows), 2), object)
+            for col in (0, 1):
+                for i, r in enumerate(rows):
+                    axes[i, col] = fig.add_subplot(spec[r, col],
+                                                   sharex=axes[0, col] if i else None)
+                    axes[i, col].tick_params(labelbottom=i == len(rows) - 1)
             pitch_lim = max(np.max(np.abs(s["pitch"])) for s in group) * 1.1 or 1.0
             for k, s in enumerate(group):
                 t = np.asarray(s["time"])
@@ -331,10 +375,8 @@ def time_series(floater: str, entries: list[dict], out: Path) -> list[Path]:
                     ax.set_xlim(t[mask][0], t[mask][-1])
             for col in (0, 1):
                 axes[-1, col].set_xlabel("time t (s)")
-            _title(fig, f"{env_id}: case {group[0]['case']}, seed {group[0]['seed']} "
-                        f"(whole episode: 1-s mean of the command, band = its 1-s min–max; "
-                        f"zoom: the command as sent, every control step)")
-            paths.append(save_figure(fig, out / f"series_{_slug(env_id)}.png"))
+            _suptitle(fig, lines)
+            paths.append(save_figure(fig, out / f"series_{_slug(env_id)}.png", dpi=DPI))
     return paths
 
 
