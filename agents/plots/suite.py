@@ -16,7 +16,9 @@ import numpy as np
 from agents.suite_report import NAMES, is_passive, tongue_points
 from tether_env.experiments.plots import amplitude_spectrum, pyplot, save_figure
 
-FONT = {"font.size": 10, "axes.titlesize": 10, "axes.labelsize": 10, "legend.fontsize": 8}
+# axes.titley fixed: matplotlib then does not measure each axes to place its title
+FONT = {"font.size": 10, "axes.titlesize": 10, "axes.labelsize": 10, "legend.fontsize": 8,
+        "axes.titley": 1.0}
 DPI = 100  # the report's PNGs: 10-pt text stays readable, fewer pixels to draw
 FLOOR = 1e-4  # log axes: where zeros are drawn when no positive value sets the floor
 
@@ -94,10 +96,10 @@ def heatmaps(env_id: str, policies: dict, cases: list[dict], sweeps: set, out: P
     width = 3.3 * cols + 1.2 * (cols - 1) + 2.2
     lines = _wrap(f"{env_id}: sub-harmonic reduction per grid cell (1 = all removed; below 0 "
                   f"= more than passive, dark red; * = some seeds not in the tongue)", width)
-    size, grid = _frame(cols, 3.3, [2.5] * nrows, left=1.0, right=1.2, bottom=0.55,
+    size, layout = _frame(cols, 3.3, [2.5] * nrows, left=1.0, right=1.2, bottom=0.55,
                         top=_title_space(lines) + 0.3, wgap=1.2, hgap=0.85)
     with plt.rc_context(FONT):
-        fig, axes = plt.subplots(nrows, cols, figsize=size, squeeze=False, gridspec_kw=grid)
+        fig, axes = plt.subplots(nrows, cols, figsize=size, squeeze=False, gridspec_kw=layout)
         image = None
         cmap = plt.get_cmap("viridis").with_extremes(under="darkred")
         for ax, name in zip(axes.flat, names, strict=False):
@@ -137,7 +139,8 @@ def heatmaps(env_id: str, policies: dict, cases: list[dict], sweeps: set, out: P
         for ax in axes.flat[len(names):]:
             ax.set_visible(False)
         w, h = size
-        cax = fig.add_axes((1 - 1.0 / w, grid["bottom"], 0.18 / w, grid["top"] - grid["bottom"]))
+        cax = fig.add_axes((1 - 1.0 / w, layout["bottom"], 0.18 / w,
+                            layout["top"] - layout["bottom"]))
         bar = fig.colorbar(image, cax=cax, extend="min")
         bar.set_label("sub-harmonic reduction (seed mean)")
         _suptitle(fig, lines)
@@ -163,9 +166,9 @@ def pareto(env_id: str, policies: dict, sweeps: set, out: Path):
     floor = 0.5 * min(positive) if positive else FLOOR
     plt = pyplot()
     with plt.rc_context(FONT):
-        size, grid = _frame(1, 6.2, [4.3], left=0.75, right=3.05, bottom=0.6, top=0.6,
+        size, layout = _frame(1, 6.2, [4.3], left=0.75, right=3.05, bottom=0.6, top=0.6,
                             wgap=0, hgap=0)
-        fig, ax = plt.subplots(figsize=size, gridspec_kw=grid)
+        fig, ax = plt.subplots(figsize=size, gridspec_kw=layout)
         colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
         clipped = False
         for k, (name, p) in enumerate(points.items()):
@@ -250,11 +253,11 @@ def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
     lines = _wrap(f"{floater}: pitch amplitude spectrum over the episode's second half, "
                   f"{'; '.join(cells)}; passive of the same cell in grey",
                   3.6 * cols + 0.3 * (cols - 1) + 1.0)
-    size, grid = _frame(cols, 3.6, [2.3] * nrows, left=0.8, right=0.2, bottom=0.85,
+    size, layout = _frame(cols, 3.6, [2.3] * nrows, left=0.8, right=0.2, bottom=0.85,
                         top=_title_space(lines) + 0.45, wgap=0.3, hgap=0.8)
     with plt.rc_context(FONT):
         fig, axes = plt.subplots(nrows, cols, figsize=size, squeeze=False, sharex=True,
-                                 sharey=True, gridspec_kw=grid)
+                                 sharey=True, gridspec_kw=layout)
         peak = 0.0
         for ax, s in zip(axes.flat, others, strict=False):
             ref = passive.get((s["case"], s["seed"]))  # the same cell's passive episode
@@ -272,6 +275,9 @@ def spectra(floater: str, entries: list[dict], cases: dict, out: Path):
             ax.set(yscale="log", xlim=(0, 3))
             ax.set_title(f"{_short(s['policy'])}\n{', '.join(ids[id(s)])}", fontsize=9)
         axes.flat[0].set_ylim(1e-4 * peak, 2 * peak)
+        from matplotlib.ticker import NullLocator
+
+        axes.flat[0].yaxis.set_minor_locator(NullLocator())  # decades only: ~40 ticks fewer
         fig.legend(*axes.flat[0].get_legend_handles_labels(), loc="lower center",
                    bbox_to_anchor=(0.5, 0.05 / size[1]), ncols=4)
         for j in range(cols):  # the lowest panel of each column carries the frequency axis
@@ -343,11 +349,11 @@ def time_series(floater: str, entries: list[dict], out: Path) -> list[Path]:
         lines = _wrap(f"{env_id}: case {group[0]['case']}, seed {group[0]['seed']} (whole "
                       f"episode: 1-s mean of the command, band = its 1-s min–max; zoom: the "
                       f"command as sent, every control step)", 12)
-        size, grid = _frame(2, 5.1, heights[:-1], left=1.0, right=0.15, bottom=0.5,
+        size, layout = _frame(2, 5.1, heights[:-1], left=1.0, right=0.15, bottom=0.5,
                             top=_title_space(lines) + 0.3, wgap=0.65, hgap=0.1)
         with plt.rc_context(FONT):
             fig = plt.figure(figsize=size)
-            spec = fig.add_gridspec(len(heights) - 1, 2, **grid)
+            spec = fig.add_gridspec(len(heights) - 1, 2, **layout)
             rows = [r for r in range(len(heights) - 1) if (r + 1) % (per + 1)]
             axes = np.empty((len(rows), 2), object)
             for col in (0, 1):
