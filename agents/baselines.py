@@ -423,8 +423,13 @@ PRETENSION_SPAN = (0.7, 1.3)  # installation pretensions the table covers, fract
 def detuning_table(floater: str) -> tuple:
     """(tensions (m,) N, wave frequencies (k,) rad/s, best stroke (m, k) m) of `Detuning`:
     the stroke to apply at each installation pretension of the grid and wave frequency;
-    computed once per floater. Rows whose offsets leave the grid use the offsets within it."""
-    tensions, w1s, omegas, crit = _tongue_map(floater)
+    computed once per floater (and machine: `agents.disk_cache`). Rows whose offsets leave
+    the grid use the offsets within it."""
+    from agents.disk_cache import cached_arrays
+    from tether_env.config.floater import load_floater
+
+    tensions, w1s, omegas, crit = cached_arrays("tongue_map", repr(load_floater(floater)),
+                                                lambda: _tongue_map(floater))
     p = plant(floater)
     half = OFFSETS // 2
     strokes = np.arange(-half, half + 1) * p.s_max / half

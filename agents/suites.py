@@ -320,7 +320,16 @@ def installed_w1(floater: str, fraction: float) -> float:
 def critical_amplitude(floater: str) -> float:
     """a_c (m): the minimum over w in TONGUE_SCAN x w1 of the Floquet critical amplitude of
     the nominal floater (elastic tether), i.e. the principal tongue's tip. About 3-4 s per
-    floater once numba's cache is warm; computed once per process."""
+    floater once numba's cache is warm; computed once per process and machine
+    (`agents.disk_cache`)."""
+    from agents.disk_cache import cached_arrays
+    from tether_env.config.floater import load_floater
+
+    return float(cached_arrays("critical_amplitude", repr(load_floater(floater)),
+                               lambda: (_critical_amplitude(floater),))[0])
+
+
+def _critical_amplitude(floater: str) -> float:
     import numpy as np
 
     from tether_env.analysis.linear import linear_model
