@@ -130,3 +130,34 @@ def test_not_a_results_folder(tmp_path):
     (tmp_path / "benchmark.json").write_text(json.dumps({"results": []}))
     with pytest.raises(TetherEnvError, match="'suite'"):
         write_suite_report(tmp_path)
+
+
+def test_heat_map_cells_show_the_rows_seed_means(tmp_path, monkeypatch):
+    """Each grid cell of a heat-map panel reads the seed-mean reduction of its tongue rows
+    (or says why it has none): the figure states the table's quantity."""
+    from agents.plots import suite as plots
+
+    folder = synthetic_folder(tmp_path / "heat")
+    drawn = {}
+    save = plots.save_figure
+
+    def keep(fig, path, **kw):
+        if path.name.startswith("heatmap"):
+            drawn[path.name] = {ax.get_title(): sorted(t.get_text() for t in ax.texts)
+                                for ax in fig.axes if ax.get_title()}
+        return save(fig, path, **kw)
+    monkeypatch.setattr(plots, "save_figure", keep)
+    write_suite_report(folder)
+    payload = json.loads((folder / "benchmark.json").read_text())
+    grid = {c["name"] for c in payload["cases"] if c.get("omega_ratio") is not None}
+    panels = drawn["heatmap_SPMDamper-v1.png"]
+    assert set(panels) == {"constant", "pitch_scheduled"}  # no passive, no sweep panel
+    for short, texts in panels.items():
+        expected = []
+        for case in sorted(grid):
+            rows = [r for r in payload["results"]
+                    if r["policy"] == f"SPMDamper-v1/{short}" and r["case"] == case]
+            red = [r["subharmonic_reduction"] for r in rows if r["in_tongue"]]
+            mark = "" if len(red) == len(rows) else "*"
+            expected.append(f"{np.mean(red):.3f}{mark}" if red else "not in tongue")
+        assert texts == sorted(expected)
