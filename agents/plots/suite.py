@@ -166,7 +166,7 @@ def pareto(env_id: str, policies: dict, sweeps: set, out: Path):
     floor = 0.5 * min(positive) if positive else FLOOR
     plt = pyplot()
     with plt.rc_context(FONT):
-        size, layout = _frame(1, 6.2, [4.3], left=0.75, right=3.05, bottom=0.6, top=0.6,
+        size, layout = _frame(1, 6.2, [4.3], left=0.95, right=3.05, bottom=0.6, top=0.6,
                             wgap=0, hgap=0)
         fig, ax = plt.subplots(figsize=size, gridspec_kw=layout)
         colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
