@@ -61,7 +61,8 @@ class Case:
     pretension_fraction: float
     initial_pitch: float  # rad
     omega_ratio: float | None = None  # w / w1 of a regular wave
-    amplitude_ratio: float | None = None  # a / a_c (grid cells)
+    amplitude_ratio: float | None = None  # a / a_c of the grid row (the sea's amplitude
+    # may be lower: capped at MAX_BREAKING of the breaking limit)
     critical_amplitude: float | None = None  # m, a_c of the floater (grid cells)
 
     def options(self, seed: int) -> dict:
@@ -214,7 +215,7 @@ def _grid(spec, at: str, default_pitch: float) -> list[Case]:
                        f"{at}: cell {name}")
             cells.append(Case(name=name, floater=floater, tether=tether, group="regular_grid",
                               sea=sea, pretension_fraction=fraction, initial_pitch=pitch,
-                              omega_ratio=r, amplitude_ratio=amplitude / a_c,
+                              omega_ratio=r, amplitude_ratio=q,
                               critical_amplitude=a_c))
     return cells
 

@@ -36,9 +36,10 @@ def test_grid_cells_are_ratios_of_w1_and_a_c_below_the_breaking_cap():
         w1, a_c = plant(case.floater).w1, critical_amplitude(case.floater)
         assert case.sea["omega"] == pytest.approx(case.omega_ratio * w1, rel=1e-12)
         assert case.critical_amplitude == a_c
-        assert case.sea["amplitude"] == pytest.approx(case.amplitude_ratio * a_c, rel=1e-12)
         limit = amplitude_limit(case.sea["omega"], load_floater(case.floater).water_depth)
-        assert case.sea["amplitude"] <= MAX_BREAKING * limit * (1 + 1e-12)
+        # the grid row's amplitude, or the breaking cap where that is lower
+        assert case.sea["amplitude"] == pytest.approx(
+            min(case.amplitude_ratio * a_c, MAX_BREAKING * limit), rel=1e-12)
 
 
 def test_critical_amplitude_is_the_floquet_stability_boundary():
