@@ -29,7 +29,23 @@ default: &ppo
     log_std_init: -1.0
 
 SPMDamper-v1: *ppo
-TLSPARDamper-v1: *ppo
+TLSPARDamper-v1:             # the main job's config (agents/configs/tlspar_damper.yaml)
+  <<: *ppo
+  n_timesteps: !!float 2e6
+  env_kwargs:
+    episode_duration: 60.0
+    sea:
+      kind: mixture
+      seas:
+        - {kind: regular, omega_ratio: [1.9, 2.1], amplitude: [0.0286, 0.0714]}
+        - {kind: jonswap, hs: [0.04, 0.09], tp: [0.93, 1.03], gamma: [1.0, 10.0]}
+      weights: [0.8, 0.2]
+    pretension_range: [0.85, 1.15]
+    initial_pitch: 0.01
+    action_cost: 0.1
+  n_steps: 256               # 4096 steps per rollout
+  n_epochs: 5
+  gamma: 0.99                # ~5 s horizon at 0.05 s per step
 SPMTensioner-v1: *ppo
 SPMDamperTensioner-v1: *ppo
 TLSPARTensioner-v1: *ppo
