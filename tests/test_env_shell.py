@@ -67,7 +67,7 @@ def test_block_tables_hold_the_rows_of_the_whole_episode_table():
         k0 = int(b._k0[i])
         assert k0 == BLOCK
         eta = elevation_series(comps, (k0 + BLOCK) * s.control_dt, s.control_dt, s.ramp)
-        np.testing.assert_allclose(b._eta[i, 0], eta[k0:k0 + BLOCK], atol=1e-14)
+        np.testing.assert_allclose(b._eta[0, i, :, 0], eta[k0:k0 + BLOCK], atol=1e-14)
         assert b.time()[i] == pytest.approx(300 * s.control_dt, abs=1e-9)
 
 

@@ -39,6 +39,7 @@ from tether_env.dynamics.lanes import (
     R_TENSION,
     R_TIME,
     R_W2,
+    excitation,
     pitch_sincos,
     stage,
 )
@@ -402,11 +403,18 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux, work):
     mode, linear mooring). work: scratch of `rhs_work_size(ny)` floats for the
     lumped line (the massless tethers take an empty one).
     """
+    if flags[0] == TETHER_LUMPED and not flags[2]:
+        _rhs_lumped(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags[1], dy, aux, work)
+        return
+    _rhs_massless(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux)
+
+
+@njit(cache=True, _nrt=False)
+def _rhs_massless(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux):
+    """`rhs` of the massless tethers (rigid, elastic) and of the linearised mooring: the
+    one-floater RK4's right-hand side, compiled without the lumped line's."""
     tether, hydro, linear_mooring = flags
     ny = y.shape[0]
-    if tether == TETHER_LUMPED and not linear_mooring:
-        _rhs_lumped(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, hydro, dy, aux, work)
-        return
     q0, q1, q2, sn, cs, sd, sdd, c_d = _floater_forces(y, t, table, kin, dte, cmd_s, cmd_c,
                                                        p, shared, hydro, True, dy)
     s = y[Y_STROKE]
@@ -617,14 +625,13 @@ def _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, 
     aux1 = work[6, 0:1]  # tension only
     half = work[7, 0:2]
     end = work[7, 2:4]
-    scratch = work[7, 4:4]  # the massless tethers' rhs needs none
     half_s, half_c = math.exp(-0.5 * dt / p[P_TAU_S]), math.exp(-0.5 * dt / p[P_TAU_C])
     t = t_all[e]
     for k in range(n_steps):
         if ev[E_NONFINITE] > 0.0:
             break
         record = rec_every > 0 and k % rec_every == 0 and k // rec_every < n_rec
-        rhs(y, t, table, kin, dte, cs_, cc_, p, shared, flags, k1, aux, scratch)
+        _rhs_massless(y, t, table, kin, dte, cs_, cc_, p, shared, flags, k1, aux)
         if record:
             _record(rec, e, k // rec_every, y, aux[0], aux[1])
         _update_events(ev, aux[0], dt, rigid)
@@ -635,15 +642,15 @@ def _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, 
         for i in range(ny):
             tmp[i] = y[i] + 0.5 * dt * k1[i]
         tmp[Y_STROKE], tmp[Y_DAMPER] = half[0], half[1]
-        rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k2, aux1, scratch)
+        _rhs_massless(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k2, aux1)
         for i in range(ny):
             tmp[i] = y[i] + 0.5 * dt * k2[i]
         tmp[Y_STROKE], tmp[Y_DAMPER] = half[0], half[1]
-        rhs(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k3, aux1, scratch)
+        _rhs_massless(tmp, t + 0.5 * dt, table, kin, dte, cs_, cc_, p, shared, flags, k3, aux1)
         for i in range(ny):
             tmp[i] = y[i] + dt * k3[i]
         tmp[Y_STROKE], tmp[Y_DAMPER] = end[0], end[1]
-        rhs(tmp, t + dt, table, kin, dte, cs_, cc_, p, shared, flags, k4, aux1, scratch)
+        _rhs_massless(tmp, t + dt, table, kin, dte, cs_, cc_, p, shared, flags, k4, aux1)
         ok = True
         for i in range(ny):
             y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -857,7 +864,9 @@ def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
     for step in range(n_steps):
         if n_alive == 0:
             break
-        stage(ys, R_TIME, e0, tables, dte, pc, shared, hydro, k, lane, w, not cached)
+        if not cached:
+            excitation(tables, e0, lane, lane[R_TIME], dte, w)
+        stage(ys, pc, shared, hydro, k, lane, w)
         if rec_every > 0 and step % rec_every == 0 and step // rec_every < n_rec:
             for e in range(w):
                 if lane[R_ALIVE, e] != 0.0:
@@ -872,14 +881,15 @@ def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
         for e in range(w):
             tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = half[0, e], half[1, e]
             lane[R_MID, e] = lane[R_TIME, e] + 0.5 * dt
-        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w, True)
+        excitation(tables, e0, lane, lane[R_MID], dte, w)
+        stage(tmp, pc, shared, hydro, k, lane, w)
         for i in range(ny):
             for e in range(w):
                 acc[i, e] = acc[i, e] + 2.0 * k[i, e]
                 tmp[i, e] = ys[i, e] + 0.5 * dt * k[i, e]
         for e in range(w):
             tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = half[0, e], half[1, e]
-        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w, False)
+        stage(tmp, pc, shared, hydro, k, lane, w)
         for i in range(ny):
             for e in range(w):
                 acc[i, e] = acc[i, e] + 2.0 * k[i, e]
@@ -887,7 +897,8 @@ def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
         for e in range(w):
             tmp[Y_STROKE, e], tmp[Y_DAMPER, e] = end[0, e], end[1, e]
             lane[R_MID, e] = lane[R_TIME, e] + dt
-        stage(tmp, R_MID, e0, tables, dte, pc, shared, hydro, k, lane, w, True)
+        excitation(tables, e0, lane, lane[R_MID], dte, w)
+        stage(tmp, pc, shared, hydro, k, lane, w)
         cached = True  # the clock moves on by the same sum: R_TIME + dt
         for e in range(w):
             lane[R_MID, e] = 0.0  # the sum of the new states: finite or not
@@ -911,15 +922,18 @@ def _advance_lanes(e0, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
         for i in range(N_EVENTS):
             events[e0 + e, i] = ev[i, e]
     if out.shape[0] > 0:
-        _lane_channels(e0, ys, tables, dte, pc, shared, hydro, k, lane, out, not cached)
+        if not cached:
+            excitation(tables, e0, lane, lane[R_TIME], dte, w)
+        _lane_channels(e0, ys, pc, shared, hydro, k, lane, out)
 
 
 @njit(cache=True, _nrt=False)
-def _lane_channels(e0, ys, tables, dte, pc, shared, hydro, dys, lane, out, fresh):
+def _lane_channels(e0, ys, pc, shared, hydro, dys, lane, out):
     """The channels (pitch, surge, heave, tether angle, tension) of a block's columns at
-    their clocks -> rows e0.. of out (dys: scratch; fresh as `lanes.stage`)."""
+    their clocks -> rows e0.. of out, the wave forces at the clocks in rows R_EX.. (dys:
+    scratch)."""
     w = ys.shape[1]
-    stage(ys, R_TIME, e0, tables, dte, pc, shared, hydro, dys, lane, w, fresh)
+    stage(ys, pc, shared, hydro, dys, lane, w)
     for e in range(w):
         f = e0 + e
         out[f, C_PITCH] = ys[2, e]
@@ -969,12 +983,6 @@ def _run_lanes(b, width, y_all, t_all, p_all, tables, dte, cmd, shared, flags, d
 
 
 @njit(cache=True)
-def _on_lanes(flags, shared):
-    """Whether `advance` steps this batch in SIMD lanes: elastic tether, no hull strips."""
-    return flags[0] == TETHER_ELASTIC and not flags[2] and shared[3].shape[0] == 0
-
-
-@njit(cache=True)
 def _run_block(b, width, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
                n_steps, rec, rec_every, events):
     """Block b (floaters b * width ..) of a lumped-line batch, with its own scratch."""
@@ -988,78 +996,111 @@ def _run_block(b, width, y_all, t_all, p_all, tables, kins, dte, cmd, shared, fl
                    np.empty((11, w)))
 
 
-@njit(cache=True, parallel=True)
-def advance(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps, rec,
-            rec_every, events):
-    """Advance every floater by `n_steps` steps of `dt` s, in place, in parallel: RK4 for
-    the massless tethers, midpoint RK2 in blocks of LUMPED_BLOCK for the lumped line.
+# --- the three paths, each compiled only when a batch takes it -----------------------------
+# The entry points below choose a path in Python, so that a batch on the elastic tether never
+# compiles the lumped line's code and the reverse (numba compiles every branch of a compiled
+# function). Block widths are passed as run-time values, never as literal constants, so that
+# numba compiles each callee once for the serial and the parallel callers.
 
-    y_all (n, ny) states, t_all (n,) times s, p_all (n, N_PARAM), tables (n, n_t, 3) force
-    tables every `dte` s, cmd (n, 2) = (stroke command m, damper command N m s/rad).
-    rec (n, n_rec, 5) receives the channels every `rec_every` steps (n_rec may be 0).
-    A floater whose state turns non-finite or capsizes is flagged in events and frozen.
-    """
+@njit(cache=True, parallel=True)
+def _lumped_parallel(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+                     rec, rec_every, events):
+    """The lumped line: midpoint RK2 in blocks of up to LUMPED_BLOCK floaters, on both
+    threads."""
     n = y_all.shape[0]
-    if flags[0] == TETHER_LUMPED and not flags[2]:
-        width = max(1, min(LUMPED_BLOCK, (n + 1) // 2))  # both threads busy
-        for b in prange((n + width - 1) // width):
-            _run_block(b, width, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags,
-                       dt, n_steps, rec, rec_every, events)
-        return
-    if _on_lanes(flags, shared):
-        width = max(1, min(LANE_BLOCK, (n + 1) // 2))
-        for b in prange((n + width - 1) // width):
-            _run_lanes(b, width, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
-                       n_steps, rec, rec_every, events, np.empty((0, 5)))
-        return
-    for e in prange(n):
+    width = max(1, min(LUMPED_BLOCK, (n + 1) // 2))  # both threads busy
+    for b in prange((n + width - 1) // width):
+        _run_block(b, width, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
+                   n_steps, rec, rec_every, events)
+
+
+@njit(cache=True)
+def _lumped_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+                   rec, rec_every, events):
+    """`_lumped_parallel` on one thread, in blocks of LUMPED_BLOCK."""
+    n = y_all.shape[0]
+    width = max(1, min(LUMPED_BLOCK, n))
+    for b in range((n + width - 1) // width):
+        _run_block(b, width, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
+                   n_steps, rec, rec_every, events)
+
+
+@njit(cache=True, parallel=True)
+def _lanes_parallel(y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps, rec,
+                    rec_every, events, out):
+    """The elastic tether without hull strips: RK4 in SIMD lanes of up to LANE_BLOCK
+    floaters, on both threads; a non-empty out (n, 5) receives the channels after the last
+    step."""
+    n = y_all.shape[0]
+    width = max(1, min(LANE_BLOCK, (n + 1) // 2))
+    for b in prange((n + width - 1) // width):
+        _run_lanes(b, width, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
+                   n_steps, rec, rec_every, events, out)
+
+
+@njit(cache=True)
+def _lanes_serial(y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps, rec,
+                  rec_every, events, out):
+    """`_lanes_parallel` on one thread, in blocks of LANE_BLOCK."""
+    n = y_all.shape[0]
+    width = max(1, min(LANE_BLOCK, n))
+    for b in range((n + width - 1) // width):
+        _run_lanes(b, width, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
+                   n_steps, rec, rec_every, events, out)
+
+
+@njit(cache=True, parallel=True)
+def _each_parallel(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+                   rec, rec_every, events):
+    """The massless tethers one floater at a time (`_advance_one`), on both threads."""
+    for e in prange(y_all.shape[0]):
         work = np.empty((8, max(y_all.shape[1], 4)))
         _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
                      n_steps, rec, rec_every, events, work)
 
 
 @njit(cache=True)
-def advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
-                   rec, rec_every, events):
-    """`advance` on one thread: no thread-pool start-up, for small batches and short calls."""
-    n = y_all.shape[0]
-    if flags[0] == TETHER_LUMPED and not flags[2]:
-        for b in range((n + LUMPED_BLOCK - 1) // LUMPED_BLOCK):
-            _run_block(b, LUMPED_BLOCK, y_all, t_all, p_all, tables, kins, dte, cmd, shared,
-                       flags, dt, n_steps, rec, rec_every, events)
-        return
-    if _on_lanes(flags, shared) and n >= LANE_MIN:
-        for b in range((n + LANE_BLOCK - 1) // LANE_BLOCK):
-            _run_lanes(b, LANE_BLOCK, y_all, t_all, p_all, tables, dte, cmd, shared, flags,
-                       dt, n_steps, rec, rec_every, events, np.empty((0, 5)))
-        return
+def _each_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+                 rec, rec_every, events):
+    """`_each_parallel` on one thread."""
     work = np.empty((8, max(y_all.shape[1], 4)))
-    for e in range(n):
+    for e in range(y_all.shape[0]):
         _advance_one(e, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
                      n_steps, rec, rec_every, events, work)
 
 
+@njit(cache=True, _nrt=False)
+def _channels_of(e, y, aux, out):
+    """Row e of `observe`'s out from a floater's state and its rhs's (tension, angle)."""
+    out[e, C_PITCH] = y[2]
+    out[e, C_SURGE] = y[0]
+    out[e, C_HEAVE] = y[1]
+    out[e, C_ANGLE] = aux[1]
+    out[e, C_TENSION] = aux[0]
+
+
 @njit(cache=True)
-def observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out):
-    """Channels (pitch, surge, heave, tether angle, tension) of every floater now -> out (n, 5)."""
-    n, ny = y_all.shape
-    if _on_lanes(flags, shared) and n >= LANE_MIN:
-        for b in range((n + LANE_BLOCK - 1) // LANE_BLOCK):
-            _observe_lanes(b * LANE_BLOCK, min(LANE_BLOCK, n - b * LANE_BLOCK), y_all, t_all,
-                           p_all, tables, dte, cmd, shared, flags, out)
-        return
+def _observe_each(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out):
+    """`observe` of floaters on a massless tether, one at a time."""
+    dy = np.empty(y_all.shape[1])
+    aux = np.empty(2)
+    for e in range(y_all.shape[0]):
+        _rhs_massless(y_all[e], t_all[e], tables[e], kins[e], dte, cmd[e, 0], cmd[e, 1],
+                      p_all[e], shared, flags, dy, aux)
+        _channels_of(e, y_all[e], aux, out)
+
+
+@njit(cache=True)
+def _observe_lumped(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out):
+    """`observe` of floaters on a lumped line, one at a time."""
+    ny = y_all.shape[1]
     dy = np.empty(ny)
     aux = np.empty(2)
     work = np.empty(rhs_work_size(ny))
-    for e in range(n):
-        y = y_all[e]
-        rhs(y, t_all[e], tables[e], kins[e], dte, cmd[e, 0], cmd[e, 1], p_all[e], shared, flags,
-            dy, aux, work)
-        out[e, C_PITCH] = y[2]
-        out[e, C_SURGE] = y[0]
-        out[e, C_HEAVE] = y[1]
-        out[e, C_ANGLE] = aux[1]
-        out[e, C_TENSION] = aux[0]
+    for e in range(y_all.shape[0]):
+        _rhs_lumped(y_all[e], t_all[e], tables[e], kins[e], dte, cmd[e, 0], cmd[e, 1],
+                    p_all[e], shared, flags[1], dy, aux, work)
+        _channels_of(e, y_all[e], aux, out)
 
 
 @njit(cache=True)
@@ -1069,36 +1110,119 @@ def _observe_lanes(e0, w, y_all, t_all, p_all, tables, dte, cmd, shared, flags, 
     ys, dys, pc = np.empty((ny, w)), np.empty((ny, w)), np.empty((N_PARAM, w))
     lane = np.empty((N_SCRATCH, w))
     _load_lanes(e0, y_all, t_all, p_all, cmd, 1.0, ys, pc, lane)
-    _lane_channels(e0, ys, tables, dte, pc, shared, flags[1], dys, lane, out, True)
+    excitation(tables, e0, lane, lane[R_TIME], dte, w)
+    _lane_channels(e0, ys, pc, shared, flags[1], dys, lane, out)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True)
+def _observe_on_lanes(y_all, t_all, p_all, tables, dte, cmd, shared, flags, out):
+    """`observe` of an elastic-tether batch in blocks of LANE_BLOCK lanes."""
+    n = y_all.shape[0]
+    width = max(1, min(LANE_BLOCK, n))
+    for b in range((n + width - 1) // width):
+        _observe_lanes(b * width, min(width, n - b * width), y_all, t_all, p_all, tables, dte,
+                       cmd, shared, flags, out)
+
+
+@njit(cache=True)
+def advance_observed_small(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
+                           n_steps, events, out):
+    """`advance_observed_serial` without the lanes, callable from compiled code: for batches
+    below LANE_MIN (the scalar env's compiled step)."""
+    rec = np.empty((0, 0, 5))
+    if flags[0] == TETHER_LUMPED and not flags[2]:
+        _lumped_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
+                       n_steps, rec, 0, events)
+        _observe_lumped(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out)
+        return
+    _each_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps, rec,
+                 0, events)
+    _observe_each(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out)
+
+
+LUMPED, LANES, EACH = 0, 1, 2  # `_path`'s answers
+_NO_OUT = np.empty((0, 5))  # `_lanes_*`'s out when the caller wants no channels
+_NO_REC = np.empty((0, 0, 5))
+
+
+def _on_lanes(flags, shared) -> bool:
+    """Whether a batch can be stepped in SIMD lanes: elastic tether, no hull strips."""
+    return flags[0] == TETHER_ELASTIC and not flags[2] and shared[3].shape[0] == 0
+
+
+def _path(flags, shared, n: int, serial: bool) -> int:
+    """LUMPED, LANES or EACH: how a batch of n floaters is stepped (a serial call of fewer
+    than LANE_MIN floaters leaves the lanes, whose set-up would cost more than it saves)."""
+    if flags[0] == TETHER_LUMPED and not flags[2]:
+        return LUMPED
+    if _on_lanes(flags, shared) and (n >= LANE_MIN or not serial):
+        return LANES
+    return EACH
+
+
+def advance(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps, rec,
+            rec_every, events):
+    """Advance every floater by `n_steps` steps of `dt` s, in place, in parallel: RK4 for
+    the massless tethers (in SIMD lanes on the elastic one without hull strips), midpoint
+    RK2 in blocks of LUMPED_BLOCK for the lumped line.
+
+    y_all (n, ny) states, t_all (n,) times s, p_all (n, N_PARAM), tables (n, n_t, 3) force
+    tables every `dte` s, cmd (n, 2) = (stroke command m, damper command N m s/rad).
+    rec (n, n_rec, 5) receives the channels every `rec_every` steps (n_rec may be 0).
+    A floater whose state turns non-finite or capsizes is flagged in events and frozen.
+    """
+    _step(False, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps, rec,
+          rec_every, events, _NO_OUT)
+
+
+def advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+                   rec, rec_every, events):
+    """`advance` on one thread: no thread-pool start-up, for small batches and short calls."""
+    _step(True, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps, rec,
+          rec_every, events, _NO_OUT)
+
+
+def observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out):
+    """Channels (pitch, surge, heave, tether angle, tension) of every floater now -> out (n, 5)."""
+    path = _path(flags, shared, y_all.shape[0], True)
+    if path == LANES:
+        _observe_on_lanes(y_all, t_all, p_all, tables, dte, cmd, shared, flags, out)
+    elif path == LUMPED:
+        _observe_lumped(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out)
+    else:
+        _observe_each(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out)
+
+
 def advance_observed(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
                      events, out):
     """`advance` (no recording), then `observe` into out (n, 5); on lanes the observation
     is one more stage of each block, in parallel with the steps."""
-    if not _on_lanes(flags, shared):
-        advance(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
-                np.empty((0, 0, 5)), 0, events)
-        observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out)
-        return
-    n = y_all.shape[0]
-    width = max(1, min(LANE_BLOCK, (n + 1) // 2))
-    for b in prange((n + width - 1) // width):
-        _run_lanes(b, width, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
-                   n_steps, np.empty((0, 0, 5)), 0, events, out)
+    _step(False, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+          _NO_REC, 0, events, out)
 
 
-@njit(cache=True)
 def advance_observed_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
                             n_steps, events, out):
     """`advance_observed` on one thread."""
-    if not _on_lanes(flags, shared) or y_all.shape[0] < LANE_MIN:
-        advance_serial(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt,
-                       n_steps, np.empty((0, 0, 5)), 0, events)
-        observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out)
+    _step(True, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+          _NO_REC, 0, events, out)
+
+
+def _step(serial, y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps,
+          rec, rec_every, events, out):
+    """The entry points' work on the batch's path; a non-empty out receives `observe`'s
+    channels after the steps."""
+    path = _path(flags, shared, y_all.shape[0], serial)
+    if path == LANES:
+        run = _lanes_serial if serial else _lanes_parallel
+        run(y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt, n_steps, rec, rec_every,
+            events, out)
         return
-    n = y_all.shape[0]
-    for b in range((n + LANE_BLOCK - 1) // LANE_BLOCK):
-        _run_lanes(b, LANE_BLOCK, y_all, t_all, p_all, tables, dte, cmd, shared, flags, dt,
-                   n_steps, np.empty((0, 0, 5)), 0, events, out)
+    if path == LUMPED:
+        run = _lumped_serial if serial else _lumped_parallel
+    else:
+        run = _each_serial if serial else _each_parallel
+    run(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, dt, n_steps, rec,
+        rec_every, events)
+    if out.shape[0] > 0:
+        observe(y_all, t_all, p_all, tables, kins, dte, cmd, shared, flags, out)

@@ -101,12 +101,12 @@ def _trig(ys, lane, w):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def _excitation(tables, e0, lane, t_row, dte, w):
+def excitation(tables, e0, lane, times, dte, w):
     """Rows R_EX.. <- the Catmull-Rom interpolated wave forces of every column (as
-    `kernel.excitation_at`) at its time lane[t_row]."""
+    `kernel.excitation_at`) at its time times[e] (s; a row of lane)."""
     n = tables.shape[1]
     for e in range(w):
-        u = lane[t_row, e] / dte
+        u = times[e] / dte
         j = int(math.floor(u))
         f = u - j
         j0 = min(max(j - 1, 0), n - 1)
@@ -249,24 +249,22 @@ def _tether(ys, pc, lane, dys, w):
 
 
 @njit(cache=True, _nrt=False, error_model="numpy")
-def stage(ys, t_row, e0, tables, dte, pc, shared, hydro, dys, lane, w, fresh):
-    """dys/dt of the block's w columns at the times in lane[t_row] (kernel.rhs, elastic
-    tether, no hull strips), with the anchor tension (N) into lane[R_TENSION] and the
-    squared rotation rate across the keel damper (rad^2/s^2) into lane[R_W2].
-
-    fresh: interpolate the wave forces; False reuses rows R_EX.. of the last fresh stage,
-    for a stage at the same times (RK4's second and third stages, a step's first stage
-    and the last one of the step before: the same operations give the same times).
+def stage(ys, pc, shared, hydro, dys, lane, w):
+    """dys/dt of the block's w columns (kernel.rhs, elastic tether, no hull strips) with the
+    wave forces already in rows R_EX.. (`excitation` at the stage's times, or those of an
+    earlier stage at the same times: RK4's second and third stages, a step's first stage
+    and the last one of the step before); the anchor tension (N) into lane[R_TENSION] and
+    the squared rotation rate across the keel damper (rad^2/s^2) into lane[R_W2].
 
     ys, dys (ny, W) by column; pc (N_PARAM, W) the parameter rows; lane (N_SCRATCH, W) with
-    the stroke command in R_TARGET."""
+    the stroke command in R_TARGET. Its arguments are never literal constants, so that
+    numba compiles it once."""
     _trig(ys, lane, w)
-    if fresh:
-        _excitation(tables, e0, lane, t_row, dte, w)
     _buoyancy(ys, pc, lane, shared[0], shared[1], shared[2], hydro, w)
     _hull(ys, pc, lane, dys, w)
     _radiation(ys, lane, dys, shared[5], shared[6], shared[7], shared[8], w)
     _tether(ys, pc, lane, dys, w)
 
 
-__all__ = ["LANE_BLOCK", "N_SCRATCH", "POLY_LIMIT", "lane_sincos", "pitch_sincos", "stage"]
+__all__ = ["LANE_BLOCK", "N_SCRATCH", "POLY_LIMIT", "excitation", "lane_sincos", "pitch_sincos",
+           "stage"]

@@ -106,7 +106,7 @@ class FloaterBatch:
         self._rows = None if self.model.n_strips else tables.table_rows(s.control_dt,
                                                                          TABLE_DT)
         self._g0 = np.zeros(n, np.int64)
-        self._eta = np.zeros((n, 2, tables.BLOCK))
+        self._eta = np.zeros((2, n, tables.BLOCK, 1))
         self._k0 = np.zeros(n, np.int64)
         self._due = np.zeros((2, n), bool)
         self._sea = _SeaArrays(n, 1)
@@ -359,7 +359,7 @@ class FloaterBatch:
         for row, t0 in enumerate((0.0, -RATE_DT)):
             tables.fill(idx, a.omega, a.phase, a.amplitude, a.zeros, a.sizes, t0,
                         s.control_dt, float(s.ramp), self._k0, zero,
-                        self._eta[:, row:row + 1, :].transpose(0, 2, 1))
+                        self._eta[row])
 
     def time(self) -> np.ndarray:
         """(n,) s: every member's episode time."""

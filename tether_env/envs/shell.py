@@ -128,8 +128,8 @@ def finish_step(y, ev, effort, clipped, steps, horizon, termination, max_pitch, 
 @njit(cache=True)
 def raw_channels(y, ch, eta, steps, k0, last, rate_dt, out):
     """(n, 11) channels of settings.OBSERVATIONS in their physical units: the state y, the
-    kernel's channels ch (tension, tether angle) and the elevation block eta (n, 2, m) from
-    step k0 (n,) on, at step `steps` (at most `last`) and rate_dt s before it, whose
+    kernel's channels ch (tension, tether angle) and the elevation blocks eta (2, n, m, 1)
+    from step k0 (n,) on, at step `steps` (at most `last`) and rate_dt s before it, whose
     difference is the rate."""
     for e in range(y.shape[0]):
         k = min(steps[e], last) - k0[e]
@@ -142,8 +142,8 @@ def raw_channels(y, ch, eta, steps, k0, last, rate_dt, out):
         out[e, 6] = ch[e, C_ANGLE]
         out[e, 7] = y[e, Y_STROKE]
         out[e, 8] = y[e, Y_DAMPER]
-        out[e, 9] = eta[e, 0, k]
-        out[e, 10] = (eta[e, 0, k] - eta[e, 1, k]) / rate_dt
+        out[e, 9] = eta[0, e, k, 0]
+        out[e, 10] = (eta[0, e, k, 0] - eta[1, e, k, 0]) / rate_dt
 
 
 @njit(cache=True)
@@ -279,7 +279,7 @@ def _refill_one(s):
             t0 = 0.0 if row == 0 else -s.rate_dt
             tables._fill_serial(members, s.omega, s.phase, s.amplitude, s.zeros, s.sizes,
                                t0, s.control_dt, s.ramp, s.k0, zero,
-                               s.eta[:, row:row + 1, :].transpose(0, 2, 1))
+                               s.eta[row])
 
 
 @njit(cache=True)
@@ -294,7 +294,7 @@ def step_one(s, a):
             return BAD_ACTION
     s.clipped[0] = _apply_member(a, s.kinds, s.command_scale, s.cmd[0], s.effort[0])
     _refill_one(s)
-    kernel.advance_observed_serial(s.y, s.t, *s.kernel_args, s.dt, s.substeps, s.events,
+    kernel.advance_observed_small(s.y, s.t, *s.kernel_args, s.dt, s.substeps, s.events,
                                    s.channels)
     most = finish_step(s.y, s.events, s.effort, s.clipped, s.steps, s.horizon, s.termination,
                        s.max_pitch, s.pitch_scale, s.action_cost, s.worst_step,

@@ -113,7 +113,8 @@ def _fill_serial(members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, sta
 @njit(cache=True, parallel=True)
 def _fill_parallel(members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out):
     for q in prange(members.shape[0]):
-        _fill_one(q, members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out)
+        _fill_one(np.int64(q), members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0,
+                  start, out)  # an int64 index: prange's is unsigned, a second compilation
 
 
 PARALLEL_MEMBERS = 8  # members per fill above which both threads work (a lone member's
