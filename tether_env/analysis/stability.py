@@ -94,6 +94,14 @@ def _stage(mat, phi, k_prev, f, tmp, out):
 
 
 @njit(cache=True)
+def _copy(src, dst):
+    """dst <- src, two-dimensional (loops: numba compiles slice assignments slowly)."""
+    for i in range(src.shape[0]):
+        for j in range(src.shape[1]):
+            dst[i, j] = src[i, j]
+
+
+@njit(cache=True)
 def _rk4_period(a0, ac, as_, m, x, every, samples):
     """RK4 of x' = (a0 + ac cos tau + as sin tau) x over tau in [0, 2 pi] in m steps, in
     place; with every > 0, samples[k // every] <- x at every every-th step start."""
@@ -110,7 +118,7 @@ def _rk4_period(a0, ac, as_, m, x, every, samples):
     _set_matrix(ma, a0, ac, as_, 1.0, 0.0)
     for k in range(m):
         if every > 0 and k % every == 0:
-            samples[k // every] = x
+            _copy(x, samples[k // every])
         tau = k * h
         _set_matrix(mb, a0, ac, as_, math.cos(tau + 0.5 * h), math.sin(tau + 0.5 * h))
         _set_matrix(mc, a0, ac, as_, math.cos(tau + h), math.sin(tau + h))
@@ -121,7 +129,7 @@ def _rk4_period(a0, ac, as_, m, x, every, samples):
         for i in range(n):
             for j in range(c):
                 x[i, j] += (h / 6.0) * (k1[i, j] + 2.0 * k2[i, j] + 2.0 * k3[i, j] + k4[i, j])
-        ma[:, :] = mc
+        _copy(mc, ma)
 
 
 @njit(cache=True, parallel=True)
@@ -131,9 +139,11 @@ def _monodromy_batch(a0, ac, as_, n_steps, out):
     nb, n, _ = a0.shape
     no_samples = np.empty((0, n, n))
     for b in prange(nb):
-        phi = np.eye(n)
+        phi = out[b]
+        for i in range(n):
+            for j in range(n):
+                phi[i, j] = 1.0 if i == j else 0.0
         _rk4_period(a0[b], ac[b], as_[b], n_steps[b], phi, 0, no_samples)
-        out[b] = phi
 
 
 @njit(cache=True, parallel=True)
@@ -141,7 +151,8 @@ def _propagate_batch(a0, ac, as_, n_steps, x0, n_samples, out):
     """RK4 of x' = A(tau) x (columns of x0 (nb, n, c)) over one period; out (nb, n_samples,
     n, c) receives x at tau = 2 pi s/n_samples (n_steps a multiple of n_samples)."""
     for b in prange(x0.shape[0]):
-        x = x0[b].copy()
+        x = np.empty(x0.shape[1:])
+        _copy(x0[b], x)
         _rk4_period(a0[b], ac[b], as_[b], n_steps[b], x, n_steps[b] // n_samples, out[b])
 
 
