@@ -9,7 +9,7 @@ from tether_env.cli.common import Parser, dispatch
 
 # command name -> module under tether_env.cli; each module has register(subparsers)
 COMMANDS = ("info", "hydro", "decay", "regular", "waves", "envs", "stability", "rao", "sweep",
-            "irregular", "bench", "render")
+            "irregular", "bench", "render", "scale")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -45,6 +45,7 @@ TERMS = (("surge-surge", 0, 0), ("heave-heave", 1, 1), ("pitch-pitch", 2, 2),
          ("surge-pitch", 0, 2), ("surge-heave", 0, 1), ("heave-pitch", 1, 2))
 # Bands carrying the wave energy of the tests of each built-in floater, rad/s.
 WAVE_BANDS = {"spm": (1.0, 20.0), "tlspar": (0.5, 12.0)}
+MAX_POLE_DEFAULT = 1000.0  # rad/s, `fit_state_space`'s limit on |pole|
 
 
 # --------------------------------------------------------------------------- retardation
@@ -521,7 +522,7 @@ def _check_fit_options(tol: float, max_order: int, max_pole: float) -> None:
 
 
 def fit_state_space(db: HydroDatabase, omega_band: tuple[float, float], tol: float = 0.05,
-                    max_order: int = 10, max_pole: float = 1000.0,
+                    max_order: int = 10, max_pole: float = MAX_POLE_DEFAULT,
                     omega_cut: float | str | None = "auto", a_inf: np.ndarray | None = None,
                     negligible: float = 1e-3, out_of_band_weight: float = 0.2
                     ) -> RadiationStateSpace:
@@ -595,21 +596,36 @@ def _assemble(blocks) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def wave_band(db: HydroDatabase) -> tuple[float, float]:
-    """Band (rad/s) carrying the wave energy: `WAVE_BANDS` for the built-in floaters, else
+    """Band (rad/s) carrying the wave energy: `WAVE_BANDS` for the built-in floaters (over
+    the square root of the scale for one Froude-scaled from them, `hydro.scaling`), else
     from the first grid point to half the trusted frequency range."""
-    if db.floater in WAVE_BANDS:
-        return WAVE_BANDS[db.floater]
+    name, factor = froude_origin(db)
+    if name in WAVE_BANDS:
+        lo, hi = WAVE_BANDS[name]
+        return lo / math.sqrt(factor), hi / math.sqrt(factor)
     return float(db.omega[0]), 0.5 * reliable_omega_max(db)
 
 
 def fit_for_floater(cfg, db: HydroDatabase | None = None, **kwargs) -> RadiationStateSpace:
-    """`fit_state_space` of a floater config's database over its `wave_band`."""
+    """`fit_state_space` of a floater config's database over its `wave_band`; the pole
+    limit, too, follows a Froude-scaled database's frequencies, so that the fit is the
+    original's in non-dimensional form."""
     if db is None:
         from tether_env.hydro.database import load_for
 
         db = load_for(cfg)
     band = kwargs.pop("omega_band", None) or WAVE_BANDS.get(cfg.name) or wave_band(db)
+    kwargs.setdefault("max_pole", MAX_POLE_DEFAULT / math.sqrt(froude_origin(db)[1]))
     return fit_state_space(db, band, **kwargs)
+
+
+def froude_origin(db: HydroDatabase) -> tuple[str, float]:
+    """(floater the database was Froude-scaled from, length factor); (its own name, 1) for
+    one that was not."""
+    attrs = db.attrs or {}
+    if "froude_factor" not in attrs:
+        return db.floater, 1.0
+    return str(attrs.get("scaled_from", "")), float(np.asarray(attrs["froude_factor"]).item())
 
 
 # ------------------------------------------------------------------------------ checks
