@@ -6,6 +6,7 @@ from tether_env.cli.common import (
     add_floater_args,
     add_json_flag,
     add_model_args,
+    bounded,
     duration,
     emit,
     events_payload,
@@ -16,9 +17,11 @@ from tether_env.cli.common import (
     positive,
     seed_arg,
 )
+from tether_env.dynamics.loads import MAX_CURRENT
 
 UNITS = {"pitch": "rad", "surge": "m", "heave": "m", "tether_angle": "rad", "tension": "N",
-         "window": "s", "omega": "rad/s", "amplitude": "m", "pretension": "N", "dt": "s"}
+         "window": "s", "omega": "rad/s", "amplitude": "m", "pretension": "N", "dt": "s",
+         "current": "m/s"}
 
 
 def register(sub) -> None:
@@ -29,6 +32,10 @@ def register(sub) -> None:
                    help="wave amplitude (m)")
     p.add_argument("--duration", type=duration(), default=150.0, help="s")
     p.add_argument("--ramp", type=non_negative("--ramp"), default=10.0, help="wave ramp-in (s)")
+    p.add_argument("--current", type=bounded("--current", MAX_CURRENT, -MAX_CURRENT, "m/s"),
+                   default=0.0, metavar="U",
+                   help="steady uniform current (m/s, along +x, the waves' direction): Morison "
+                        "drag with `damping.model: morison`, else the hull's mean drag")
     seed_arg(p)
     add_model_args(p)
     p.add_argument("--plot", type=plot_file, metavar="FILE.png", default=None)
@@ -67,11 +74,12 @@ def run(args) -> None:
     model = model_from_args(cfg, args)
     case = RegularCase(args.omega, args.amplitude)
     (res,) = run_regular(cfg, [case], duration=args.duration, ramp=args.ramp,
-                         seed=args.seed, model=model)
+                         seed=args.seed, model=model, current=args.current)
     if args.plot:
         plot_regular(res, args.plot, cfg.name)
     payload = result_payload(res, cfg, args)
     payload["dt"] = model.dt
+    payload["current"] = args.current
     p = res.channels["pitch"]
     human = (f"{cfg.name} at {args.omega:g} rad/s, a = {args.amplitude:g} m ({args.model}, "
              f"{args.tether}): pitch harmonic {p['harmonic']:.4g} rad, sub-harmonic "

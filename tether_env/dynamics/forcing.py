@@ -2,7 +2,7 @@
 
 One function for every caller (regular runs, irregular runs, the environments), so that
 the same sea gives the same excitation, the same water velocity at the Morison drag strips
-and the same ramp wherever it is simulated.
+and the same ramp wherever it is simulated; a steady current is added to the same tables.
 """
 
 from __future__ import annotations
@@ -11,9 +11,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tether_env.dynamics.loads import check_current, current_drag
 from tether_env.dynamics.model import FloaterModel
 from tether_env.waves.excitation import elevation_series, excitation_series, kinematics_series
-from tether_env.waves.synthesis import WaveComponents
+from tether_env.waves.synthesis import WaveComponents, ramp_factor
 
 
 @dataclass(frozen=True)
@@ -28,17 +29,26 @@ class Forcing:
 
 
 def wave_forcing(model: FloaterModel, db, components: WaveComponents, duration: float,
-                 ramp: float, dt: float, elevation: bool = True) -> Forcing:
+                 ramp: float, dt: float, elevation: bool = True,
+                 current: float = 0.0) -> Forcing:
     """Tables covering `duration` s (plus a few samples for the last step's stages) of the
-    sea `components` on `model` with hydro database `db`; ramp in s."""
+    sea `components` on `model` with hydro database `db`; ramp in s; a steady `current`
+    (m/s, +x) as `dynamics.loads` describes."""
     span = duration + 4 * dt
     force = excitation_series(components, db, span, dt, ramp=ramp)
+    t = np.arange(force.shape[0]) * dt
     kin = None
     if model.n_strips:
         z = model.strip_heights - model.cfg.draft
-        t = np.arange(force.shape[0]) * dt
         u, w, _, _ = kinematics_series(components, z, t, ramp=ramp)
         kin = np.empty((len(t), 2 * model.n_strips))
         kin[:, 0::2], kin[:, 1::2] = u, w
+        if current:
+            kin[:, 0::2] += check_current(current) * ramp_factor(t, ramp)[:, None]
+    elif current:
+        fx, my = current_drag(model.cfg, current)
+        r = ramp_factor(t, ramp)
+        force[:, 0] += fx * r
+        force[:, 2] += my * r
     eta = elevation_series(components, span, dt, ramp) if elevation else np.zeros(0)
     return Forcing(force, kin, eta)

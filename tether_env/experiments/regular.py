@@ -18,6 +18,7 @@ from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics import layout as L
 from tether_env.dynamics.budget import check_duration, check_floaters, check_run
 from tether_env.dynamics.forcing import wave_forcing
+from tether_env.dynamics.loads import check_current
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError
@@ -86,12 +87,15 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
                 tether: str = "elastic", ablation: str = "full", seed: int = 0,
                 model: FloaterModel | None = None, dt: float | None = None,
                 perturbation: float = PERTURBATION, progress: bool = False,
-                label: str = "regular runs", kicks=None) -> list[RegularResult]:
+                label: str = "regular runs", kicks=None,
+                current: float = 0.0) -> list[RegularResult]:
     """Run every case of `cases` (RegularCase list) together; return their analyses.
     With `progress`, the batch advances in chunks behind a progress bar on stderr.
-    `kicks` (rad, one per case) replaces the initial pitches drawn from `seed`."""
+    `kicks` (rad, one per case) replaces the initial pitches drawn from `seed`; `current`
+    (m/s, +x) a steady current on every case (`dynamics.loads`)."""
     cases = list(cases)
     check_seed(seed)
+    check_current(current)
     check_floaters(len(cases), "regular-wave cases in one batch")
     check_duration(duration)
     db = database.load_for(cfg)
@@ -106,7 +110,8 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
     for i, (case, kick) in enumerate(zip(cases, kicks, strict=True)):
         variant = cfg if case.pretension is None else cfg.with_pretension(case.pretension)
         comps = regular_components(case.amplitude, case.omega, db.water_depth, db.g)
-        forcing = wave_forcing(model, db, comps, duration, ramp, TABLE_DT, elevation=False)
+        forcing = wave_forcing(model, db, comps, duration, ramp, TABLE_DT, elevation=False,
+                               current=current)
         sim.reset([i], state=model.mode_state(kick, variant), params=model.params_for(variant),
                   table=forcing.excitation, kinematics=forcing.kinematics)
     every = max(1, int(round(RECORD_DT / model.dt)))

@@ -1,0 +1,81 @@
+"""A steady current (tether_env.dynamics.loads, `tether-env regular --current`): the mean
+offsets follow the drag and tether-pendulum balance (issue 15 item 2)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from tether_env.config.floater import load_floater
+from tether_env.dynamics.loads import current_drag
+from tether_env.errors import ConfigError
+from tether_env.experiments.regular import RegularCase, run_regular
+
+CALM = RegularCase(6.0, 0.001)  # a 1 mm swell off the tongue: the means are the statics
+
+
+def _balance(cfg, speed):
+    """Mean tether angle, pitch (rad) and CoG surge (m) of the small-angle statics: the
+    tether (tension T0 at the keel pin, L2 below the CoG) carries the drag F, and the pitch
+    balances the drag's moment, the tether's and the hydrostatic restoring B GM0."""
+    f = 0.5 * cfg.rho * cfg.damping.hull_drag_coefficient * speed * abs(speed)
+    tops = np.cumsum([s.height for s in cfg.sections])
+    heights = np.linspace(0.0, cfg.draft, 4001)  # the wetted hull, keel up
+    dia = np.array([cfg.sections[min(np.searchsorted(tops, h), len(tops) - 1)].diameter
+                    for h in heights])
+    force = np.trapezoid(f * dia, heights)
+    moment = np.trapezoid(f * dia * (heights - cfg.cog_height), heights)
+    t0, l1, l2 = cfg.tether.pretension, cfg.tether.length, cfg.cog_height
+    angle = force / t0
+    pitch = (moment + l2 * t0 * angle) / (cfg.buoyancy * cfg.gm0 + l2 * t0)
+    return angle, pitch, l1 * angle + l2 * pitch
+
+
+@pytest.mark.parametrize("floater, speed", [("spm", 0.1), ("spm", -0.07), ("tlspar", 0.1)])
+@pytest.mark.parametrize("damping", ["linear", "morison"])
+def test_the_mean_offsets_follow_the_drag_and_pendulum_balance(floater, speed, damping):
+    cfg = load_floater(floater)
+    cfg = dataclasses.replace(cfg, damping=dataclasses.replace(cfg.damping, model=damping))
+    (res,) = run_regular(cfg, [CALM], duration=60.0, ramp=5.0, current=speed)
+    angle, pitch, surge = _balance(cfg, speed)
+    ch = res.channels
+    assert ch["tether_angle"]["mean"] == pytest.approx(angle, rel=0.10)
+    assert ch["pitch"]["mean"] == pytest.approx(pitch, rel=0.10)
+    assert ch["surge"]["mean"] == pytest.approx(surge, rel=0.10)
+
+
+def test_the_hull_drag_is_the_strips_sum():
+    cfg = load_floater("spm")  # one cylinder, D 0.1 m, draft 0.15 m
+    fx, my = current_drag(cfg, 0.2)
+    k = 0.5 * cfg.rho * cfg.damping.hull_drag_coefficient * 0.1 * 0.15
+    assert fx == pytest.approx(k * 0.04, rel=1e-12)
+    assert my == pytest.approx(k * 0.04 * (0.075 - cfg.cog_height), rel=1e-9)
+    assert current_drag(cfg, -0.2) == pytest.approx((-fx, -my), rel=1e-12)
+
+
+def test_no_current_changes_nothing():
+    cfg = load_floater("spm")
+    (a,) = run_regular(cfg, [CALM], duration=10.0, ramp=2.0)
+    (b,) = run_regular(cfg, [CALM], duration=10.0, ramp=2.0, current=0.0)
+    np.testing.assert_array_equal(a.series, b.series)
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, 11.0, "fast"])
+def test_a_bad_current_is_refused(bad):
+    with pytest.raises(ConfigError, match="current"):
+        run_regular(load_floater("spm"), [CALM], duration=5.0, current=bad)
+
+
+def test_the_cli_takes_a_current_and_refuses_a_bad_one():
+    cmd = [sys.executable, "-m", "tether_env.cli.main", "regular", "spm", "--omega", "6",
+           "--amplitude", "0.001", "--duration", "20", "--json"]
+    ok = subprocess.run(cmd + ["--current", "0.1"], capture_output=True, text=True)
+    assert ok.returncode == 0, ok.stderr
+    assert '"current": 0.1' in ok.stdout
+    bad = subprocess.run(cmd + ["--current", "nan"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "--current" in bad.stderr and "Traceback" not in bad.stderr
