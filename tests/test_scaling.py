@@ -45,6 +45,8 @@ def test_the_database_entries_scale_with_their_units(scaled):
     assert (b.hydrostatic_stiffness[1, 1] / proto.waterplane_area
             == pytest.approx(a.hydrostatic_stiffness[1, 1] / model.waterplane_area, rel=1e-12))
     assert proto.displacement == pytest.approx(model.displacement * S ** 3, rel=1e-12)
+    assert proto.windage.area == pytest.approx(model.windage.area * S ** 2, rel=1e-12)
+    assert proto.windage.gust_length == pytest.approx(model.windage.gust_length * S, rel=1e-12)
     assert ((proto.buoyancy - proto.weight) / proto.tether.pretension
             == pytest.approx((model.buoyancy - model.weight) / model.tether.pretension, rel=1e-12))
 

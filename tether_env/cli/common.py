@@ -69,6 +69,11 @@ def non_negative(name: str):
     return _number(name, lambda v: v >= 0, "a non-negative number")
 
 
+def fraction(name: str):
+    """argparse type: a float within 0..1, with a message naming the option."""
+    return _number(name, lambda v: 0.0 <= v <= 1.0, "within 0..1")
+
+
 def bounded(name: str, most: float, least: float = 0.0, unit: str = "s"):
     """argparse type: a finite float in (least, most], the bound stated in the message."""
     return _number(name, lambda v: least < v <= most,

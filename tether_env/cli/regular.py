@@ -11,17 +11,18 @@ from tether_env.cli.common import (
     emit,
     events_payload,
     floater_from_args,
+    fraction,
     model_from_args,
     non_negative,
     plot_file,
     positive,
     seed_arg,
 )
-from tether_env.dynamics.loads import MAX_CURRENT
+from tether_env.dynamics.loads import MAX_CURRENT, MAX_WIND, Wind
 
 UNITS = {"pitch": "rad", "surge": "m", "heave": "m", "tether_angle": "rad", "tension": "N",
          "window": "s", "omega": "rad/s", "amplitude": "m", "pretension": "N", "dt": "s",
-         "current": "m/s"}
+         "current": "m/s", "wind": "m/s", "gust_intensity": "-"}
 
 
 def register(sub) -> None:
@@ -36,6 +37,12 @@ def register(sub) -> None:
                    default=0.0, metavar="U",
                    help="steady uniform current (m/s, along +x, the waves' direction): Morison "
                         "drag with `damping.model: morison`, else the hull's mean drag")
+    p.add_argument("--wind", type=bounded("--wind", MAX_WIND, -MAX_WIND, "m/s"), default=0.0,
+                   metavar="V", help="mean wind speed (m/s, along +x) on the floater's windage")
+    p.add_argument("--gust-intensity", type=fraction("--gust-intensity"),
+                   default=0.0, metavar="I",
+                   help="turbulence intensity of Kaimal gusts (std over the mean speed; 0: "
+                        "steady), drawn from --seed")
     seed_arg(p)
     add_model_args(p)
     p.add_argument("--plot", type=plot_file, metavar="FILE.png", default=None)
@@ -74,12 +81,13 @@ def run(args) -> None:
     model = model_from_args(cfg, args)
     case = RegularCase(args.omega, args.amplitude)
     (res,) = run_regular(cfg, [case], duration=args.duration, ramp=args.ramp,
-                         seed=args.seed, model=model, current=args.current)
+                         seed=args.seed, model=model, current=args.current,
+                         wind=Wind(args.wind, args.gust_intensity, args.seed))
     if args.plot:
         plot_regular(res, args.plot, cfg.name)
     payload = result_payload(res, cfg, args)
     payload["dt"] = model.dt
-    payload["current"] = args.current
+    payload.update(current=args.current, wind=args.wind, gust_intensity=args.gust_intensity)
     p = res.channels["pitch"]
     human = (f"{cfg.name} at {args.omega:g} rad/s, a = {args.amplitude:g} m ({args.model}, "
              f"{args.tether}): pitch harmonic {p['harmonic']:.4g} rad, sub-harmonic "

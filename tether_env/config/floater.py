@@ -57,6 +57,21 @@ class ActuatorConfig:
 
 
 @dataclass(frozen=True)
+class WindageConfig:
+    """The floater's part above water as the wind sees it (`dynamics.loads`); none by
+    default. Heights are above the keel."""
+
+    area: float = 0.0  # m^2, projected area of the tower and superstructure
+    drag_coefficient: float = 1.0  # of `area`
+    height: float = 0.0  # m, centre of pressure of `area`
+    rotor_diameter: float = 0.0  # m, a rotor as a thrust disc (0: none)
+    thrust_coefficient: float = 0.0  # C_T of the disc on the wind speed
+    hub_height: float = 0.0  # m
+    gust_length: float = 3.402  # m, Kaimal's integral length scale (IEC 61400-1's 340.2 m
+    # at 1/100 scale)
+
+
+@dataclass(frozen=True)
 class BemConfig:
     """Panel-method settings used by `tether-env hydro build`."""
 
@@ -84,6 +99,7 @@ class FloaterConfig:
     description: str = ""
     damping: DampingConfig = field(default_factory=DampingConfig)
     actuators: ActuatorConfig = field(default_factory=ActuatorConfig)
+    windage: WindageConfig = field(default_factory=WindageConfig)
     rho: float = RHO_WATER  # kg/m^3
     g: float = GRAVITY  # m/s^2
     source: str = field(default="<memory>", compare=False)
@@ -198,12 +214,14 @@ _POSITIVE = {
     "tether.mass_per_length", "tether.segments", "bem.omega_min", "bem.omega_max",
     "bem.n_omega", "bem.panel_size", "bem.n_theta", "actuators.tensioner_stroke",
     "actuators.tensioner_rate", "actuators.tensioner_time_constant", "actuators.damper_max",
-    "actuators.damper_time_constant", "damping.hull_strips",
+    "actuators.damper_time_constant", "damping.hull_strips", "windage.gust_length",
 }
 _NON_NEGATIVE = {
     "tether.axial_damping_ratio", "tether.drag_coefficient", "tether.segment_damping_ratio",
     "damping.pitch_ratio",
     "damping.surge_ratio", "damping.heave_ratio", "damping.hull_drag_coefficient",
+    "windage.area", "windage.drag_coefficient", "windage.height", "windage.rotor_diameter",
+    "windage.thrust_coefficient", "windage.hub_height",
 }
 
 

@@ -52,6 +52,11 @@ def scale_floater(cfg: FloaterConfig, factor: float, database: str = "") -> Floa
         tensioner_time_constant=a.tensioner_time_constant * time,
         damper_max=a.damper_max * mass * length ** 2 / time,  # N m s/rad = kg m^2 / s
         damper_time_constant=a.damper_time_constant * time)
+    w = cfg.windage
+    windage = dataclasses.replace(
+        w, area=w.area * length ** 2, height=w.height * length,
+        rotor_diameter=w.rotor_diameter * length, hub_height=w.hub_height * length,
+        gust_length=w.gust_length * length)
     b = cfg.bem
     bem = dataclasses.replace(b, omega_min=b.omega_min / time, omega_max=b.omega_max / time,
                               panel_size=b.panel_size * length, database=database)
@@ -63,7 +68,7 @@ def scale_floater(cfg: FloaterConfig, factor: float, database: str = "") -> Floa
         draft=cfg.draft * length, mass=cfg.mass * mass,
         pitch_inertia=cfg.pitch_inertia * mass * length ** 2,
         cog_height=cfg.cog_height * length, water_depth=cfg.water_depth * length,
-        tether=tether, actuators=actuators, bem=bem)
+        tether=tether, actuators=actuators, windage=windage, bem=bem)
     validate(out)
     return out
 

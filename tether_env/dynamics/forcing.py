@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tether_env.dynamics.loads import check_current, current_drag
+from tether_env.dynamics.loads import Wind, check_current, current_drag, wind_loads
 from tether_env.dynamics.model import FloaterModel
 from tether_env.waves.excitation import elevation_series, excitation_series, kinematics_series
 from tether_env.waves.synthesis import WaveComponents, ramp_factor
@@ -30,10 +30,10 @@ class Forcing:
 
 def wave_forcing(model: FloaterModel, db, components: WaveComponents, duration: float,
                  ramp: float, dt: float, elevation: bool = True,
-                 current: float = 0.0) -> Forcing:
+                 current: float = 0.0, wind: Wind | None = None) -> Forcing:
     """Tables covering `duration` s (plus a few samples for the last step's stages) of the
     sea `components` on `model` with hydro database `db`; ramp in s; a steady `current`
-    (m/s, +x) as `dynamics.loads` describes."""
+    (m/s, +x) and a `wind` as `dynamics.loads` describes, under the same ramp."""
     span = duration + 4 * dt
     force = excitation_series(components, db, span, dt, ramp=ramp)
     t = np.arange(force.shape[0]) * dt
@@ -50,5 +50,7 @@ def wave_forcing(model: FloaterModel, db, components: WaveComponents, duration: 
         r = ramp_factor(t, ramp)
         force[:, 0] += fx * r
         force[:, 2] += my * r
+    if wind is not None and wind.speed:
+        force += wind_loads(model.cfg, wind, len(t), dt) * ramp_factor(t, ramp)[:, None]
     eta = elevation_series(components, span, dt, ramp) if elevation else np.zeros(0)
     return Forcing(force, kin, eta)

@@ -18,7 +18,7 @@ from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics import layout as L
 from tether_env.dynamics.budget import check_duration, check_floaters, check_run
 from tether_env.dynamics.forcing import wave_forcing
-from tether_env.dynamics.loads import check_current
+from tether_env.dynamics.loads import Wind, check_current
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError
@@ -88,11 +88,11 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
                 model: FloaterModel | None = None, dt: float | None = None,
                 perturbation: float = PERTURBATION, progress: bool = False,
                 label: str = "regular runs", kicks=None,
-                current: float = 0.0) -> list[RegularResult]:
+                current: float = 0.0, wind: Wind | None = None) -> list[RegularResult]:
     """Run every case of `cases` (RegularCase list) together; return their analyses.
     With `progress`, the batch advances in chunks behind a progress bar on stderr.
     `kicks` (rad, one per case) replaces the initial pitches drawn from `seed`; `current`
-    (m/s, +x) a steady current on every case (`dynamics.loads`)."""
+    (m/s, +x) a steady current and `wind` a wind on every case (`dynamics.loads`)."""
     cases = list(cases)
     check_seed(seed)
     check_current(current)
@@ -111,7 +111,7 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
         variant = cfg if case.pretension is None else cfg.with_pretension(case.pretension)
         comps = regular_components(case.amplitude, case.omega, db.water_depth, db.g)
         forcing = wave_forcing(model, db, comps, duration, ramp, TABLE_DT, elevation=False,
-                               current=current)
+                               current=current, wind=wind)
         sim.reset([i], state=model.mode_state(kick, variant), params=model.params_for(variant),
                   table=forcing.excitation, kinematics=forcing.kinematics)
     every = max(1, int(round(RECORD_DT / model.dt)))

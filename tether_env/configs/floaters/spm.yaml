@@ -35,6 +35,11 @@ actuators:
   # damping 2 J w1 (J w1 ~ 0.045 N m s at model scale).
   damper_max: 0.01
   damper_time_constant: 0.02
+windage:                  # our choice: the hull's 0.09 m above water, no superstructure
+  area: 0.009             # m^2, 0.100 m x 0.090 m
+  drag_coefficient: 1.0
+  height: 0.195           # m above the keel, the freeboard's middle
+  gust_length: 1.701      # m, IEC 61400-1 Kaimal length 340.2 m at 1/200
 bem:
   omega_min: 1.0          # rad/s; Capytaine 3.0 finite-depth Green function fails below kh ~ 0.15
   omega_max: 60.0         # rad/s

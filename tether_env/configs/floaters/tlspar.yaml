@@ -36,6 +36,16 @@ actuators:
   tensioner_time_constant: 0.05
   damper_max: 1.0         # N m s/rad (critical pitch damping 2 J w1 is of order 10)
   damper_time_constant: 0.02
+windage:                  # our choice (the paper gives only the tower's height): the tower a
+  # 0.04 m cylinder from the spar's top (1.19 m) to 1.94 m above the keel, a rotor of
+  # NREL's 5 MW turbine at 1/100 scale (126 m -> 1.26 m) as a thrust disc at the tower top
+  area: 0.03              # m^2, 0.04 m x 0.75 m
+  drag_coefficient: 1.0
+  height: 1.565           # m above the keel
+  rotor_diameter: 1.26    # m
+  thrust_coefficient: 0.75
+  hub_height: 1.94        # m above the keel (0.85 m above the water: 85 m at full scale)
+  gust_length: 3.402      # m, IEC 61400-1 Kaimal length 340.2 m at 1/100
 bem:
   omega_min: 0.4          # rad/s; Capytaine 3.0 finite depth fails below kh ~ 0.15
   omega_max: 30.0
