@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from tether_env.analysis.events import event_list
 from tether_env.cli.common import (
     add_floater_args,
     add_json_flag,
@@ -14,6 +15,7 @@ from tether_env.cli.common import (
     plot_file,
     positive,
 )
+from tether_env.dynamics.layout import C_TENSION
 
 
 def register(sub) -> None:
@@ -45,14 +47,17 @@ def run(args) -> None:
         "frequency": d.frequency, "damping_ratio": d.damping_ratio,
         "frequency_from_periods": d.peak_frequency_from_periods, "cycles": d.cycles,
         "linear_frequency": res.linear_frequency, "initial_pitch": res.initial_pitch,
-        "dt": model.dt, "events": events_payload(res.events),
+        "dt": model.dt, "events": event_list(res.time, res.series[:, C_TENSION],
+                                             args.tether == "rigid"),
+        "event_summary": events_payload(res.events),
         "damping_model": cfg.damping.model,
         "morison_equivalent_damping_ratio": res.morison_equivalent_ratio,
         "units": {"frequency": "rad/s", "frequency_from_periods": "rad/s",
                   "linear_frequency": "rad/s", "damping_ratio": "fraction of critical",
                   "morison_equivalent_damping_ratio": "fraction of critical, at initial_pitch",
                   "initial_pitch": "rad", "pretension": "N", "dt": "s",
-                  "events": "N (tensions), s (slack_time)"},
+                  "events": "time s, duration s, tension N",
+                  "event_summary": "N (tensions), s (slack_time)"},
     }
     human = (f"{cfg.name} decay ({args.model}, {args.tether}): pitch mode "
              f"{d.frequency:.3f} rad/s, damping {d.damping_ratio * 100:.2f} % of critical "

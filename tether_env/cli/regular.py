@@ -18,11 +18,14 @@ from tether_env.cli.common import (
     positive,
     seed_arg,
 )
+from tether_env.dynamics.layout import C_HEAVE, C_SURGE
 from tether_env.dynamics.loads import MAX_CURRENT, MAX_WIND, Wind
 
 UNITS = {"pitch": "rad", "surge": "m", "heave": "m", "tether_angle": "rad", "tension": "N",
          "window": "s", "omega": "rad/s", "amplitude": "m", "pretension": "N", "dt": "s",
-         "current": "m/s", "wind": "m/s", "gust_intensity": "-"}
+         "current": "m/s", "wind": "m/s", "gust_intensity": "-",
+         "events": "time s, duration s, tension N", "event_summary": "N, s",
+         "after_failure": "heave_rise m, surge_drift m, surge_velocity m/s, time s"}
 
 
 def register(sub) -> None:
@@ -37,6 +40,9 @@ def register(sub) -> None:
                    default=0.0, metavar="U",
                    help="steady uniform current (m/s, along +x, the waves' direction): Morison "
                         "drag with `damping.model: morison`, else the hull's mean drag")
+    p.add_argument("--fail-at", type=positive("--fail-at"), default=None, metavar="T",
+                   help="cut the tether T s into the run (elastic tether): the event, the "
+                        "tensions before it and the free floater's rise and drift are reported")
     p.add_argument("--wind", type=bounded("--wind", MAX_WIND, -MAX_WIND, "m/s"), default=0.0,
                    metavar="V", help="mean wind speed (m/s, along +x) on the floater's windage")
     p.add_argument("--gust-intensity", type=fraction("--gust-intensity"),
@@ -58,7 +64,8 @@ def result_payload(res, cfg, args=None) -> dict:
         else res.case.pretension,
         "channels": res.channels, "window": list(res.window),
         "subharmonic_ratio": res.subharmonic_ratio, "subharmonic": res.subharmonic,
-        "events": events_payload(res.events),
+        "events": res.event_list,
+        "event_summary": events_payload(res.events),
         "rigid_invalid": res.rigid_invalid,
         "units": UNITS,
     }
@@ -73,6 +80,19 @@ def result_payload(res, cfg, args=None) -> dict:
     return payload
 
 
+def after_failure(res) -> dict:
+    """What the floater did after its tether was cut: the rise of its mean heave (from the
+    10 s before the cut to the last 10 s), its surge drift over that span and its mean surge
+    velocity over the last 10 s."""
+    t, x, z = res.time, res.series[:, C_SURGE], res.series[:, C_HEAVE]
+    before = (t >= res.failure - 10.0) & (t < res.failure)
+    late = t >= t[-1] - 10.0
+    span = t[late][-1] - t[late][0]
+    return {"time": res.failure, "heave_rise": float(z[late].mean() - z[before].mean()),
+            "surge_drift": float(x[late].mean() - x[before].mean()),
+            "surge_velocity": float((x[late][-1] - x[late][0]) / span) if span > 0 else None}
+
+
 def run(args) -> None:
     from tether_env.experiments.plots import plot_regular
     from tether_env.experiments.regular import RegularCase, run_regular
@@ -82,12 +102,15 @@ def run(args) -> None:
     case = RegularCase(args.omega, args.amplitude)
     (res,) = run_regular(cfg, [case], duration=args.duration, ramp=args.ramp,
                          seed=args.seed, model=model, current=args.current,
-                         wind=Wind(args.wind, args.gust_intensity, args.seed))
+                         wind=Wind(args.wind, args.gust_intensity, args.seed),
+                         fail_at=args.fail_at)
     if args.plot:
         plot_regular(res, args.plot, cfg.name)
     payload = result_payload(res, cfg, args)
     payload["dt"] = model.dt
     payload.update(current=args.current, wind=args.wind, gust_intensity=args.gust_intensity)
+    if res.failure is not None:
+        payload["after_failure"] = after_failure(res)
     p = res.channels["pitch"]
     human = (f"{cfg.name} at {args.omega:g} rad/s, a = {args.amplitude:g} m ({args.model}, "
              f"{args.tether}): pitch harmonic {p['harmonic']:.4g} rad, sub-harmonic "

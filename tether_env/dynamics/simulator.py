@@ -14,6 +14,7 @@ import numpy as np
 from tether_env.dynamics import kernel
 from tether_env.dynamics import layout as L
 from tether_env.dynamics.model import FloaterModel
+from tether_env.errors import SimulationError
 
 
 @dataclass
@@ -81,6 +82,20 @@ class BatchSimulator:
             self.cmd[sel, 0] = stroke
         if damper is not None:
             self.cmd[sel, 1] = damper
+
+    def cut_tether(self, idx) -> None:
+        """Tether failure of floaters `idx` from now on: the elastic line's stiffness and
+        damping and the keel damper (which reacts through the line) are gone, so the
+        floater floats free. Only the elastic massless tether (not its linearised form)
+        models it."""
+        m = self.model
+        if m.tether != "elastic" or m.linear_mooring:
+            raise SimulationError(f"a tether failure is modelled on the elastic tether only "
+                                  f"(this model: {m.tether}"
+                                  f"{', linearised mooring' if m.linear_mooring else ''})")
+        self.params[idx, L.P_K] = 0.0
+        self.params[idx, L.P_CAX] = 0.0
+        self.params[idx, L.P_CMAX] = 0.0
 
     # --- running ------------------------------------------------------------------------
     def _args(self):

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tether_env.analysis.events import event_list
 from tether_env.analysis.harmonics import harmonics, steady_window
 from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics import layout as L
@@ -55,6 +56,8 @@ class RegularResult:
     time: np.ndarray = field(repr=False)
     series: np.ndarray = field(repr=False)  # (n_t, 5) channels of layout.CHANNELS
     rigid_invalid: bool = False  # rigid tether whose constraint tension turned negative
+    failure: float | None = None  # s, when the tether was cut (None: intact)
+    event_list: list = field(default_factory=list)  # analysis.events.event_list of the record
 
     @property
     def subharmonic_ratio(self) -> float:
@@ -88,11 +91,14 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
                 model: FloaterModel | None = None, dt: float | None = None,
                 perturbation: float = PERTURBATION, progress: bool = False,
                 label: str = "regular runs", kicks=None,
-                current: float = 0.0, wind: Wind | None = None) -> list[RegularResult]:
+                current: float = 0.0, wind: Wind | None = None,
+                fail_at: float | None = None) -> list[RegularResult]:
     """Run every case of `cases` (RegularCase list) together; return their analyses.
     With `progress`, the batch advances in chunks behind a progress bar on stderr.
     `kicks` (rad, one per case) replaces the initial pitches drawn from `seed`; `current`
-    (m/s, +x) a steady current and `wind` a wind on every case (`dynamics.loads`)."""
+    (m/s, +x) a steady current and `wind` a wind on every case (`dynamics.loads`);
+    `fail_at` (s) cuts every tether then (`BatchSimulator.cut_tether`, at the record step
+    nearest to it)."""
     cases = list(cases)
     check_seed(seed)
     check_current(current)
@@ -116,9 +122,28 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
                   table=forcing.excitation, kinematics=forcing.kinematics)
     every = max(1, int(round(RECORD_DT / model.dt)))
     n_steps = max(1, int(round(duration / model.dt)))
-    rec = advance_recorded(sim, n_steps, every, progress, label)
+    if fail_at is None:
+        rec, failure = advance_recorded(sim, n_steps, every, progress, label), None
+    else:
+        n_cut = _failure_step(fail_at, duration, model.dt, every)
+        before = advance_recorded(sim, n_cut, every, progress, label)
+        sim.cut_tether(np.arange(len(cases)))
+        rec = np.concatenate([before, advance_recorded(sim, n_steps - n_cut, every, progress,
+                                                        label)], axis=1)
+        failure = n_cut * model.dt
     t = np.arange(rec.shape[1]) * every * model.dt
-    return [_analyse(case, t, rec[i], sim.events_of(i), model) for i, case in enumerate(cases)]
+    return [_analyse(case, t, rec[i], sim.events_of(i), model, failure)
+            for i, case in enumerate(cases)]
+
+
+def _failure_step(fail_at, duration: float, dt: float, every: int) -> int:
+    """The physics step of a cut at `fail_at` s: a whole number of record steps, within the
+    run; SimulationError for a time outside (0, duration)."""
+    if not (isinstance(fail_at, (int, float)) and 0.0 < fail_at < duration):
+        raise SimulationError(f"tether failure time must lie within the run, 0..{duration:g} "
+                              f"s, got {fail_at!r}")
+    n_steps = max(1, int(round(duration / dt)))
+    return min(max(every, int(round(fail_at / (dt * every))) * every), n_steps - 1)
 
 
 def check_seed(seed) -> int:
@@ -128,7 +153,7 @@ def check_seed(seed) -> int:
     return int(seed)
 
 
-def _analyse(case, t, series, events, model) -> RegularResult:
+def _analyse(case, t, series, events, model, failure=None) -> RegularResult:
     if events.diverged:
         raise SimulationError(
             f"run at {case.omega} rad/s, a = {case.amplitude} m diverged (non-finite state or "
@@ -140,5 +165,6 @@ def _analyse(case, t, series, events, model) -> RegularResult:
         channels[name] = {"mean": h.mean, **h.amplitude}
         phases[name] = h.phase
     rigid_invalid = model.tether == "rigid" and events.min_tension < 0
+    listed = event_list(t, series[:, L.C_TENSION], model.tether == "rigid", failure)
     return RegularResult(case, channels, phases, (float(t[i0]), float(t[i1 - 1])), events,
-                         t, series, rigid_invalid)
+                         t, series, rigid_invalid, failure, listed)

@@ -105,7 +105,8 @@ def result_record(res: RegularResult) -> dict:
     """What a journal keeps of a regular run: its case and analysis, no time series."""
     return {"case": dataclasses.asdict(res.case), "channels": res.channels,
             "phases": res.phases, "window": res.window,
-            "events": dataclasses.asdict(res.events), "rigid_invalid": res.rigid_invalid}
+            "events": dataclasses.asdict(res.events), "rigid_invalid": res.rigid_invalid,
+            "event_list": res.event_list}
 
 
 def result_from_record(case: RegularCase, rec: dict) -> RegularResult:
@@ -115,7 +116,7 @@ def result_from_record(case: RegularCase, rec: dict) -> RegularResult:
                           f"run; choose another --out")
     return RegularResult(case, rec["channels"], rec["phases"], tuple(rec["window"]),
                          Events(**rec["events"]), np.zeros(0), np.zeros((0, 5)),
-                         rec["rigid_invalid"])
+                         rec["rigid_invalid"], event_list=rec.get("event_list", []))
 
 
 def run_sweep(cfg: FloaterConfig, cases, ablations=("full",), tether: str = "elastic",
