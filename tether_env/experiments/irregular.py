@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tether_env.analysis import spectral
+from tether_env.analysis.events import event_list
 from tether_env.analysis.linear import CHANNELS, LinearModel, linear_model
 from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics.budget import check_duration, check_run
@@ -57,6 +58,7 @@ UNITS = {"pitch": "rad", "surge": "m", "heave": "m", "tether_angle": "rad", "ten
          "spectral_rao": "channel unit per m of wave amplitude (pitch rad/m, tension N/m)",
          "coherence": "1", "band": "rad/s", "energy": "(channel unit)^2",
          "duration": "s", "discard": "s", "dt": "s", "hs": "m", "tp": "s",
+         "events": "time s, duration s, tension N (per seed)",
          "m0_dropped_fraction": "1, largest over the seeds: the sea's m0 outside the hydro "
                                 "database's band, dropped (no excitation there)"}
 
@@ -223,5 +225,9 @@ def analyse_irregular(run: IrregularRun, lin: LinearModel | None = None,
                              "ratio": energy / predicted if predicted > 0 else None,
                              "fraction_of_pitch_energy": energy / total if total > 0
                              else None},
+        "events": [dict(e, seed=int(seed)) for seed, rec in zip(run.seeds, run.series,
+                                                                strict=True)
+                   for e in event_list(run.time, rec[:, CHANNELS.index("tension")],
+                                       run.model is not None and run.model.tether == "rigid")],
         "units": UNITS,
     }
