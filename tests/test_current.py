@@ -79,3 +79,30 @@ def test_the_cli_takes_a_current_and_refuses_a_bad_one():
     assert '"current": 0.1' in ok.stdout
     bad = subprocess.run(cmd + ["--current", "nan"], capture_output=True, text=True)
     assert bad.returncode == 2 and "--current" in bad.stderr and "Traceback" not in bad.stderr
+
+
+@pytest.mark.parametrize("vector", [False, True])
+def test_the_environments_take_the_current_as_the_regular_runs_do(vector):
+    """SPMDamper-v1 with current=0.1 m/s (no damper, nominal pretension, the regular run's
+    swell): the same mean offsets as `run_regular`."""
+    import gymnasium as gym
+
+    options = {"sea": {"kind": "regular", "omega": CALM.omega, "amplitude": CALM.amplitude},
+               "pretension_fraction": 1.0, "initial_pitch": 0.0}
+    kw = dict(current=0.1, episode_duration=60.0, ramp=5.0)
+    if vector:
+        env = gym.make_vec("tether_env:SPMDamper-v1", num_envs=4,
+                           vectorization_mode="vector_entry_point", **kw)
+        env.reset(seed=0, options=[options] * 4)
+        batch = env.unwrapped._batch
+    else:
+        env = gym.make("tether_env:SPMDamper-v1", **kw)
+        env.reset(seed=0, options=options)
+        batch = env.unwrapped._batch
+    surge = []
+    for _ in range(1199):
+        env.step(np.zeros((4, 1) if vector else 1, np.float32))
+        surge.append(batch.sim.y[:, 0].copy())
+    late = np.array(surge[-400:])  # the last 20 s
+    (res,) = run_regular(load_floater("spm"), [CALM], duration=60.0, ramp=5.0, current=0.1)
+    np.testing.assert_allclose(late.mean(axis=0), res.channels["surge"]["mean"], rtol=0.02)

@@ -16,6 +16,7 @@ import numpy as np
 from tether_env.config.floater import load_floater
 from tether_env.dynamics import layout as L
 from tether_env.dynamics.forcing import wave_forcing
+from tether_env.dynamics.loads import current_drag
 from tether_env.dynamics.model import build_model, dividing_step
 from tether_env.dynamics.simulator import BatchSimulator
 from tether_env.envs import shell, tables
@@ -110,6 +111,9 @@ class FloaterBatch:
         self._k0 = np.zeros(n, np.int64)
         self._due = np.zeros((2, n), bool)
         self._sea = _SeaArrays(n, 1)
+        fx, my = current_drag(self.cfg, s.current) if s.current else (0.0, 0.0)
+        self._bias = np.array([fx, 0.0, my])  # the current's steady load (N, N, N m)
+        self._no_bias = np.zeros(1)  # the elevation tables' (m)
         act = self.cfg.actuators
         self._command_scale = np.array([act.damper_max if a == "damper" else
                                         act.tensioner_stroke for a in self.actuators])
@@ -188,7 +192,7 @@ class FloaterBatch:
             duration = self.horizon * s.control_dt  # the strips' whole-episode tables
             for q, i in enumerate(idx):
                 forcing = wave_forcing(self.model, self.db, self.components[i], duration,
-                                       s.ramp, TABLE_DT, elevation=False)
+                                       s.ramp, TABLE_DT, elevation=False, current=s.current)
                 self.sim.reset([i], state=states[q], params=params[q],
                                table=forcing.excitation, kinematics=forcing.kinematics)
         else:
@@ -314,7 +318,8 @@ class FloaterBatch:
         return shell.new_step_arrays(
             self._kinds, self._command_scale, sim.cmd, self._effort, self._clipped, sim.t,
             self.steps, self._k0, self._g0, sim.tables, self._due, sea.omega, sea.phase,
-            sea.c_re, sea.c_im, sea.amplitude, sea.zeros, sea.sizes, self._rows or 1 << 62,
+            sea.c_re, sea.c_im, sea.amplitude, sea.zeros, sea.sizes, self._bias, self._no_bias,
+            self._rows or 1 << 62,
             self.horizon, s.control_dt, TABLE_DT, float(s.ramp), self._eta, RATE_DT, sim.y,
             sim._args(), self.model.dt, self.substeps, sim.events,
             np.empty((1, len(L.CHANNELS))), self.termination, s.max_pitch, s.pitch_scale,
@@ -349,7 +354,7 @@ class FloaterBatch:
     def _fill_forces(self, idx, start) -> None:
         """Force-table rows start.. of members idx (from their global row g0)."""
         a = self._sea
-        tables.fill(idx, a.omega, a.phase, a.c_re, a.c_im, a.sizes, 0.0, TABLE_DT,
+        tables.fill(idx, a.omega, a.phase, a.c_re, a.c_im, a.sizes, self._bias, 0.0, TABLE_DT,
                     float(self.settings.ramp), self._g0, start, self.sim.tables)
 
     def _fill_elevations(self, idx) -> None:
@@ -357,7 +362,7 @@ class FloaterBatch:
         a, s = self._sea, self.settings
         zero = np.zeros(len(idx), np.int64)
         for row, t0 in enumerate((0.0, -RATE_DT)):
-            tables.fill(idx, a.omega, a.phase, a.amplitude, a.zeros, a.sizes, t0,
+            tables.fill(idx, a.omega, a.phase, a.amplitude, a.zeros, a.sizes, self._no_bias, t0,
                         s.control_dt, float(s.ramp), self._k0, zero,
                         self._eta[row])
 

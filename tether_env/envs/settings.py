@@ -13,6 +13,7 @@ import math
 import numbers
 from dataclasses import dataclass
 
+from tether_env.dynamics.loads import check_current
 from tether_env.errors import ConfigError
 
 CONTROLS = {"damper": ("damper",), "tensioner": ("tensioner",),
@@ -50,6 +51,8 @@ class EnvSettings:
     observations: tuple | None = None  # channel names (OBSERVATIONS) seen; None: all
     obs_noise: dict | None = None  # channel -> noise std in its unit (CHANNEL_UNITS)
     obs_latency: int = 0  # control steps between a measurement and the agent seeing it
+    current: float = 0.0  # m/s along +x, steady (dynamics.loads: Morison strips' relative
+    # velocity, else the hull's mean drag), ramped in with the waves
 
     def __post_init__(self):
         for name in ("pretension_range", "observations"):
@@ -132,6 +135,9 @@ def _check(s: EnvSettings) -> None:
             raise ConfigError(f"{name} must be a number >= 0 and below {upper:g}, got {v!r}")
     _positive(s, "pitch_scale", 10.0)
     _positive(s, "breaking_load", allow_none=True)
+    if isinstance(s.current, bool) or not isinstance(s.current, numbers.Real):
+        raise ConfigError(f"current must be a speed in m/s, got {s.current!r}")
+    check_current(s.current)
     if s.observations is not None:
         bad = [c for c in s.observations if c not in CHANNEL_UNITS]
         if bad or not s.observations or len(set(s.observations)) != len(s.observations):

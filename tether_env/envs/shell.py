@@ -205,8 +205,8 @@ STEP_FIELDS = (
     "kinds", "command_scale", "cmd", "effort", "clipped",
     # wave tables in blocks (envs.tables)
     "t", "steps", "k0", "g0", "tables", "due", "omega", "phase", "c_re", "c_im",
-    "amplitude", "zeros", "sizes", "rows", "horizon", "control_dt", "table_dt", "ramp",
-    "eta", "rate_dt",
+    "amplitude", "zeros", "sizes", "bias", "no_bias", "rows", "horizon", "control_dt",
+    "table_dt", "ramp", "eta", "rate_dt",
     # the kernel: y, t, then kernel_args (BatchSimulator._args), dt, substeps
     "y", "kernel_args", "dt", "substeps", "events", "channels",
     # ends, rewards, episode statistics (finish_step)
@@ -239,7 +239,8 @@ structref.define_proxy(StepArrays, StepArraysType, list(STEP_FIELDS))
 
 @njit(cache=True)
 def new_step_arrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0, tables_,
-                    due, omega, phase, c_re, c_im, amplitude, zeros, sizes, rows, horizon,
+                    due, omega, phase, c_re, c_im, amplitude, zeros, sizes, bias, no_bias,
+                    rows, horizon,
                     control_dt, table_dt, ramp, eta, rate_dt, y, kernel_args, dt, substeps,
                     events, channels, termination, max_pitch, pitch_scale, action_cost,
                     worst_step, breaking_load, rewards, terms, terminated, truncated,
@@ -249,7 +250,8 @@ def new_step_arrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0
     """A StepArrays of these (in the order of STEP_FIELDS; compiled and cached, unlike the
     proxy's own constructor)."""
     return StepArrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0, tables_,
-                      due, omega, phase, c_re, c_im, amplitude, zeros, sizes, rows, horizon,
+                      due, omega, phase, c_re, c_im, amplitude, zeros, sizes, bias, no_bias,
+                      rows, horizon,
                       control_dt, table_dt, ramp, eta, rate_dt, y, kernel_args, dt, substeps,
                       events, channels, termination, max_pitch, pitch_scale,
                       action_cost, worst_step, breaking_load, rewards, terms, terminated,
@@ -269,7 +271,7 @@ def _refill_one(s):
     members = np.zeros(1, np.int64)
     if forces[0]:
         start = tables.shift(members, s.t, s.g0, s.table_dt, s.tables)
-        tables._fill_serial(members, s.omega, s.phase, s.c_re, s.c_im, s.sizes, 0.0,
+        tables._fill_serial(members, s.omega, s.phase, s.c_re, s.c_im, s.sizes, s.bias, 0.0,
                            s.table_dt, s.ramp, s.g0, start, s.tables)
     if elevations[0]:
         last = min(s.steps[0] + 1, s.horizon + 1)
@@ -278,7 +280,7 @@ def _refill_one(s):
         for row in range(2):
             t0 = 0.0 if row == 0 else -s.rate_dt
             tables._fill_serial(members, s.omega, s.phase, s.amplitude, s.zeros, s.sizes,
-                               t0, s.control_dt, s.ramp, s.k0, zero,
+                               s.no_bias, t0, s.control_dt, s.ramp, s.k0, zero,
                                s.eta[row])
 
 

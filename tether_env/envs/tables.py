@@ -43,9 +43,9 @@ def _ramp(t, ramp):
 
 
 @njit(cache=True)
-def _block(omega, phase, c_re, c_im, n, t0, dt, g0, ramp, out):
-    """out[k, j] = r(t_g) Re sum_{i < n} (c_re + i c_im)[j, i] e^{-i (omega_i t_g + phase_i)}
-    for t_g = t0 + g dt, g = g0 + k.
+def _block(omega, phase, c_re, c_im, n, t0, dt, g0, ramp, bias, out):
+    """out[k, j] = r(t_g) (Re sum_{i < n} (c_re + i c_im)[j, i] e^{-i (omega_i t_g + phase_i)}
+    + bias[j]) for t_g = t0 + g dt, g = g0 + k (a zero bias leaves the sum's value as it is).
 
     The phasors of up to CHUNK rows at a time are rotated as vectors over the components
     and stored by component (z[i, q]); the rows' sums then run as vectors over the rows,
@@ -92,41 +92,46 @@ def _block(omega, phase, c_re, c_im, n, t0, dt, g0, ramp, out):
             r[q] = _ramp(t0 + (g + q) * dt, ramp)
         for q in range(rows):
             for j in range(m):
-                out[k + q, j] = acc[j, q] * r[q]
+                out[k + q, j] = (acc[j, q] + bias[j]) * r[q]
         k += rows
 
 
 @njit(cache=True)
-def _fill_one(q, members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out):
+def _fill_one(q, members, omega, phase, c_re, c_im, sizes, bias, t0, dt, ramp, g0, start,
+              out):
     e = members[q]
     n = sizes[e]
     _block(omega[e, :n], phase[e, :n], c_re[e, :, :n], c_im[e, :, :n], n, t0, dt,
-           g0[e] + start[q], ramp, out[e, start[q]:])
+           g0[e] + start[q], ramp, bias, out[e, start[q]:])
 
 
 @njit(cache=True)
-def _fill_serial(members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out):
+def _fill_serial(members, omega, phase, c_re, c_im, sizes, bias, t0, dt, ramp, g0, start,
+                 out):
     for q in range(members.shape[0]):
-        _fill_one(q, members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out)
+        _fill_one(q, members, omega, phase, c_re, c_im, sizes, bias, t0, dt, ramp, g0, start,
+                  out)
 
 
 @njit(cache=True, parallel=True)
-def _fill_parallel(members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out):
+def _fill_parallel(members, omega, phase, c_re, c_im, sizes, bias, t0, dt, ramp, g0, start,
+                   out):
     for q in prange(members.shape[0]):
-        _fill_one(np.int64(q), members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0,
-                  start, out)  # an int64 index: prange's is unsigned, a second compilation
+        _fill_one(np.int64(q), members, omega, phase, c_re, c_im, sizes, bias, t0, dt, ramp,
+                  g0, start, out)  # an int64 index: prange's is unsigned, a second compilation
 
 
 PARALLEL_MEMBERS = 8  # members per fill above which both threads work (a lone member's
 # refill would wait longer for the thread pool than it takes)
 
 
-def fill(members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out):
+def fill(members, omega, phase, c_re, c_im, sizes, bias, t0, dt, ramp, g0, start, out):
     """Rows start[q]: of out[e], e = members[q], as global rows g0[e] + start[q] on (whole
     blocks); out (n, rows, m), the sea of member e in omega, phase (n, W), c_re, c_im
-    (n, m, W), sizes (n,); times t0 + g dt (s), ramp (s)."""
+    (n, m, W), sizes (n,), plus a steady bias (m,) under the same ramp; times t0 + g dt (s),
+    ramp (s)."""
     run = _fill_parallel if len(members) >= PARALLEL_MEMBERS else _fill_serial
-    run(members, omega, phase, c_re, c_im, sizes, t0, dt, ramp, g0, start, out)
+    run(members, omega, phase, c_re, c_im, sizes, bias, t0, dt, ramp, g0, start, out)
 
 
 @njit(cache=True)
