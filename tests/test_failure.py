@@ -106,3 +106,62 @@ def test_the_events_list_finds_slack_periods_and_their_snap_loads():
     cut = event_list(t, tension, failure=4.0)
     assert [e["type"] for e in cut] == ["slack", "snap", "failure"]
     assert cut[-1] == {"type": "failure", "time": 4.0, "tension": 5.0}
+
+
+def test_an_episode_ends_at_its_scheduled_tether_failure_without_penalty():
+    import gymnasium as gym
+
+    runs = []
+    for options in ({}, {"failure_time": 2.02}):
+        env = gym.make("tether_env:SPMDamper-v1", episode_duration=10.0)
+        env.reset(seed=5, options=options)
+        env.action_space.seed(5)
+        rewards, end = [], None
+        for k in range(200):
+            _, r, terminated, truncated, info = env.step(env.action_space.sample())
+            rewards.append(r)
+            if terminated or truncated:
+                end = (k + 1, terminated, info["episode_metrics"]["termination"])
+                break
+        runs.append((rewards, end))
+    (intact, _), (cut, end) = runs
+    assert end == (math.ceil(2.02 / 0.05), True, "tether_failure")
+    np.testing.assert_array_equal(cut, intact[:len(cut)])  # the same steps, no penalty
+
+
+def test_random_tether_failures_follow_their_rate():
+    import gymnasium as gym
+
+    rate, n = 0.5, 256
+    env = gym.make_vec("tether_env:SPMDamper-v1", num_envs=n, episode_duration=60.0,
+                       vectorization_mode="vector_entry_point", failure_rate=rate)
+    env.reset(seed=11)
+    first = np.full(n, -1)
+    for k in range(1200):
+        _, _, terminated, _, _ = env.step(np.zeros((n, 1), np.float32))
+        first[(first < 0) & terminated] = k + 1
+        if np.all(first > 0):
+            break
+    times = np.where(first > 0, first, 1200) * 0.05
+    mean = 1.0 / rate  # exponential: mean and standard deviation 1/rate (+ half a step)
+    assert abs(times.mean() - mean - 0.025) < 4.0 * mean / math.sqrt(n)
+    assert np.all(first > 0)
+
+
+@pytest.mark.parametrize("kw", [{"failure_rate": -0.1}, {"failure_rate": 2.0},
+                                {"failure_rate": math.nan}])
+def test_a_bad_failure_rate_is_refused(kw):
+    import gymnasium as gym
+
+    from tether_env.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="failure_rate"):
+        gym.make("tether_env:SPMDamper-v1", **kw)
+
+
+def test_a_bad_failure_time_is_refused():
+    import gymnasium as gym
+
+    env = gym.make("tether_env:SPMDamper-v1")
+    with pytest.raises(ValueError, match="failure_time"):
+        env.reset(seed=0, options={"failure_time": -1.0})

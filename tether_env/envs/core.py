@@ -32,6 +32,7 @@ from tether_env.waves.synthesis import WaveComponents, make_components
 TABLE_DT = 0.005  # s, excitation tables
 RATE_DT = 0.005  # s, backward difference of the elevation rate channel
 BREAKING_FACTOR = 10.0  # default breaking load, times the nominal pretension
+NEVER = 1 << 62  # a control step no episode reaches (no tether failure)
 
 
 def check_actions(actions, shape: tuple[int, ...]) -> np.ndarray:
@@ -100,6 +101,7 @@ class FloaterBatch:
         self.steps = np.zeros(n, dtype=np.int64)
         self.pretension = np.full(n, self.cfg.tether.pretension)
         self.termination = np.zeros(n, dtype=np.int64)
+        self._fail_step = np.full(n, NEVER, np.int64)  # control step of a tether failure
         self.sea_states: list = [None] * n
         self.components = _Components(self)
         # wave tables in blocks (envs.tables): the force table's first global row, the
@@ -207,6 +209,7 @@ class FloaterBatch:
         self._fill_elevations(idx)
         self.steps[idx] = 0
         self.termination[idx] = 0
+        self._fail_step[idx] = self._failure_steps(rngs, opts)
         self.pretension[idx] = inst.pretension
         self.tracker.start_many(idx, [sea.omega if sea.kind == "regular" else 2 * math.pi
                                       / sea.tp for sea in seas])
@@ -242,6 +245,19 @@ class FloaterBatch:
                           for rng, o in zip(rngs, opts, strict=True)])
         return seas, comps, inst, pitch
 
+    def _failure_steps(self, rngs, opts) -> np.ndarray:
+        """Control step (from 1) at which each episode's tether fails: its `failure_time`
+        option, else a draw from the exponential law of `failure_rate` (1/s; taken after the
+        episode's other draws, so a zero rate changes none of them), else NEVER."""
+        s, out = self.settings, np.full(len(rngs), NEVER, np.int64)
+        for q, (rng, o) in enumerate(zip(rngs, opts, strict=True)):
+            t = o.failure_time
+            if t is None and s.failure_rate > 0:
+                t = rng.exponential(1.0 / s.failure_rate)
+            if t is not None and t < s.episode_duration:
+                out[q] = max(1, math.ceil(t / s.control_dt - 1e-9))
+        return out
+
     # --- stepping -------------------------------------------------------------------------
     def step(self, a: np.ndarray, reuse: bool = False) -> tuple:
         """Advance every member one control step with checked actions a (n, k).
@@ -264,9 +280,9 @@ class FloaterBatch:
         most = shell.finish_step(
             self.sim.y, self.sim.events, self._effort, self._clipped, self.steps,
             self.horizon, self.termination, s.max_pitch, s.pitch_scale, s.action_cost,
-            self.worst_step, self.breaking_load, rewards, terms, terminated, truncated,
-            t.sections, t.state, t.squares, t.sums, t.counts, t.sum_sq, t.max_abs, t.clipped,
-            t.returns)
+            self.worst_step, self.breaking_load, self._fail_step, rewards, terms, terminated,
+            truncated, t.sections, t.state, t.squares, t.sums, t.counts, t.sum_sq, t.max_abs,
+            t.clipped, t.returns)
         if most >= t.squares.shape[2]:
             t.grow()
         named = dict(zip(("pitch", "effort", "terminal"), terms, strict=True))
@@ -323,7 +339,8 @@ class FloaterBatch:
             self.horizon, s.control_dt, TABLE_DT, float(s.ramp), self._eta, RATE_DT, sim.y,
             sim._args(), self.model.dt, self.substeps, sim.events,
             np.empty((1, len(L.CHANNELS))), self.termination, s.max_pitch, s.pitch_scale,
-            s.action_cost, self.worst_step, self.breaking_load, *self._outputs, t.sections,
+            s.action_cost, self.worst_step, self.breaking_load, self._fail_step, *self._outputs,
+            t.sections,
             t.state, t.squares, t.sums, t.counts, t.sum_sq, t.max_abs, t.clipped, t.returns,
             self._raw, self.pretension, sensors.scale, sensors.select, sensors.tension,
             OBS_LIMIT, not sensors.noisy, self._obs, self._result)

@@ -34,7 +34,7 @@ from tether_env.analysis.online import (
 from tether_env.dynamics import layout as L
 
 BAND = 0.25  # half-width of each band, fraction of its centre
-TERMINATIONS = ("running", "time_limit", "capsize", "breaking", "diverged")
+TERMINATIONS = ("running", "time_limit", "capsize", "breaking", "diverged", "tether_failure")
 UNITS = {"subharmonic_pitch": "rad", "harmonic_pitch": "rad", "rms_pitch": "rad",
          "max_abs_pitch": "rad", "min_tension": "N", "max_tension": "N", "slack_time": "s",
          "damper_energy": "J", "ram_work": "J", "actuator_energy": "J",

@@ -51,6 +51,8 @@ class EnvSettings:
     observations: tuple | None = None  # channel names (OBSERVATIONS) seen; None: all
     obs_noise: dict | None = None  # channel -> noise std in its unit (CHANNEL_UNITS)
     obs_latency: int = 0  # control steps between a measurement and the agent seeing it
+    failure_rate: float = 0.0  # 1/s: each episode's tether fails at an exponential time of
+    # this rate, a terminal event without penalty ("tether_failure"); 0: never
     current: float = 0.0  # m/s along +x, steady (dynamics.loads: Morison strips' relative
     # velocity, else the hull's mean drag), ramped in with the waves
 
@@ -138,6 +140,9 @@ def _check(s: EnvSettings) -> None:
     if isinstance(s.current, bool) or not isinstance(s.current, numbers.Real):
         raise ConfigError(f"current must be a speed in m/s, got {s.current!r}")
     check_current(s.current)
+    v = s.failure_rate
+    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not 0 <= v <= 1.0:
+        raise ConfigError(f"failure_rate must be a rate within 0..1 per s, got {v!r}")
     if s.observations is not None:
         bad = [c for c in s.observations if c not in CHANNEL_UNITS]
         if bad or not s.observations or len(set(s.observations)) != len(s.observations):

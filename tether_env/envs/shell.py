@@ -39,7 +39,7 @@ from tether_env.dynamics.layout import (
 from tether_env.envs import tables
 
 DAMPER, TENSIONER = 0, 1  # actuator kinds, in the order of the action's components
-RUNNING, TIME_LIMIT, CAPSIZE, BREAKING, DIVERGED = range(5)  # metrics.TERMINATIONS
+RUNNING, TIME_LIMIT, CAPSIZE, BREAKING, DIVERGED, TETHER_FAILURE = range(6)  # TERMINATIONS
 N_RAW = 11  # the physical channels of settings.OBSERVATIONS
 
 
@@ -90,17 +90,22 @@ def _failure(y, ev, max_pitch, breaking_load):
 
 @njit(cache=True)
 def finish_step(y, ev, effort, clipped, steps, horizon, termination, max_pitch, pitch_scale,
-                action_cost, worst_step, breaking_load, rewards, terms, terminated, truncated,
-                sections, state, squares, sums, counts, sum_sq, max_abs, n_clipped, returns):
+                action_cost, worst_step, breaking_load, fail_step, rewards, terms, terminated,
+                truncated, sections, state, squares, sums, counts, sum_sq, max_abs, n_clipped,
+                returns):
     """After the kernel's control step: step counts, ends (terminated: failed now, its reason
-    into termination; truncated: at the horizon), reward terms (3, n) = (pitch, effort,
-    terminal) and rewards (n,), and the episode statistics (metrics.EpisodeTracker's arrays).
-    Returns the largest sample count, so the caller can grow `squares` in time."""
+    into termination; a member reaching its scheduled tether failure fail_step (n,) ends with
+    TETHER_FAILURE and no penalty, the failure not being the agent's; truncated: at the
+    horizon), reward terms (3, n) = (pitch, effort, terminal) and rewards (n,), and the
+    episode statistics (metrics.EpisodeTracker's arrays). Returns the largest sample count,
+    so the caller can grow `squares` in time."""
     n = y.shape[0]
     most = 0
     for e in range(n):
         steps[e] += 1
         reason = _failure(y[e], ev[e], max_pitch, breaking_load)
+        if reason == RUNNING and steps[e] >= fail_step[e]:
+            reason = TETHER_FAILURE
         failed = reason > 0 and termination[e] == 0
         if failed:
             termination[e] = reason
@@ -116,7 +121,8 @@ def finish_step(y, ev, effort, clipped, steps, horizon, termination, max_pitch, 
             cost += effort[e, j] ** 2
         terms[0, e] = -((pitch / pitch_scale) ** 2)
         terms[1, e] = -action_cost * cost
-        terms[2, e] = -worst_step * max(horizon - steps[e], 0) if failed else 0.0
+        penalised = failed and reason != TETHER_FAILURE
+        terms[2, e] = -worst_step * max(horizon - steps[e], 0) if penalised else 0.0
         rewards[e] = terms[0, e] + terms[1, e] + terms[2, e]
         track_one(e, pitch, sections, state, squares, sums, counts, sum_sq, max_abs)
         returns[e] += rewards[e]
@@ -211,8 +217,8 @@ STEP_FIELDS = (
     "y", "kernel_args", "dt", "substeps", "events", "channels",
     # ends, rewards, episode statistics (finish_step)
     "termination", "max_pitch", "pitch_scale", "action_cost", "worst_step",
-    "breaking_load", "rewards", "terms", "terminated", "truncated", "sections", "state",
-    "squares", "sums", "counts", "sum_sq", "max_abs", "n_clipped", "returns",
+    "breaking_load", "fail_step", "rewards", "terms", "terminated", "truncated", "sections",
+    "state", "squares", "sums", "counts", "sum_sq", "max_abs", "n_clipped", "returns",
     # observation (raw_channels, measure) and the result row
     "raw", "pretension", "obs_scale", "select", "tension", "limit", "measured", "obs",
     "result",
@@ -243,7 +249,7 @@ def new_step_arrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0
                     rows, horizon,
                     control_dt, table_dt, ramp, eta, rate_dt, y, kernel_args, dt, substeps,
                     events, channels, termination, max_pitch, pitch_scale, action_cost,
-                    worst_step, breaking_load, rewards, terms, terminated, truncated,
+                    worst_step, breaking_load, fail_step, rewards, terms, terminated, truncated,
                     sections, state, squares, sums, counts, sum_sq, max_abs, n_clipped,
                     returns, raw, pretension, obs_scale, select, tension, limit, measured,
                     obs, result):
@@ -254,7 +260,7 @@ def new_step_arrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0
                       rows, horizon,
                       control_dt, table_dt, ramp, eta, rate_dt, y, kernel_args, dt, substeps,
                       events, channels, termination, max_pitch, pitch_scale,
-                      action_cost, worst_step, breaking_load, rewards, terms, terminated,
+                      action_cost, worst_step, breaking_load, fail_step, rewards, terms, terminated,
                       truncated, sections, state, squares, sums, counts, sum_sq, max_abs,
                       n_clipped, returns, raw, pretension, obs_scale, select, tension, limit,
                       measured, obs, result)
@@ -300,7 +306,7 @@ def step_one(s, a):
                                    s.channels)
     most = finish_step(s.y, s.events, s.effort, s.clipped, s.steps, s.horizon, s.termination,
                        s.max_pitch, s.pitch_scale, s.action_cost, s.worst_step,
-                       s.breaking_load, s.rewards, s.terms, s.terminated, s.truncated,
+                       s.breaking_load, s.fail_step, s.rewards, s.terms, s.terminated, s.truncated,
                        s.sections, s.state, s.squares, s.sums, s.counts, s.sum_sq,
                        s.max_abs, s.n_clipped, s.returns)
     raw_channels(s.y, s.channels, s.eta, s.steps, s.k0, s.horizon + 1, s.rate_dt, s.raw)

@@ -34,7 +34,7 @@ SEA_KINDS = ("regular", "jonswap", "pm", "mixture")
 _SEA_KEYS = {"regular": ("omega", "omega_ratio", "amplitude"),
              "jonswap": ("hs", "tp", "gamma"), "pm": ("hs", "tp"),
              "mixture": ("seas", "weights")}
-OPTION_KEYS = ("sea", "pretension", "pretension_fraction", "initial_pitch")
+OPTION_KEYS = ("sea", "pretension", "pretension_fraction", "initial_pitch", "failure_time")
 
 
 def _number(value, where: str, positive: bool = True):
@@ -205,6 +205,7 @@ class EpisodeOptions:
     pretension: float | None = None  # N
     pretension_fraction: float | None = None  # of the nominal
     initial_pitch: float | None = None  # rad
+    failure_time: float | None = None  # s into the episode at which the tether fails
 
 
 def episode_options(options, w1: float, depth, band, max_pitch: float,
@@ -231,6 +232,8 @@ def episode_options(options, w1: float, depth, band, max_pitch: float,
             raise ValueError(f"{where}.initial_pitch must be one number of magnitude below the "
                              f"capsize limit {max_pitch} rad, got {options['initial_pitch']!r}")
         out["initial_pitch"] = pitch
+    if "failure_time" in options:
+        out["failure_time"] = _fixed(options["failure_time"], f"{where}.failure_time")
     return EpisodeOptions(**out)
 
 
