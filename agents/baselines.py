@@ -59,6 +59,7 @@ class Plant:
     s_rate: float  # m/s, ram speed limit
     pretension: float  # N, nominal T0
     k_tension: float  # N/m, quasi-static tension drop per metre of line paid out
+    r_wl: float  # m, waterplane radius sqrt(A_w / pi): the elevation channels' scale
 
 
 @lru_cache(maxsize=8)
@@ -77,7 +78,8 @@ def plant(floater: str) -> Plant:
     act = cfg.actuators
     return Plant(w1=float(pitch.omega), c_max=act.damper_max, s_max=act.tensioner_stroke,
                  s_rate=act.tensioner_rate, pretension=cfg.tether.pretension,
-                 k_tension=k_hs * k_line / (k_hs + k_line))
+                 k_tension=k_hs * k_line / (k_hs + k_line),
+                 r_wl=math.sqrt(cfg.waterplane_area / math.pi))
 
 
 def env_name(env_id: str) -> str:
@@ -338,20 +340,30 @@ class AntiPumping(Baseline):
 
 @dataclass
 class Detuning(Baseline):
-    """Stroke offset that detunes the installation from the Mathieu tongue of the wave.
+    """Stroke offset that detunes the installation from the Mathieu tongue of the wave,
+    keeping the line taut.
 
     A stroke s (m, + pays out) changes the line tension to T - k_T s, T the installation's
-    pretension, and so its pitch frequency and tongues. The project's Floquet map
-    (`tether_env.analysis.stability`, linear model installed at each tension of a grid
-    spanning 0.7 T0 - k_T s_max to 1.3 T0 + k_T s_max) gives the critical amplitude
-    a_c(w; tension); for an estimated pretension T_hat and wave frequency w_hat the target
-    is the offset, of `OFFSETS` across +-s_max, whose tension T_hat - k_T s has the largest
-    a_c (stable up to `RANK_LIMIT` x the breaking limit counts as infinite), ties broken by
-    the distance |w / (2 w1) - 1| from the principal tongue's centre (`detuning_table`).
+    pretension, and so its pitch frequency and tongues. The project's linear model installed
+    at each tension of a grid spanning 0.7 T0 - k_T s_max to 1.3 T0 + k_T s_max gives, per
+    wave frequency, the Floquet critical amplitude a_c (`tether_env.analysis.stability`;
+    stable up to `RANK_LIMIT` x the breaking limit counts as infinite) and the slack
+    amplitude a_s at which the linear dynamic tension reaches the static tension
+    (`slack_amplitude`). For the estimates w_hat, T_hat, a_hat the target is the offset, of
+    `OFFSETS` across +-s_max, that keeps the line taut (a_hat < a_s at tension T_hat - k_T s)
+    with the largest a_c, ties broken by the distance |w / (2 w1) - 1| from the principal
+    tongue's centre; if none keeps it taut, the one with the largest a_s
+    (`detuning_offset`). The linear tongue ends where the line goes slack: paying out into
+    slack (TLSPAR, 9 cm at 2.08 w1) makes the pitch larger than passive although a_c grows.
+    The held target is kept while it stays taut and its a_c is at least `HOLD` x the best's,
+    so that estimate jitter near a grid boundary does not flip it.
 
     Online estimates (memory: call reset(n)), from exponential averages of time constant
     `tau` (s): w_hat = w1 sqrt(<eta'^2> / <eta^2>) from the elevation channels (in an
-    irregular sea the mean frequency sqrt(m2/m0)); T_hat from the tension channel, which
+    irregular sea the mean frequency sqrt(m2/m0)); a_hat (m) the peak of the elevation's
+    envelope sqrt(eta^2 + (eta' / w_hat)^2), released with time constant tau (a regular
+    wave's amplitude as it ramps up; the larger waves of an irregular sea, those that slack
+    the line); T_hat from the tension channel, which
     is T_line / T - 1: its average is (d - k_T s) / T, d the wave's mean tension drift, so
     a least-squares fit of <tension> = a <eta^2> + b <s> over the episode (the stroke
     channel gives s) yields T_hat = -k_T s_max / b once the stroke has moved (until then,
@@ -363,7 +375,7 @@ class Detuning(Baseline):
     slew: float = 0.1
     pretension: float | None = None
     actuator = "tensioner"
-    table: tuple = field(init=False, repr=False, compare=False, default=())
+    table: TongueTable | None = field(init=False, repr=False, compare=False, default=None)
 
     def __post_init__(self):
         super().__post_init__()
@@ -378,6 +390,17 @@ class Detuning(Baseline):
         r2 = self._average("rate2", ch["elevation_rate"] ** 2)
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(e2 > 0, self.plant.w1 * np.sqrt(r2 / e2), np.nan)
+
+    def wave_amplitude(self, ch: dict, omega: np.ndarray) -> np.ndarray:
+        """a_hat (m) of each member: the envelope sqrt(eta^2 + (eta' / w_hat)^2) (a regular
+        wave's amplitude at once), held at its peak and released with time constant tau."""
+        r = self.plant.r_wl
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rate = np.where(omega > 0, ch["elevation_rate"] * self.plant.w1 / omega, 0.0)
+        envelope = r * np.hypot(ch["elevation"], np.nan_to_num(rate))
+        peak = self._remember("amplitude", np.zeros_like(envelope))
+        peak[:] = np.maximum(envelope, peak * np.exp(-self.control_dt / np.asarray(self.tau)))
+        return peak.copy()
 
     def pretension_estimate(self, ch: dict) -> np.ndarray:
         """T_hat (N) of each member (class docstring), updating the fit's sums."""
@@ -398,9 +421,12 @@ class Detuning(Baseline):
 
     def command(self, ch, n):
         w = self.wave_frequency(ch)
+        a = self.wave_amplitude(ch, w)
         t_hat = self.pretension_estimate(ch)
-        s = detuning_offset(self.table, np.nan_to_num(w, nan=-1.0), t_hat)
+        held = self._remember("target", np.full(n, np.nan))
+        s = detuning_offset(self.table, np.nan_to_num(w, nan=-1.0), t_hat, a, held)
         s = np.where(np.isfinite(w), s, 0.0)
+        held[:] = np.where(np.isfinite(w), s, np.nan)
         return {"tensioner": self._slewed(s / self.plant.s_max, self.slew)}
 
     def _average(self, key: str, x: np.ndarray) -> np.ndarray:
@@ -412,6 +438,7 @@ class Detuning(Baseline):
 
 FIT_STROKE = 0.2  # Detuning fits the pretension once the RMS averaged stroke / s_max exceeds it
 RANK_LIMIT = 4.0  # Detuning ranks offsets by a_c up to this many breaking limits
+HOLD = 0.9  # Detuning keeps its target while its a_c is at least this fraction of the best's
 DETUNING_OMEGAS = 31  # wave-frequency grid of the detuning table
 DETUNING_SEARCH = {"levels": 8, "bisections": 6}  # a_c to about 2 %: enough to rank offsets
 OFFSETS = 7  # stroke offsets of Detuning across +-s_max (the tension grid's step is
@@ -419,48 +446,77 @@ OFFSETS = 7  # stroke offsets of Detuning across +-s_max (the tension grid's ste
 PRETENSION_SPAN = (0.7, 1.3)  # installation pretensions the table covers, fraction of T0
 
 
+@dataclass(frozen=True, eq=False)
+class TongueTable:
+    """What `Detuning` ranks its offsets by, on a grid of line tensions x wave frequencies.
+
+    Row i - j is the tension T_i - k_T strokes[j] (the tension grid's step is k_T s_max /
+    (OFFSETS // 2)); critical and slack are wave amplitudes (m): a_c (inf where stable up to
+    RANK_LIMIT breaking limits) and the linear slack amplitude; distance is
+    |w / (2 w1(T)) - 1|."""
+
+    tensions: np.ndarray  # (m,) N
+    omegas: np.ndarray  # (k,) rad/s
+    critical: np.ndarray  # (m, k) m
+    slack: np.ndarray  # (m, k) m
+    distance: np.ndarray  # (m, k)
+    strokes: np.ndarray  # (OFFSETS,) m, the candidate offsets
+
+
 @lru_cache(maxsize=8)
-def detuning_table(floater: str) -> tuple:
-    """(tensions (m,) N, wave frequencies (k,) rad/s, best stroke (m, k) m) of `Detuning`:
-    the stroke to apply at each installation pretension of the grid and wave frequency;
-    computed once per floater (and machine: `agents.disk_cache`). Rows whose offsets leave
-    the grid use the offsets within it."""
+def detuning_table(floater: str) -> TongueTable:
+    """The `TongueTable` of a floater, computed once per floater (and machine:
+    `agents.disk_cache`; about 40 s to build on 2 shared cores)."""
     from agents.disk_cache import cached_arrays
     from tether_env.config.floater import load_floater
 
-    tensions, w1s, omegas, crit = cached_arrays("tongue_map", repr(load_floater(floater)),
-                                                lambda: _tongue_map(floater))
+    tensions, w1s, omegas, crit, slack = cached_arrays(
+        "tongue_map", repr(load_floater(floater)), lambda: _tongue_map(floater))
     p = plant(floater)
     half = OFFSETS // 2
-    strokes = np.arange(-half, half + 1) * p.s_max / half
-    distance = np.abs(omegas[None, :] / (2.0 * w1s[:, None]) - 1.0)
-    margin = np.where(np.isfinite(crit), crit, np.inf)
-    best = np.zeros((tensions.size, omegas.size))
-    for i in range(tensions.size):
-        rows = i - np.arange(-half, half + 1)  # tension T_i - k_T s_j is grid row i - j
-        valid = np.flatnonzero((rows >= 0) & (rows < tensions.size))
-        for w in range(omegas.size):
-            order = np.lexsort((distance[rows[valid], w], margin[rows[valid], w]))
-            best[i, w] = strokes[valid[order[-1]]]
-    return tensions, omegas, best
+    return TongueTable(tensions=tensions, omegas=omegas,
+                       critical=np.where(np.isfinite(crit), crit, np.inf), slack=slack,
+                       distance=np.abs(omegas[None, :] / (2.0 * w1s[:, None]) - 1.0),
+                       strokes=np.arange(-half, half + 1) * p.s_max / half)
 
 
-def detuning_offset(table: tuple, omega: np.ndarray, pretension: np.ndarray) -> np.ndarray:
-    """Stroke (m) of `detuning_table` at the nearest grid pretension and wave frequency."""
-    tensions, omegas, best = table
+def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarray,
+                    amplitude: np.ndarray, held: np.ndarray | None = None) -> np.ndarray:
+    """Stroke (m) of each member: `Detuning`'s choice at the grid pretension and wave
+    frequency nearest (pretension N, omega rad/s) for a wave of `amplitude` (m); `held`
+    (m, NaN: none) is the target kept under the HOLD rule."""
+    tensions, strokes = table.tensions, table.strokes
     i = np.abs(pretension[:, None] - tensions[None, :]).argmin(1)
-    k = np.abs(omega[:, None] - omegas[None, :]).argmin(1)
-    return best[i, k]
+    k = np.abs(omega[:, None] - table.omegas[None, :]).argmin(1)
+    half = strokes.size // 2
+    rows = i[:, None] - np.arange(-half, half + 1)[None, :]  # (n, OFFSETS) grid rows
+    valid = (rows >= 0) & (rows < tensions.size)
+    r = np.clip(rows, 0, tensions.size - 1)
+    col = k[:, None]
+    taut = valid & (amplitude[:, None] < table.slack[r, col])
+    margin = np.where(taut, table.critical[r, col], table.slack[r, col])
+    level = np.where(valid, taut.astype(float), -1.0)  # taut, slack, off the grid
+    order = np.lexsort((table.distance[r, col], margin, level), axis=-1)
+    best = order[:, -1]
+    if held is not None:
+        j = np.abs(np.nan_to_num(held, nan=np.inf)[:, None] - strokes[None, :]).argmin(1)
+        members = np.arange(omega.size)
+        keep = (np.isfinite(held) & taut[members, j] & taut[members, best]
+                & (margin[members, j] >= HOLD * margin[members, best]))
+        best = np.where(keep, j, best)
+    return strokes[best]
 
 
 def _tongue_map(floater: str) -> tuple:
     """(tensions N, w1 at each rad/s, wave frequencies rad/s, a_c (tensions, omegas) m, NaN
-    where stable up to RANK_LIMIT breaking limits) of the floater installed at each tension
-    of a grid of step k_T s_max / (OFFSETS // 2) around PRETENSION_SPAN x T0."""
+    where stable up to RANK_LIMIT breaking limits, slack amplitude (tensions, omegas) m) of
+    the floater installed at each tension of a grid of step k_T s_max / (OFFSETS // 2)
+    around PRETENSION_SPAN x T0."""
     from tether_env.analysis.linear import linear_model
     from tether_env.analysis.stability import (
         floquet_critical_amplitude,
         floquet_system,
+        slack_amplitude,
         system_modes,
     )
     from tether_env.config.floater import load_floater
@@ -477,8 +533,9 @@ def _tongue_map(floater: str) -> tuple:
     lo = PRETENSION_SPAN[0] * p.pretension - p.k_tension * p.s_max
     hi = PRETENSION_SPAN[1] * p.pretension + p.k_tension * p.s_max
     tensions = lo + step * np.arange(int(math.ceil((hi - lo) / step)) + 1)
-    systems = [floquet_system(linear_model(model=build_model(
-        cfg.with_pretension(t), db=db, state_space=radiation), db=db)) for t in tensions]
+    lins = [linear_model(model=build_model(cfg.with_pretension(t), db=db, state_space=radiation),
+                         db=db) for t in tensions]
+    systems = [floquet_system(lin) for lin in lins]
     w1s = np.array([system_modes(s)["pitch"]["omega"] for s in systems])
     lo_w = max(1.5 * w1s.min(), float(db.omega[0]))
     hi_w = min(2.5 * w1s.max(), float(db.omega[-1]))
@@ -486,7 +543,8 @@ def _tongue_map(floater: str) -> tuple:
     limit = RANK_LIMIT * np.array([amplitude_limit(w, cfg.water_depth, cfg.g) for w in omegas])
     crit = np.array([floquet_critical_amplitude(s, omegas, limit=limit, **DETUNING_SEARCH)
                      ["critical_amplitude"] for s in systems])
-    return tensions, w1s, omegas, crit
+    slack = np.array([slack_amplitude(lin, omegas) for lin in lins])
+    return tensions, w1s, omegas, crit, slack
 
 
 # ----------------------------------------------------------------------------- both
