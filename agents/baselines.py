@@ -351,10 +351,13 @@ class Detuning(Baseline):
     amplitude a_s at which the linear dynamic tension reaches the static tension
     (`slack_amplitude`). For the estimates w_hat, T_hat, a_hat the target is the offset, of
     `OFFSETS` across +-s_max, that keeps the line taut (a_hat < a_s at tension T_hat - k_T s)
-    with the largest a_c, ties broken by the distance |w / (2 w1) - 1| from the principal
-    tongue's centre; if none keeps it taut, the one with the largest a_s
-    (`detuning_offset`). The linear tongue ends where the line goes slack: paying out into
-    slack (TLSPAR, 9 cm at 2.08 w1) makes the pitch larger than passive although a_c grows.
+    with the largest a_c; once the stroke is out of the tongue (a_c > a_hat there), the
+    largest a_c on the way: the smallest a_c of the offsets the stroke passes from its last
+    command to the target (a slow slew back through the tongue lets the pitch grow); ties
+    broken by the distance |w / (2 w1) - 1| from the principal tongue's
+    centre; if none keeps it taut, the one with the largest a_s (`detuning_offset`). The
+    linear tongue ends where the line goes slack: paying out into slack (TLSPAR, 9 cm at
+    2.08 w1) makes the pitch larger than passive although a_c grows there.
     The held target is kept while it stays taut and its a_c is at least `HOLD` x the best's,
     so that estimate jitter near a grid boundary does not flip it.
 
@@ -369,7 +372,8 @@ class Detuning(Baseline):
     channel gives s) yields T_hat = -k_T s_max / b once the stroke has moved (until then,
     and when the fit is ill-conditioned, the nominal T0 or `pretension`; clipped to
     0.7-1.3 T0). The command moves toward the target by at most `slew` s_max per s
-    (`_slewed`); 0 until a wave is seen."""
+    (`_slewed`), and at least ESCAPE_SLEW while the stroke is in the tongue or slacks the
+    line (in the tongue the pitch grows within a few periods); 0 until a wave is seen."""
 
     tau: float = 5.0
     slew: float = 0.1
@@ -424,10 +428,13 @@ class Detuning(Baseline):
         a = self.wave_amplitude(ch, w)
         t_hat = self.pretension_estimate(ch)
         held = self._remember("target", np.full(n, np.nan))
-        s = detuning_offset(self.table, np.nan_to_num(w, nan=-1.0), t_hat, a, held)
+        now = self._remember("stroke", np.zeros(n)) * self.plant.s_max  # the last command
+        s, inside = detuning_offset(self.table, np.nan_to_num(w, nan=-1.0), t_hat, a, held,
+                                    now)
         s = np.where(np.isfinite(w), s, 0.0)
         held[:] = np.where(np.isfinite(w), s, np.nan)
-        return {"tensioner": self._slewed(s / self.plant.s_max, self.slew)}
+        slew = np.where(inside, np.maximum(self.slew, ESCAPE_SLEW), self.slew)
+        return {"tensioner": self._slewed(s / self.plant.s_max, slew)}
 
     def _average(self, key: str, x: np.ndarray) -> np.ndarray:
         """Exponential average (time constant tau, s) of x, kept in memory `key`."""
@@ -438,6 +445,8 @@ class Detuning(Baseline):
 
 FIT_STROKE = 0.2  # Detuning fits the pretension once the RMS averaged stroke / s_max exceeds it
 RANK_LIMIT = 4.0  # Detuning ranks offsets by a_c up to this many breaking limits
+ESCAPE_SLEW = 0.3  # s_max per s: Detuning's least slew while its stroke is in the tongue
+# (1 s_max per s rang the TLSPAR line slack at the start of episodes)
 HOLD = 0.9  # Detuning keeps its target while its a_c is at least this fraction of the best's
 DETUNING_OMEGAS = 31  # wave-frequency grid of the detuning table
 DETUNING_SEARCH = {"levels": 8, "bisections": 6}  # a_c to about 2 %: enough to rank offsets
@@ -481,11 +490,18 @@ def detuning_table(floater: str) -> TongueTable:
 
 
 def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarray,
-                    amplitude: np.ndarray, held: np.ndarray | None = None) -> np.ndarray:
-    """Stroke (m) of each member: `Detuning`'s choice at the grid pretension and wave
-    frequency nearest (pretension N, omega rad/s) for a wave of `amplitude` (m); `held`
-    (m, NaN: none) is the target kept under the HOLD rule."""
+                    amplitude: np.ndarray, held: np.ndarray | None = None,
+                    current: np.ndarray | None = None) -> tuple:
+    """(stroke (m), whether the stroke now is inside the tongue or slacks the line) of
+    each member: the stroke is `Detuning`'s choice at the grid pretension and wave
+    frequency nearest (pretension N, omega rad/s) for a wave of `amplitude` (m). `current`
+    (m; None: 0) is the stroke now: while its offset is out of the tongue (a_c > amplitude,
+    line taut), a target's a_c counts as the smallest a_c of the offsets the stroke passes
+    on its way there (the offset now excluded, unless it is the target); from inside the
+    tongue the target's own a_c counts. `held` (m, NaN: none) is the target kept under the
+    HOLD rule."""
     tensions, strokes = table.tensions, table.strokes
+    n = omega.size
     i = np.abs(pretension[:, None] - tensions[None, :]).argmin(1)
     k = np.abs(omega[:, None] - table.omegas[None, :]).argmin(1)
     half = strokes.size // 2
@@ -494,17 +510,35 @@ def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarra
     r = np.clip(rows, 0, tensions.size - 1)
     col = k[:, None]
     taut = valid & (amplitude[:, None] < table.slack[r, col])
-    margin = np.where(taut, table.critical[r, col], table.slack[r, col])
+    now = _nearest(strokes, np.zeros(n) if current is None else current)
+    critical = np.where(valid, table.critical[r, col], -np.inf)
+    members = np.arange(n)
+    passed = np.where(_PATHS[now], critical[:, None, :], np.inf).min(-1)  # (n, OFFSETS)
+    stable = taut[members, now] & (critical[members, now] > amplitude)  # out of the tongue now
+    margin = np.where(taut, np.where(stable[:, None], passed, critical), table.slack[r, col])
     level = np.where(valid, taut.astype(float), -1.0)  # taut, slack, off the grid
-    order = np.lexsort((table.distance[r, col], margin, level), axis=-1)
-    best = order[:, -1]
+    best = np.lexsort((table.distance[r, col], margin, level), axis=-1)[:, -1]
     if held is not None:
-        j = np.abs(np.nan_to_num(held, nan=np.inf)[:, None] - strokes[None, :]).argmin(1)
-        members = np.arange(omega.size)
+        j = _nearest(strokes, np.nan_to_num(held))
         keep = (np.isfinite(held) & taut[members, j] & taut[members, best]
                 & (margin[members, j] >= HOLD * margin[members, best]))
         best = np.where(keep, j, best)
-    return strokes[best]
+    return strokes[best], ~stable
+
+
+def _nearest(strokes: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Index of the offset nearest each stroke s (m)."""
+    return np.abs(s[:, None] - strokes[None, :]).argmin(1)
+
+
+def _paths(m: int) -> np.ndarray:
+    """(m, m, m) bool: [c, j, q] whether the stroke passes offset q going from c to j
+    (q between them, c excluded; q = j = c when it stays)."""
+    c, j, q = np.ogrid[:m, :m, :m]
+    return ((q - c) * (q - j) <= 0) & ((q != c) | (j == c))
+
+
+_PATHS = _paths(OFFSETS)
 
 
 def _tongue_map(floater: str) -> tuple:

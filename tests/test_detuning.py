@@ -1,0 +1,133 @@
+"""Detuning's offset ranking on synthetic tongue tables, its wave estimates on synthetic
+signals, and the held-out TLSPAR cell where paying out would slack the line."""
+
+import math
+
+import numpy as np
+import pytest
+
+from agents import load_policy
+from agents.baselines import HOLD, OFFSETS, Passive, TongueTable, detuning_offset, plant
+from agents.benchmark import run_episodes
+from tether_env.envs.settings import OBSERVATIONS, EnvSettings
+
+CH = {c: i for i, c in enumerate(OBSERVATIONS)}
+HALF = OFFSETS // 2
+STROKES = np.arange(-HALF, HALF + 1) * 0.01 / HALF  # m: offset j sits at grid row i - j
+
+
+def _table(critical_by_row, slack_by_row, distance_by_row=None) -> TongueTable:
+    """A one-frequency table over 13 unit-spaced tensions with the given per-row values."""
+    m = len(critical_by_row)
+    col = np.ones((m, 1))
+    distance = col * 0.1 if distance_by_row is None else np.asarray(distance_by_row)[:, None]
+    return TongueTable(tensions=np.arange(m, dtype=float) + 1.0, omegas=np.array([5.0]),
+                       critical=np.asarray(critical_by_row, float)[:, None] * col,
+                       slack=np.asarray(slack_by_row, float)[:, None] * col,
+                       distance=distance, strokes=STROKES)
+
+
+def _pick(table, pretension, amplitude, held=np.nan):
+    return float(detuning_offset(table, np.array([5.0]), np.array([pretension]),
+                                 np.array([amplitude]), np.array([held]))[0])
+
+
+def test_the_largest_critical_amplitude_among_taut_offsets_wins():
+    """Installed at row 6 (tension 7): offsets j reach rows 9 ... 3. Row 8 (offset -2) has
+    the largest a_c; with every line taut it is chosen, and once the wave slacks the line
+    at rows 8 and below (a_s below the wave) the best row left, 9 (offset -3), is."""
+    critical = [1, 1, 1, 2, 3, 4, 1, 2, 2.5, 9, 5, 1, 1]  # row 9 best overall, 8 second
+    slack = [1.0] * 13
+    # row 9 is offset -3 from row 6: chosen while every offset is taut
+    assert _pick(_table(critical, slack), 7.0, 0.5) == pytest.approx(STROKES[0])
+    critical[9] = 0.5  # row 9 now in the tongue: row 5 (offset +1, a_c 4) is the best
+    assert _pick(_table(critical, slack), 7.0, 0.5) == pytest.approx(STROKES[HALF + 1])
+    slack = [0.1 * r for r in range(13)]  # a_s grows with tension: 0.6 m at the install
+    # a 0.65 m wave slacks rows 6 and below: of rows 7-9, row 8 (a_c 2.5) is best
+    assert _pick(_table(critical, slack), 7.0, 0.65) == pytest.approx(STROKES[HALF - 2])
+
+
+def test_when_every_offset_slacks_the_line_the_tautest_wins():
+    critical = [5.0] * 13
+    slack = [0.1 * r for r in range(13)]
+    # a 2 m wave slacks every row: the highest tension reachable (row 9, offset -3) is chosen
+    assert _pick(_table(critical, slack), 7.0, 2.0) == pytest.approx(STROKES[0])
+
+
+def test_ties_in_critical_amplitude_go_to_the_farthest_from_the_tongue_centre():
+    critical = [np.inf] * 13  # all stable
+    distance = [0.1] * 13
+    distance[4] = 0.3  # row 4: offset +2 from row 6
+    assert _pick(_table(critical, [1.0] * 13, distance), 7.0, 0.1) == \
+        pytest.approx(STROKES[HALF + 2])
+
+
+def test_offsets_off_the_grid_are_never_chosen():
+    critical = [1.0] * 13
+    critical[0] = 0.1
+    critical[2] = 9.0
+    # installed at row 0: only offsets j <= 0 (rows 0..3) exist; row 2 (offset -2) wins
+    assert _pick(_table(critical, [1.0] * 13), 1.0, 0.1) == pytest.approx(STROKES[HALF - 2])
+
+
+def test_the_held_target_survives_a_pretension_jitter_across_a_row_boundary():
+    """Row 7 has the best a_c (5.0), row 8 nearly as good (4.8). T_hat jittering across the
+    boundary of rows 6 and 7 (tensions 7 and 8 N) flips the unheld choice between offset -1
+    (row 6 + 1) and 0; the held offset -1 stays (from row 7 it reaches row 8, a_c at least
+    HOLD x the best's, line taut) and lets go once row 8 is clearly worse or slacks."""
+    critical = [1.0] * 13
+    critical[7], critical[8] = 5.0, 4.8
+    assert 4.8 >= HOLD * 5.0 > 4.0  # the premise of the cases below
+    table = _table(critical, [1.0] * 13)
+    minus, zero = STROKES[HALF - 1], STROKES[HALF]
+    assert _pick(table, 7.3, 0.1) == pytest.approx(minus)
+    assert _pick(table, 7.7, 0.1) == pytest.approx(zero)
+    held = minus
+    for t in 7.5 + np.random.default_rng(0).uniform(-0.3, 0.3, 50):
+        held = _pick(table, t, 0.1, held)
+        assert held == pytest.approx(minus)
+    critical[8] = 4.0
+    assert _pick(_table(critical, [1.0] * 13), 7.7, 0.1, minus) == pytest.approx(zero)
+    critical[8] = 4.8
+    slack = [1.0] * 13
+    slack[8] = 0.05  # a 0.1 m wave slacks row 8
+    assert _pick(_table(critical, slack), 7.7, 0.1, minus) == pytest.approx(zero)
+
+
+@pytest.mark.parametrize("ratio", [1.9, 2.1])
+def test_the_wave_estimates_of_a_regular_wave(ratio):
+    """A regular elevation a sin(w t) (channels eta / r_wl, eta' / (r_wl w1)) behind a 10 s
+    ramp: after the ramp w_hat is w and a_hat is a (the envelope's peak), each to 1 %."""
+    law = load_policy("TLSPARTensioner-v1/detuning")
+    p = plant("tlspar")
+    w, a = ratio * p.w1, 0.07
+    law.reset(1)
+    for k in range(1, 801):
+        t = k * law.control_dt
+        ramp = 0.5 * (1 - math.cos(math.pi * min(t, 10.0) / 10.0))
+        ch = {"elevation": np.array([ramp * a * math.sin(w * t) / p.r_wl]),
+              "elevation_rate": np.array([ramp * a * w * math.cos(w * t) / (p.r_wl * p.w1)])}
+        w_hat = law.wave_frequency(ch)
+        a_hat = law.wave_amplitude(ch, w_hat)
+    assert w_hat[0] == pytest.approx(w, rel=0.01)
+    assert a_hat[0] == pytest.approx(a, rel=0.01)
+
+
+def test_detuning_keeps_the_tlspar_line_taut_at_9cm_above_the_tongue():
+    """TLSPAR at 2.08 w1, 9 cm, nominal pretension, seeds outside every suite: the linear
+    map's largest a_c lies paying out, where this wave slacks the line; the policy pulls
+    in instead and removes the issue's 80 % of the passive sub-harmonic."""
+    p = plant("tlspar")
+    settings = EnvSettings(floater="tlspar", control="tensioner", episode_duration=90.0)
+    seeds = [777, 778]
+    options = [{"sea": {"kind": "regular", "omega": 2.08 * p.w1, "amplitude": 0.09},
+                "pretension_fraction": 1.0, "initial_pitch": x} for x in (0.008, -0.012)]
+    passive, _ = run_episodes(Passive(env_id="TLSPARTensioner-v1"), settings, seeds, 0.25,
+                              options=options)
+    law = load_policy("TLSPARTensioner-v1/detuning")
+    rows, _ = run_episodes(law, settings, seeds, 0.25, options=options)
+    for ref, row in zip(passive, rows, strict=True):
+        assert ref["subharmonic_pitch"] > 0.02  # the passive floater is in the tongue
+        assert row["termination"] == "time_limit"
+        assert row["subharmonic_pitch"] < 0.2 * ref["subharmonic_pitch"]
+        assert row["max_tension"] <= ref["max_tension"] * 1.05  # no snap loads
