@@ -351,29 +351,29 @@ class Detuning(Baseline):
     amplitude a_s at which the linear dynamic tension reaches the static tension
     (`slack_amplitude`). For the estimates w_hat, T_hat, a_hat the target is the offset, of
     `OFFSETS` across +-s_max, that keeps the line taut (a_hat < a_s at tension T_hat - k_T s)
-    with the largest a_c; once the stroke is out of the tongue (a_c > a_hat there), the
-    largest a_c on the way: the smallest a_c of the offsets the stroke passes from its last
-    command to the target (a slow slew back through the tongue lets the pitch grow); ties
-    broken by the distance |w / (2 w1) - 1| from the principal tongue's
-    centre; if none keeps it taut, the one with the largest a_s (`detuning_offset`). The
-    linear tongue ends where the line goes slack: paying out into slack (TLSPAR, 9 cm at
-    2.08 w1) makes the pitch larger than passive although a_c grows there.
-    The held target is kept while it stays taut and its a_c is at least `HOLD` x the best's,
-    so that estimate jitter near a grid boundary does not flip it.
+    with the largest a_c, ties broken by the distance |w / (2 w1) - 1| from the principal
+    tongue's centre; if none keeps it taut, the one with the largest a_s. Once the offset
+    nearest the last command is out of the tongue (taut, a_c > a_hat), a target's a_c counts
+    as the smallest a_c of the offsets the stroke passes on its way there (a slew back
+    through the tongue lets the pitch grow); the held target is kept while it stays taut and
+    its a_c so counted is at least `HOLD` x the best's, so that estimate jitter near a grid
+    boundary does not flip it (`detuning_offset`). The linear tongue ends where the line
+    goes slack: paying out into slack (TLSPAR, 9 cm at 2.08 w1) makes the pitch larger than
+    passive although a_c grows there.
 
     Online estimates (memory: call reset(n)), from exponential averages of time constant
     `tau` (s): w_hat = w1 sqrt(<eta'^2> / <eta^2>) from the elevation channels (in an
     irregular sea the mean frequency sqrt(m2/m0)); a_hat (m) the peak of the elevation's
     envelope sqrt(eta^2 + (eta' / w_hat)^2), released with time constant tau (a regular
     wave's amplitude as it ramps up; the larger waves of an irregular sea, those that slack
-    the line); T_hat from the tension channel, which
-    is T_line / T - 1: its average is (d - k_T s) / T, d the wave's mean tension drift, so
-    a least-squares fit of <tension> = a <eta^2> + b <s> over the episode (the stroke
-    channel gives s) yields T_hat = -k_T s_max / b once the stroke has moved (until then,
-    and when the fit is ill-conditioned, the nominal T0 or `pretension`; clipped to
-    0.7-1.3 T0). The command moves toward the target by at most `slew` s_max per s
-    (`_slewed`), and at least ESCAPE_SLEW while the stroke is in the tongue or slacks the
-    line (in the tongue the pitch grows within a few periods); 0 until a wave is seen."""
+    the line); T_hat from the tension channel, which is T_line / T - 1: its average is
+    (d - k_T s) / T, d the wave's mean tension drift, so a least-squares fit of
+    <tension> = a <eta^2> + b <s> over the episode (the stroke channel gives s) yields
+    T_hat = -k_T s_max / b once the stroke has moved (until then, and when the fit is
+    ill-conditioned, the nominal T0 or `pretension`; clipped to 0.7-1.3 T0). The command
+    moves toward the target by at most `slew` s_max per s (`_slewed`), or ESCAPE_SLEW if
+    that is faster while the offset nearest the last command is in the tongue or slacks
+    the line (there the pitch grows within a few periods); 0 until a wave is seen."""
 
     tau: float = 5.0
     slew: float = 0.1

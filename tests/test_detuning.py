@@ -27,31 +27,48 @@ def _table(critical_by_row, slack_by_row, distance_by_row=None) -> TongueTable:
                        distance=distance, strokes=STROKES)
 
 
-def _pick(table, pretension, amplitude, held=np.nan):
-    return float(detuning_offset(table, np.array([5.0]), np.array([pretension]),
-                                 np.array([amplitude]), np.array([held]))[0])
+def _choice(table, pretension, amplitude, held=np.nan, current=0.0):
+    stroke, inside = detuning_offset(table, np.array([5.0]), np.array([pretension]),
+                                     np.array([amplitude]), np.array([held]),
+                                     np.array([current]))
+    return float(stroke[0]), bool(inside[0])
 
 
-def test_the_largest_critical_amplitude_among_taut_offsets_wins():
-    """Installed at row 6 (tension 7): offsets j reach rows 9 ... 3. Row 8 (offset -2) has
-    the largest a_c; with every line taut it is chosen, and once the wave slacks the line
-    at rows 8 and below (a_s below the wave) the best row left, 9 (offset -3), is."""
-    critical = [1, 1, 1, 2, 3, 4, 1, 2, 2.5, 9, 5, 1, 1]  # row 9 best overall, 8 second
-    slack = [1.0] * 13
-    # row 9 is offset -3 from row 6: chosen while every offset is taut
-    assert _pick(_table(critical, slack), 7.0, 0.5) == pytest.approx(STROKES[0])
+def _pick(table, pretension, amplitude, held=np.nan, current=0.0):
+    return _choice(table, pretension, amplitude, held, current)[0]
+
+
+def test_from_inside_the_tongue_the_largest_critical_amplitude_among_taut_offsets_wins():
+    """Installed at row 6 (tension 7), stroke 0, inside the tongue (a_c 1 below the 1.5 m
+    wave): offsets j reach rows 9 ... 3. With every line taut the largest a_c wins; once
+    the wave slacks the line at rows 6 and below, the best of rows 7-9."""
+    critical = [1, 1, 1, 2, 3, 4, 1, 2, 2.5, 9, 5, 1, 1]
+    slack = [2.0] * 13
+    assert _choice(_table(critical, slack), 7.0, 1.5) == (pytest.approx(STROKES[0]), True)
     critical[9] = 0.5  # row 9 now in the tongue: row 5 (offset +1, a_c 4) is the best
-    assert _pick(_table(critical, slack), 7.0, 0.5) == pytest.approx(STROKES[HALF + 1])
-    slack = [0.1 * r for r in range(13)]  # a_s grows with tension: 0.6 m at the install
-    # a 0.65 m wave slacks rows 6 and below: of rows 7-9, row 8 (a_c 2.5) is best
-    assert _pick(_table(critical, slack), 7.0, 0.65) == pytest.approx(STROKES[HALF - 2])
+    assert _pick(_table(critical, slack), 7.0, 1.5) == pytest.approx(STROKES[HALF + 1])
+    slack = [0.25 * r for r in range(13)]  # a_s grows with tension: 1.5 m at the install
+    # a 1.6 m wave slacks rows 6 and below: of rows 7-9 (a_c 2, 2.5, 0.5) row 8 wins
+    assert _pick(_table(critical, slack), 7.0, 1.6) == pytest.approx(STROKES[HALF - 2])
 
 
 def test_when_every_offset_slacks_the_line_the_tautest_wins():
     critical = [5.0] * 13
     slack = [0.1 * r for r in range(13)]
     # a 2 m wave slacks every row: the highest tension reachable (row 9, offset -3) is chosen
-    assert _pick(_table(critical, slack), 7.0, 2.0) == pytest.approx(STROKES[0])
+    assert _choice(_table(critical, slack), 7.0, 2.0) == (pytest.approx(STROKES[0]), True)
+
+
+def test_from_a_stable_stroke_the_way_through_the_tongue_counts():
+    """Rows 3 ... 9 have a_c 4, 3, 1, 0.2, 1, 3, 9 (the tongue's centre at row 6). At the
+    stroke +s_max (row 3, a_c 4 above the 2 m wave) the offset -s_max (row 9, a_c 9) is
+    only reached through the centre, a_c 0.2 on the way: the stroke stays. From inside the
+    tongue (stroke 0, row 6) every way out passes a larger a_c: row 9 wins."""
+    critical = [1, 1, 1, 4, 3, 1, 0.2, 1, 3, 9, 1, 1, 1]
+    table = _table(critical, [5.0] * 13)
+    top = STROKES[-1]
+    assert _choice(table, 7.0, 2.0, current=top) == (pytest.approx(top), False)
+    assert _choice(table, 7.0, 2.0, current=0.0) == (pytest.approx(STROKES[0]), True)
 
 
 def test_ties_in_critical_amplitude_go_to_the_farthest_from_the_tongue_centre():
@@ -66,15 +83,17 @@ def test_offsets_off_the_grid_are_never_chosen():
     critical = [1.0] * 13
     critical[0] = 0.1
     critical[2] = 9.0
-    # installed at row 0: only offsets j <= 0 (rows 0..3) exist; row 2 (offset -2) wins
-    assert _pick(_table(critical, [1.0] * 13), 1.0, 0.1) == pytest.approx(STROKES[HALF - 2])
+    # installed at row 0 (inside: a_c 0.1 below the wave): only offsets j <= 0 (rows 0-3)
+    # exist; row 2 (offset -2) wins
+    assert _pick(_table(critical, [1.0] * 13), 1.0, 0.5) == pytest.approx(STROKES[HALF - 2])
 
 
 def test_the_held_target_survives_a_pretension_jitter_across_a_row_boundary():
-    """Row 7 has the best a_c (5.0), row 8 nearly as good (4.8). T_hat jittering across the
-    boundary of rows 6 and 7 (tensions 7 and 8 N) flips the unheld choice between offset -1
-    (row 6 + 1) and 0; the held offset -1 stays (from row 7 it reaches row 8, a_c at least
-    HOLD x the best's, line taut) and lets go once row 8 is clearly worse or slacks."""
+    """Row 7 has the best a_c (5.0), row 8 nearly as good (4.8), the stroke at 0. T_hat
+    jittering across the boundary of rows 6 and 7 (tensions 7 and 8 N) flips the unheld
+    choice between offset -1 (row 6 + 1) and 0; the held offset -1 stays (from row 7 it
+    reaches row 8, a_c at least HOLD x the best's, line taut) and lets go once row 8 is
+    clearly worse or slacks."""
     critical = [1.0] * 13
     critical[7], critical[8] = 5.0, 4.8
     assert 4.8 >= HOLD * 5.0 > 4.0  # the premise of the cases below
