@@ -362,8 +362,10 @@ class Detuning(Baseline):
     passive although a_c grows there.
 
     Online estimates (memory: call reset(n)), from exponential averages of time constant
-    `tau` (s): w_hat = w1 sqrt(<eta'^2> / <eta^2>) from the elevation channels (in an
-    irregular sea the mean frequency sqrt(m2/m0)); a_hat (m) the peak of the elevation's
+    `tau` (s): w_hat = arccos(<eta_{k-1} (eta_k + eta_{k-2})> / <2 eta_{k-1}^2>) / dt from
+    the elevation at the control steps k, dt apart (exact for a sinusoid at any averaging
+    window, as eta_k + eta_{k-2} = 2 cos(w dt) eta_{k-1}; in an irregular sea the mean
+    frequency sqrt(m2/m0) to O(w dt)^2); a_hat (m) the peak of the elevation's
     envelope sqrt(eta^2 + (eta' / w_hat)^2), released with time constant tau (a regular
     wave's amplitude as it ramps up; the larger waves of an irregular sea, those that slack
     the line); T_hat from the tension channel, which is T_line / T - 1: its average is
@@ -390,10 +392,16 @@ class Detuning(Baseline):
 
     def wave_frequency(self, ch: dict) -> np.ndarray:
         """w_hat (rad/s, NaN before any wave) of each member, updating the averages."""
-        e2 = self._average("elevation2", ch["elevation"] ** 2)
-        r2 = self._average("rate2", ch["elevation_rate"] ** 2)
+        eta = ch["elevation"]
+        before = self._remember("elevations", np.zeros((2, eta.size)))  # eta_{k-1}, eta_{k-2}
+        e2 = self._average("elevation2", eta ** 2)
+        cross = self._average("cross", before[0] * (eta + before[1]))
+        square = self._average("square", 2.0 * before[0] ** 2)
+        before[1], before[0] = before[0], eta
         with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(e2 > 0, self.plant.w1 * np.sqrt(r2 / e2), np.nan)
+            cosine = np.clip(cross / square, -1.0, 1.0)
+            return np.where((e2 > 0) & (square > 0), np.arccos(cosine) / self.control_dt,
+                            np.nan)
 
     def wave_amplitude(self, ch: dict, omega: np.ndarray) -> np.ndarray:
         """a_hat (m) of each member: the envelope sqrt(eta^2 + (eta' / w_hat)^2) (a regular
@@ -493,37 +501,56 @@ def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarra
                     amplitude: np.ndarray, held: np.ndarray | None = None,
                     current: np.ndarray | None = None) -> tuple:
     """(stroke (m), whether the stroke now is inside the tongue or slacks the line) of
-    each member: the stroke is `Detuning`'s choice at the grid pretension and wave
-    frequency nearest (pretension N, omega rad/s) for a wave of `amplitude` (m). `current`
-    (m; None: 0) is the stroke now: while its offset is out of the tongue (a_c > amplitude,
-    line taut), a target's a_c counts as the smallest a_c of the offsets the stroke passes
-    on its way there (the offset now excluded, unless it is the target); from inside the
-    tongue the target's own a_c counts. `held` (m, NaN: none) is the target kept under the
-    HOLD rule."""
+    each member: the stroke is `Detuning`'s choice at the grid pretension nearest
+    `pretension` (N), the table interpolated linearly to `omega` (rad/s), for a wave of
+    `amplitude` (m). `current` (m; None: 0) is the stroke now: while its offset is out of
+    the tongue (a_c > amplitude, line taut), a target's a_c counts as the smallest a_c of
+    the offsets the stroke passes on its way there (the offset now excluded, unless it is
+    the target); from inside the tongue the target's own a_c counts. `held` (m, NaN: none)
+    is the target kept under the HOLD rule."""
     tensions, strokes = table.tensions, table.strokes
     n = omega.size
     i = np.abs(pretension[:, None] - tensions[None, :]).argmin(1)
-    k = np.abs(omega[:, None] - table.omegas[None, :]).argmin(1)
     half = strokes.size // 2
     rows = i[:, None] - np.arange(-half, half + 1)[None, :]  # (n, OFFSETS) grid rows
     valid = (rows >= 0) & (rows < tensions.size)
     r = np.clip(rows, 0, tensions.size - 1)
-    col = k[:, None]
-    taut = valid & (amplitude[:, None] < table.slack[r, col])
+    at = _interpolator(table.omegas, omega, r)
+    slack = at(table.slack)
+    taut = valid & (amplitude[:, None] < slack)
     now = _nearest(strokes, np.zeros(n) if current is None else current)
-    critical = np.where(valid, table.critical[r, col], -np.inf)
+    critical = np.where(valid, at(table.critical), -np.inf)
     members = np.arange(n)
     passed = np.where(_PATHS[now], critical[:, None, :], np.inf).min(-1)  # (n, OFFSETS)
     stable = taut[members, now] & (critical[members, now] > amplitude)  # out of the tongue now
-    margin = np.where(taut, np.where(stable[:, None], passed, critical), table.slack[r, col])
+    margin = np.where(taut, np.where(stable[:, None], passed, critical), slack)
     level = np.where(valid, taut.astype(float), -1.0)  # taut, slack, off the grid
-    best = np.lexsort((table.distance[r, col], margin, level), axis=-1)[:, -1]
+    best = np.lexsort((at(table.distance), margin, level), axis=-1)[:, -1]
     if held is not None:
         j = _nearest(strokes, np.nan_to_num(held))
         keep = (np.isfinite(held) & taut[members, j] & taut[members, best]
                 & (margin[members, j] >= HOLD * margin[members, best]))
         best = np.where(keep, j, best)
     return strokes[best], ~stable
+
+
+def _interpolator(omegas: np.ndarray, omega: np.ndarray, rows: np.ndarray):
+    """values (m, k) -> (n, OFFSETS): linear in w between the table's frequencies (held at
+    its ends) at the grid rows `rows` (n, OFFSETS); between a stable (infinite) a_c and a
+    finite one, the finite one."""
+    w = np.clip(omega, omegas[0], omegas[-1])
+    k0 = np.clip(np.searchsorted(omegas, w) - 1, 0, max(omegas.size - 2, 0))
+    k1 = np.minimum(k0 + 1, omegas.size - 1)
+    span = omegas[k1] - omegas[k0]
+    f = np.where(span > 0, (w - omegas[k0]) / np.where(span > 0, span, 1.0), 0.0)[:, None]
+
+    def at(values: np.ndarray) -> np.ndarray:
+        v0, v1 = values[rows, k0[:, None]], values[rows, k1[:, None]]
+        with np.errstate(invalid="ignore"):
+            mixed = v0 + f * (v1 - v0)
+        return np.where(f == 0, v0, np.where(f == 1, v1, np.where(np.isinf(v0) | np.isinf(v1),
+                                                                 np.minimum(v0, v1), mixed)))
+    return at
 
 
 def _nearest(strokes: np.ndarray, s: np.ndarray) -> np.ndarray:
