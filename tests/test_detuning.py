@@ -150,3 +150,28 @@ def test_detuning_keeps_the_tlspar_line_taut_at_9cm_above_the_tongue():
         assert row["termination"] == "time_limit"
         assert row["subharmonic_pitch"] < 0.2 * ref["subharmonic_pitch"]
         assert row["max_tension"] <= ref["max_tension"] * 1.05  # no snap loads
+
+
+def test_the_table_is_interpolated_in_wave_frequency():
+    """Two frequency columns (4 and 6 rad/s) whose best rows swap: between them a_c is
+    linear in w, so the choice follows the nearer column's best; a stable (infinite) a_c
+    next to a finite one counts as the finite one. The stroke is at 0, inside the tongue
+    (a_c 1 below the 1.5 m wave), so each target's own a_c counts."""
+    m = 13
+    critical = np.ones((m, 2))
+    critical[9] = (9.0, 1.0)  # offset -3 from row 6
+    critical[3] = (1.0, 9.0)  # offset +3
+    table = TongueTable(tensions=np.arange(m, dtype=float) + 1.0, omegas=np.array([4.0, 6.0]),
+                        critical=critical, slack=np.full((m, 2), 5.0),
+                        distance=np.full((m, 2), 0.1), strokes=STROKES)
+
+    def pick(w):
+        stroke, _ = detuning_offset(table, np.array([w]), np.array([7.0]), np.array([1.5]))
+        return float(stroke[0])
+
+    assert pick(4.5) == pytest.approx(STROKES[0])  # row 9: 7.0 against row 3: 3.0
+    assert pick(5.5) == pytest.approx(STROKES[-1])
+    critical[9] = (np.inf, 1.0)  # stable at 4 rad/s, 1 m at 6: 1 m between them
+    critical[3] = (2.0, 2.0)
+    assert pick(4.5) == pytest.approx(STROKES[-1])
+    assert pick(4.0) == pytest.approx(STROKES[0])  # on the column itself: stable
