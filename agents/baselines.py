@@ -483,7 +483,7 @@ class TongueTable:
 @lru_cache(maxsize=8)
 def detuning_table(floater: str) -> TongueTable:
     """The `TongueTable` of a floater, computed once per floater (and machine:
-    `agents.disk_cache`; about 40 s to build on 2 shared cores)."""
+    `agents.disk_cache`; the first build takes 13-16 s per floater on this machine)."""
     from agents.disk_cache import cached_arrays
     from tether_env.config.floater import load_floater
 
