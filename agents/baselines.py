@@ -375,7 +375,25 @@ class Detuning(Baseline):
     ill-conditioned, the nominal T0 or `pretension`; clipped to 0.7-1.3 T0). The command
     moves toward the target by at most `slew` s_max per s (`_slewed`), or ESCAPE_SLEW if
     that is faster while the offset nearest the last command is in the tongue or slacks
-    the line (there the pitch grows within a few periods); 0 until a wave is seen."""
+    the line (there the pitch grows within a few periods); 0 until a wave is seen.
+
+    Closed-loop safeguard (the map is linear and its a_c only about 2 % exact, so an
+    offset just outside the mapped tongue can still pump the pitch): E (rad), the amplitude
+    of the pitch's component at the sub-harmonic frequency v = w_hat / 2, is the modulus of
+    the analytic signal p - i p' / v of the pitch and pitch rate band-passed around w1
+    (`_subharmonic`), demodulated by exp(-i v t) (v integrated over the steps) and averaged
+    exponentially over one sub-harmonic period 2 pi / v (which leaves of the harmonic pitch
+    at w = 2 v, already attenuated about 10x by the band-pass, about 16 %); it is watched
+    while the command sits on the held target: from DWELL sub-harmonic periods after
+    the command got there (the average's lag and the ring of the move pass), its least
+    value is kept; once E exceeds GROWTH x that least value and GROWTH_FLOOR rad, the
+    sub-harmonic is growing at this offset (with GROWTH 2 and growth rates of 0.02-0.2 /s,
+    after 3.5-35 s), and the offset is marked failed for the rest of the episode (memory per
+    member). A failed offset counts as inside the tongue (a_c 0): it ranks below every taut
+    offset that has not failed, the hold rule lets it go, and a command sitting on it
+    leaves at ESCAPE_SLEW; if every offset has failed, the tie among them goes to the
+    distance from the tongue's centre. A decaying or steady sub-harmonic never marks an
+    offset."""
 
     tau: float = 5.0
     slew: float = 0.1
@@ -388,7 +406,41 @@ class Detuning(Baseline):
         self.table = detuning_table(self.floater)
 
     def needs(self):
-        return ("tension", "stroke", "elevation", "elevation_rate")
+        return ("pitch", "pitch_rate", "tension", "stroke", "elevation", "elevation_rate")
+
+    def subharmonic_envelope(self, ch: dict, omega: np.ndarray) -> np.ndarray:
+        """(E (rad), v (rad/s)) of each member (class docstring), updating the average;
+        v = w1 before a wave frequency is estimated."""
+        w1 = self.plant.w1
+        p, r = self._subharmonic(ch["pitch"], ch["pitch_rate"])
+        v = np.where(np.isfinite(omega) & (omega > 0), 0.5 * np.nan_to_num(omega), w1)
+        phase = self._remember("sub_phase", np.zeros_like(v))
+        phase += v * self.control_dt
+        analytic = (p - 1j * r * w1 / v) * np.exp(-1j * phase)  # S e^{i psi} at v
+        mean = self._remember("sub_demodulated", np.zeros((2, v.size)))
+        gain = 1.0 - np.exp(-self.control_dt * v / (2.0 * math.pi))
+        mean[0] += gain * (analytic.real - mean[0])
+        mean[1] += gain * (analytic.imag - mean[1])
+        return self.pitch_scale * np.hypot(mean[0], mean[1]), v
+
+    def failed_offsets(self, envelope: np.ndarray, held: np.ndarray, now: np.ndarray,
+                       period_rate: np.ndarray) -> np.ndarray:
+        """(n, OFFSETS) bool: the offsets marked failed (class docstring), marking the held
+        target (m, NaN: none) failed if E grew by GROWTH while the command `now` (m) sat
+        on it; `period_rate` is v (rad/s)."""
+        n = envelope.size
+        failed = self._remember("failed", np.zeros((n, OFFSETS)))
+        least = self._remember("least_envelope", np.full(n, np.inf))
+        dwell = self._remember("dwell", np.zeros(n))  # s the command has sat on the target
+        at = np.isfinite(held) & (np.abs(now - np.nan_to_num(held)) <= 1e-6 * self.plant.s_max)
+        dwell[:] = np.where(at, dwell + self.control_dt, 0.0)
+        there = dwell > DWELL * 2.0 * math.pi / period_rate
+        least[:] = np.where(there, np.minimum(least, envelope), np.inf)
+        grown = there & (envelope > GROWTH * least) & (envelope > GROWTH_FLOOR)
+        j = _nearest(self.table.strokes, np.nan_to_num(held))
+        failed[np.flatnonzero(grown), j[grown]] = 1.0
+        least[grown] = np.inf
+        return failed > 0
 
     def wave_frequency(self, ch: dict) -> np.ndarray:
         """w_hat (rad/s, NaN before any wave) of each member, updating the averages."""
@@ -435,10 +487,12 @@ class Detuning(Baseline):
         w = self.wave_frequency(ch)
         a = self.wave_amplitude(ch, w)
         t_hat = self.pretension_estimate(ch)
+        envelope, v = self.subharmonic_envelope(ch, w)
         held = self._remember("target", np.full(n, np.nan))
         now = self._remember("stroke", np.zeros(n)) * self.plant.s_max  # the last command
+        failed = self.failed_offsets(envelope, held, now, v)
         s, inside = detuning_offset(self.table, np.nan_to_num(w, nan=-1.0), t_hat, a, held,
-                                    now)
+                                    now, failed)
         s = np.where(np.isfinite(w), s, 0.0)
         held[:] = np.where(np.isfinite(w), s, np.nan)
         slew = np.where(inside, np.maximum(self.slew, ESCAPE_SLEW), self.slew)
@@ -456,6 +510,9 @@ RANK_LIMIT = 4.0  # Detuning ranks offsets by a_c up to this many breaking limit
 ESCAPE_SLEW = 0.3  # s_max per s: Detuning's least slew while its stroke is in the tongue
 # (1 s_max per s rang the TLSPAR line slack at the start of episodes)
 HOLD = 0.9  # Detuning keeps its target while its a_c is at least this fraction of the best's
+GROWTH = 2.0  # Detuning marks its offset failed once the sub-harmonic envelope grows this much
+DWELL = 2.0  # sub-harmonic periods on a target before Detuning starts judging its growth
+GROWTH_FLOOR = 0.01  # rad: ... and exceeds this (half the suites' 0.02 rad tongue mark)
 DETUNING_OMEGAS = 31  # wave-frequency grid of the detuning table
 DETUNING_SEARCH = {"levels": 8, "bisections": 6}  # a_c to about 2 %: enough to rank offsets
 OFFSETS = 7  # stroke offsets of Detuning across +-s_max (the tension grid's step is
@@ -499,7 +556,8 @@ def detuning_table(floater: str) -> TongueTable:
 
 def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarray,
                     amplitude: np.ndarray, held: np.ndarray | None = None,
-                    current: np.ndarray | None = None) -> tuple:
+                    current: np.ndarray | None = None,
+                    failed: np.ndarray | None = None) -> tuple:
     """(stroke (m), whether the stroke now is inside the tongue or slacks the line) of
     each member: the stroke is `Detuning`'s choice at the grid pretension nearest
     `pretension` (N), the table interpolated linearly to `omega` (rad/s), for a wave of
@@ -507,7 +565,9 @@ def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarra
     the tongue (a_c > amplitude, line taut), a target's a_c counts as the smallest a_c of
     the offsets the stroke passes on its way there (the offset now excluded, unless it is
     the target); from inside the tongue the target's own a_c counts. `held` (m, NaN: none)
-    is the target kept under the HOLD rule."""
+    is the target kept under the HOLD rule. `failed` ((n, OFFSETS) bool; None: none) marks
+    offsets seen to pump the pitch: they count as in the tongue (a_c 0) and rank below
+    every taut offset that has not failed."""
     tensions, strokes = table.tensions, table.strokes
     n = omega.size
     i = np.abs(pretension[:, None] - tensions[None, :]).argmin(1)
@@ -519,16 +579,18 @@ def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarra
     slack = at(table.slack)
     taut = valid & (amplitude[:, None] < slack)
     now = _nearest(strokes, np.zeros(n) if current is None else current)
-    critical = np.where(valid, at(table.critical), -np.inf)
+    failed = np.zeros(rows.shape, bool) if failed is None else np.asarray(failed, bool)
+    critical = np.where(valid, np.where(failed, 0.0, at(table.critical)), -np.inf)
     members = np.arange(n)
     passed = np.where(_PATHS[now], critical[:, None, :], np.inf).min(-1)  # (n, OFFSETS)
     stable = taut[members, now] & (critical[members, now] > amplitude)  # out of the tongue now
     margin = np.where(taut, np.where(stable[:, None], passed, critical), slack)
-    level = np.where(valid, taut.astype(float), -1.0)  # taut, slack, off the grid
+    level = np.where(valid, taut - 0.5 * failed, -1.0)  # taut, failed, slack, off the grid
     best = np.lexsort((at(table.distance), margin, level), axis=-1)[:, -1]
     if held is not None:
         j = _nearest(strokes, np.nan_to_num(held))
-        keep = (np.isfinite(held) & taut[members, j] & taut[members, best]
+        keep = (np.isfinite(held) & taut[members, j] & ~failed[members, j]
+                & taut[members, best]
                 & (margin[members, j] >= HOLD * margin[members, best]))
         best = np.where(keep, j, best)
     return strokes[best], ~stable
