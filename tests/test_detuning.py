@@ -175,3 +175,53 @@ def test_the_table_is_interpolated_in_wave_frequency():
     critical[3] = (2.0, 2.0)
     assert pick(4.5) == pytest.approx(STROKES[-1])
     assert pick(4.0) == pytest.approx(STROKES[0])  # on the column itself: stable
+
+
+def _run_safeguard(growth_rate: float) -> tuple:
+    """Drive the TLSPAR law with a regular wave at 2.1 w1 (7 cm, no ramp) and a synthetic
+    pitch at w / 2 whose amplitude starts at 0.012 rad and changes at `growth_rate` (1/s)
+    for 40 s. Returns (the first target's offset index, failed flags, final target m)."""
+    law = load_policy("TLSPARTensioner-v1/detuning")
+    p = plant("tlspar")
+    w, a, dt = 2.1 * p.w1, 0.07, law.control_dt
+    v = 0.5 * w
+    law.reset(1)
+    first = None
+    for k in range(1, 801):
+        t = k * dt
+        s = 0.012 * math.exp(growth_rate * t)
+        ch = {"elevation": np.array([a * math.sin(w * t) / p.r_wl]),
+              "elevation_rate": np.array([a * w * math.cos(w * t) / (p.r_wl * p.w1)]),
+              "pitch": np.array([s * math.sin(v * t) / law.pitch_scale]),
+              "pitch_rate": np.array([s * v * math.cos(v * t) / (law.pitch_scale * p.w1)]),
+              "tension": np.array([0.0]), "stroke": law._memory["stroke"].copy()
+              if law._memory and "stroke" in law._memory else np.array([0.0])}
+        law.command(ch, 1)
+        if first is None and k * dt > 5.0:
+            first = int(np.abs(law.table.strokes - law._memory["target"][0]).argmin())
+    return first, law._memory["failed"][0] > 0, float(law._memory["target"][0])
+
+
+def test_a_growing_subharmonic_makes_detuning_leave_its_offset_and_a_decaying_one_not():
+    """With a sub-harmonic growing at 0.05 /s (doubling in 14 s) the offset held first is
+    marked failed and the target moves elsewhere; decaying at 0.05 /s nothing fails and the
+    first target stays."""
+    first, failed, target = _run_safeguard(+0.05)
+    assert failed[first]
+    assert abs(target - plant("tlspar").s_max * (first - HALF) / HALF) > 1e-9
+    first, failed, target = _run_safeguard(-0.05)
+    assert not failed.any()
+    assert target == pytest.approx(plant("tlspar").s_max * (first - HALF) / HALF)
+
+
+def test_failed_offsets_rank_below_every_taut_offset():
+    """The table's best offset (row 9, a_c 9) once failed loses to the next best (row 5,
+    offset +1, a_c 4), and a held target that failed is let go."""
+    critical = [1, 1, 1, 2, 3, 4, 1, 2, 2.5, 9, 5, 1, 1]
+    table = _table(critical, [2.0] * 13)
+    failed = np.zeros((1, OFFSETS), bool)
+    failed[0, 0] = True
+    stroke, inside = detuning_offset(table, np.array([5.0]), np.array([7.0]), np.array([1.5]),
+                                     np.array([STROKES[0]]), np.array([STROKES[0]]), failed)
+    assert stroke[0] == pytest.approx(STROKES[HALF + 1])
+    assert inside[0]  # the command sits on a failed offset: it leaves at the escape slew
