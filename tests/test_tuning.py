@@ -179,14 +179,16 @@ def test_anti_pumping_stiffens_while_the_pitch_moves_away():
 def test_detuning_estimates_the_installation_pretension():
     """A synthetic quasi-static line: tension channel (d - k_T s) / T with a wave drift
     d = 0.05 T0 eta^2 (eta the elevation channel) and the stroke channel following the
-    command; once the stroke has moved, the estimate recovers the installation's T."""
+    command; once the stroke has moved (and the averages of time constant tau have
+    settled: the run lasts 3 tau, at least 60 s), the estimate recovers the installation's
+    T."""
     p = plant("spm")
     for fraction in (0.75, 1.0, 1.25):
         law = load_policy("SPMTensioner-v1/detuning")
         law = dataclasses.replace(law, slew=0.5)
         law.reset(1)
         t_true, stroke = fraction * p.pretension, 0.0
-        for k in range(1200):
+        for k in range(int(max(60.0, 3.0 * law.tau) / DT)):
             t = k * DT
             eta = 1.2 * min(1.0, t / 10) * math.sin(2 * W1 * t)
             obs = np.zeros(len(OBSERVATIONS), np.float32)
