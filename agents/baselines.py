@@ -59,6 +59,7 @@ class Plant:
     s_rate: float  # m/s, ram speed limit
     pretension: float  # N, nominal T0
     k_tension: float  # N/m, quasi-static tension drop per metre of line paid out
+    r_wl: float  # m, waterplane radius sqrt(A_w / pi): the elevation channels' scale
 
 
 @lru_cache(maxsize=8)
@@ -77,7 +78,8 @@ def plant(floater: str) -> Plant:
     act = cfg.actuators
     return Plant(w1=float(pitch.omega), c_max=act.damper_max, s_max=act.tensioner_stroke,
                  s_rate=act.tensioner_rate, pretension=cfg.tether.pretension,
-                 k_tension=k_hs * k_line / (k_hs + k_line))
+                 k_tension=k_hs * k_line / (k_hs + k_line),
+                 r_wl=math.sqrt(cfg.waterplane_area / math.pi))
 
 
 def env_name(env_id: str) -> str:
@@ -338,46 +340,131 @@ class AntiPumping(Baseline):
 
 @dataclass
 class Detuning(Baseline):
-    """Stroke offset that detunes the installation from the Mathieu tongue of the wave.
+    """Stroke offset that detunes the installation from the Mathieu tongue of the wave,
+    keeping the line taut.
 
     A stroke s (m, + pays out) changes the line tension to T - k_T s, T the installation's
-    pretension, and so its pitch frequency and tongues. The project's Floquet map
-    (`tether_env.analysis.stability`, linear model installed at each tension of a grid
-    spanning 0.7 T0 - k_T s_max to 1.3 T0 + k_T s_max) gives the critical amplitude
-    a_c(w; tension); for an estimated pretension T_hat and wave frequency w_hat the target
-    is the offset, of `OFFSETS` across +-s_max, whose tension T_hat - k_T s has the largest
-    a_c (stable up to `RANK_LIMIT` x the breaking limit counts as infinite), ties broken by
-    the distance |w / (2 w1) - 1| from the principal tongue's centre (`detuning_table`).
+    pretension, and so its pitch frequency and tongues. The project's linear model installed
+    at each tension of a grid spanning 0.7 T0 - k_T s_max to 1.3 T0 + k_T s_max gives, per
+    wave frequency, the Floquet critical amplitude a_c (`tether_env.analysis.stability`;
+    stable up to `RANK_LIMIT` x the breaking limit counts as infinite) and the slack
+    amplitude a_s at which the linear dynamic tension reaches the static tension
+    (`slack_amplitude`). For the estimates w_hat, T_hat, a_hat the target is the offset, of
+    `OFFSETS` across +-s_max, that keeps the line taut (a_hat < a_s at tension T_hat - k_T s)
+    with the largest a_c, ties broken by the distance |w / (2 w1) - 1| from the principal
+    tongue's centre; if none keeps it taut, the one with the largest a_s. Once the offset
+    nearest the last command is out of the tongue (taut, a_c > a_hat), a target's a_c counts
+    as the smallest a_c of the offsets the stroke passes on its way there (a slew back
+    through the tongue lets the pitch grow); the held target is kept while it stays taut and
+    its a_c so counted is at least `HOLD` x the best's, so that estimate jitter near a grid
+    boundary does not flip it (`detuning_offset`). The linear tongue ends where the line
+    goes slack: paying out into slack (TLSPAR, 9 cm at 2.08 w1) makes the pitch larger than
+    passive although a_c grows there.
 
     Online estimates (memory: call reset(n)), from exponential averages of time constant
-    `tau` (s): w_hat = w1 sqrt(<eta'^2> / <eta^2>) from the elevation channels (in an
-    irregular sea the mean frequency sqrt(m2/m0)); T_hat from the tension channel, which
-    is T_line / T - 1: its average is (d - k_T s) / T, d the wave's mean tension drift, so
-    a least-squares fit of <tension> = a <eta^2> + b <s> over the episode (the stroke
-    channel gives s) yields T_hat = -k_T s_max / b once the stroke has moved (until then,
-    and when the fit is ill-conditioned, the nominal T0 or `pretension`; clipped to
-    0.7-1.3 T0). The command moves toward the target by at most `slew` s_max per s
-    (`_slewed`); 0 until a wave is seen."""
+    `tau` (s): w_hat = arccos(<eta_{k-1} (eta_k + eta_{k-2})> / <2 eta_{k-1}^2>) / dt from
+    the elevation at the control steps k, dt apart (exact for a sinusoid at any averaging
+    window, as eta_k + eta_{k-2} = 2 cos(w dt) eta_{k-1}; in an irregular sea the mean
+    frequency sqrt(m2/m0) to O(w dt)^2); a_hat (m) the peak of the elevation's
+    envelope sqrt(eta^2 + (eta' / w_hat)^2), released with time constant tau (a regular
+    wave's amplitude as it ramps up; the larger waves of an irregular sea, those that slack
+    the line); T_hat from the tension channel, which is T_line / T - 1: its average is
+    (d - k_T s) / T, d the wave's mean tension drift, so a least-squares fit of
+    <tension> = a <eta^2> + b <s> over the episode (the stroke channel gives s) yields
+    T_hat = -k_T s_max / b once the stroke has moved (until then, and when the fit is
+    ill-conditioned, the nominal T0 or `pretension`; clipped to 0.7-1.3 T0). The command
+    moves toward the target by at most `slew` s_max per s (`_slewed`), or ESCAPE_SLEW if
+    that is faster while the offset nearest the last command is in the tongue or slacks
+    the line (there the pitch grows within a few periods); 0 until a wave is seen.
+
+    Closed-loop safeguard (the map is linear and its a_c only about 2 % exact, so an
+    offset just outside the mapped tongue can still pump the pitch): E (rad), the amplitude
+    of the pitch's component at the sub-harmonic frequency v = w_hat / 2, is the modulus of
+    the analytic signal p - i p' / v of the pitch and pitch rate band-passed around w1
+    (`_subharmonic`), demodulated by exp(-i v t) (v integrated over the steps) and averaged
+    exponentially over one sub-harmonic period 2 pi / v (which leaves of the harmonic pitch
+    at w = 2 v, already attenuated about 10x by the band-pass, about 16 %); it is watched
+    while the command sits on the held target: from DWELL sub-harmonic periods after
+    the command got there (the average's lag and the ring of the move pass), its least
+    value is kept; once E exceeds GROWTH x that least value and GROWTH_FLOOR rad, the
+    sub-harmonic is growing at this offset (with GROWTH 2 and growth rates of 0.02-0.2 /s,
+    after 3.5-35 s), and the offset is marked failed for the rest of the episode (memory per
+    member). A failed offset counts as inside the tongue (a_c 0): it ranks below every taut
+    offset that has not failed, the hold rule lets it go, and a command sitting on it
+    leaves at ESCAPE_SLEW; if every offset has failed, the tie among them goes to the
+    distance from the tongue's centre. A decaying or steady sub-harmonic never marks an
+    offset."""
 
     tau: float = 5.0
     slew: float = 0.1
     pretension: float | None = None
     actuator = "tensioner"
-    table: tuple = field(init=False, repr=False, compare=False, default=())
+    table: TongueTable | None = field(init=False, repr=False, compare=False, default=None)
 
     def __post_init__(self):
         super().__post_init__()
         self.table = detuning_table(self.floater)
 
     def needs(self):
-        return ("tension", "stroke", "elevation", "elevation_rate")
+        return ("pitch", "pitch_rate", "tension", "stroke", "elevation", "elevation_rate")
+
+    def subharmonic_envelope(self, ch: dict, omega: np.ndarray) -> np.ndarray:
+        """(E (rad), v (rad/s)) of each member (class docstring), updating the average;
+        v = w1 before a wave frequency is estimated."""
+        w1 = self.plant.w1
+        p, r = self._subharmonic(ch["pitch"], ch["pitch_rate"])
+        v = np.where(np.isfinite(omega) & (omega > 0), 0.5 * np.nan_to_num(omega), w1)
+        phase = self._remember("sub_phase", np.zeros_like(v))
+        phase += v * self.control_dt
+        analytic = (p - 1j * r * w1 / v) * np.exp(-1j * phase)  # S e^{i psi} at v
+        mean = self._remember("sub_demodulated", np.zeros((2, v.size)))
+        gain = 1.0 - np.exp(-self.control_dt * v / (2.0 * math.pi))
+        mean[0] += gain * (analytic.real - mean[0])
+        mean[1] += gain * (analytic.imag - mean[1])
+        return self.pitch_scale * np.hypot(mean[0], mean[1]), v
+
+    def failed_offsets(self, envelope: np.ndarray, held: np.ndarray, now: np.ndarray,
+                       period_rate: np.ndarray) -> np.ndarray:
+        """(n, OFFSETS) bool: the offsets marked failed (class docstring), marking the held
+        target (m, NaN: none) failed if E grew by GROWTH while the command `now` (m) sat
+        on it; `period_rate` is v (rad/s)."""
+        n = envelope.size
+        failed = self._remember("failed", np.zeros((n, OFFSETS)))
+        least = self._remember("least_envelope", np.full(n, np.inf))
+        dwell = self._remember("dwell", np.zeros(n))  # s the command has sat on the target
+        at = np.isfinite(held) & (np.abs(now - np.nan_to_num(held)) <= 1e-6 * self.plant.s_max)
+        dwell[:] = np.where(at, dwell + self.control_dt, 0.0)
+        there = dwell > DWELL * 2.0 * math.pi / period_rate
+        least[:] = np.where(there, np.minimum(least, envelope), np.inf)
+        grown = there & (envelope > GROWTH * least) & (envelope > GROWTH_FLOOR)
+        j = _nearest(self.table.strokes, np.nan_to_num(held))
+        failed[np.flatnonzero(grown), j[grown]] = 1.0
+        least[grown] = np.inf
+        return failed > 0
 
     def wave_frequency(self, ch: dict) -> np.ndarray:
         """w_hat (rad/s, NaN before any wave) of each member, updating the averages."""
-        e2 = self._average("elevation2", ch["elevation"] ** 2)
-        r2 = self._average("rate2", ch["elevation_rate"] ** 2)
+        eta = ch["elevation"]
+        before = self._remember("elevations", np.zeros((2, eta.size)))  # eta_{k-1}, eta_{k-2}
+        e2 = self._average("elevation2", eta ** 2)
+        cross = self._average("cross", before[0] * (eta + before[1]))
+        square = self._average("square", 2.0 * before[0] ** 2)
+        before[1], before[0] = before[0], eta
         with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(e2 > 0, self.plant.w1 * np.sqrt(r2 / e2), np.nan)
+            cosine = np.clip(cross / square, -1.0, 1.0)
+            return np.where((e2 > 0) & (square > 0), np.arccos(cosine) / self.control_dt,
+                            np.nan)
+
+    def wave_amplitude(self, ch: dict, omega: np.ndarray) -> np.ndarray:
+        """a_hat (m) of each member: the envelope sqrt(eta^2 + (eta' / w_hat)^2) (a regular
+        wave's amplitude at once), held at its peak and released with time constant tau."""
+        r = self.plant.r_wl
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rate = np.where(omega > 0, ch["elevation_rate"] * self.plant.w1 / omega, 0.0)
+        envelope = r * np.hypot(ch["elevation"], np.nan_to_num(rate))
+        peak = self._remember("amplitude", np.zeros_like(envelope))
+        peak[:] = np.maximum(envelope, peak * np.exp(-self.control_dt / np.asarray(self.tau)))
+        return peak.copy()
 
     def pretension_estimate(self, ch: dict) -> np.ndarray:
         """T_hat (N) of each member (class docstring), updating the fit's sums."""
@@ -398,10 +485,18 @@ class Detuning(Baseline):
 
     def command(self, ch, n):
         w = self.wave_frequency(ch)
+        a = self.wave_amplitude(ch, w)
         t_hat = self.pretension_estimate(ch)
-        s = detuning_offset(self.table, np.nan_to_num(w, nan=-1.0), t_hat)
+        envelope, v = self.subharmonic_envelope(ch, w)
+        held = self._remember("target", np.full(n, np.nan))
+        now = self._remember("stroke", np.zeros(n)) * self.plant.s_max  # the last command
+        failed = self.failed_offsets(envelope, held, now, v)
+        s, inside = detuning_offset(self.table, np.nan_to_num(w, nan=-1.0), t_hat, a, held,
+                                    now, failed)
         s = np.where(np.isfinite(w), s, 0.0)
-        return {"tensioner": self._slewed(s / self.plant.s_max, self.slew)}
+        held[:] = np.where(np.isfinite(w), s, np.nan)
+        slew = np.where(inside, np.maximum(self.slew, ESCAPE_SLEW), self.slew)
+        return {"tensioner": self._slewed(s / self.plant.s_max, slew)}
 
     def _average(self, key: str, x: np.ndarray) -> np.ndarray:
         """Exponential average (time constant tau, s) of x, kept in memory `key`."""
@@ -412,6 +507,12 @@ class Detuning(Baseline):
 
 FIT_STROKE = 0.2  # Detuning fits the pretension once the RMS averaged stroke / s_max exceeds it
 RANK_LIMIT = 4.0  # Detuning ranks offsets by a_c up to this many breaking limits
+ESCAPE_SLEW = 0.3  # s_max per s: Detuning's least slew while its stroke is in the tongue
+# (1 s_max per s rang the TLSPAR line slack at the start of episodes)
+HOLD = 0.9  # Detuning keeps its target while its a_c is at least this fraction of the best's
+GROWTH = 2.0  # Detuning marks its offset failed once the sub-harmonic envelope grows this much
+DWELL = 2.0  # sub-harmonic periods on a target before Detuning starts judging its growth
+GROWTH_FLOOR = 0.01  # rad: ... and exceeds this (half the suites' 0.02 rad tongue mark)
 DETUNING_OMEGAS = 31  # wave-frequency grid of the detuning table
 DETUNING_SEARCH = {"levels": 8, "bisections": 6}  # a_c to about 2 %: enough to rank offsets
 OFFSETS = 7  # stroke offsets of Detuning across +-s_max (the tension grid's step is
@@ -419,48 +520,126 @@ OFFSETS = 7  # stroke offsets of Detuning across +-s_max (the tension grid's ste
 PRETENSION_SPAN = (0.7, 1.3)  # installation pretensions the table covers, fraction of T0
 
 
+@dataclass(frozen=True, eq=False)
+class TongueTable:
+    """What `Detuning` ranks its offsets by, on a grid of line tensions x wave frequencies.
+
+    Row i - j is the tension T_i - k_T strokes[j] (the tension grid's step is k_T s_max /
+    (OFFSETS // 2)); critical and slack are wave amplitudes (m): a_c (inf where stable up to
+    RANK_LIMIT breaking limits) and the linear slack amplitude; distance is
+    |w / (2 w1(T)) - 1|."""
+
+    tensions: np.ndarray  # (m,) N
+    omegas: np.ndarray  # (k,) rad/s
+    critical: np.ndarray  # (m, k) m
+    slack: np.ndarray  # (m, k) m
+    distance: np.ndarray  # (m, k)
+    strokes: np.ndarray  # (OFFSETS,) m, the candidate offsets
+
+
 @lru_cache(maxsize=8)
-def detuning_table(floater: str) -> tuple:
-    """(tensions (m,) N, wave frequencies (k,) rad/s, best stroke (m, k) m) of `Detuning`:
-    the stroke to apply at each installation pretension of the grid and wave frequency;
-    computed once per floater (and machine: `agents.disk_cache`). Rows whose offsets leave
-    the grid use the offsets within it."""
+def detuning_table(floater: str) -> TongueTable:
+    """The `TongueTable` of a floater, computed once per floater (and machine:
+    `agents.disk_cache`; the first build takes 13-16 s per floater on this machine)."""
     from agents.disk_cache import cached_arrays
     from tether_env.config.floater import load_floater
 
-    tensions, w1s, omegas, crit = cached_arrays("tongue_map", repr(load_floater(floater)),
-                                                lambda: _tongue_map(floater))
+    tensions, w1s, omegas, crit, slack = cached_arrays(
+        "tongue_map", repr(load_floater(floater)), lambda: _tongue_map(floater))
     p = plant(floater)
     half = OFFSETS // 2
-    strokes = np.arange(-half, half + 1) * p.s_max / half
-    distance = np.abs(omegas[None, :] / (2.0 * w1s[:, None]) - 1.0)
-    margin = np.where(np.isfinite(crit), crit, np.inf)
-    best = np.zeros((tensions.size, omegas.size))
-    for i in range(tensions.size):
-        rows = i - np.arange(-half, half + 1)  # tension T_i - k_T s_j is grid row i - j
-        valid = np.flatnonzero((rows >= 0) & (rows < tensions.size))
-        for w in range(omegas.size):
-            order = np.lexsort((distance[rows[valid], w], margin[rows[valid], w]))
-            best[i, w] = strokes[valid[order[-1]]]
-    return tensions, omegas, best
+    return TongueTable(tensions=tensions, omegas=omegas,
+                       critical=np.where(np.isfinite(crit), crit, np.inf), slack=slack,
+                       distance=np.abs(omegas[None, :] / (2.0 * w1s[:, None]) - 1.0),
+                       strokes=np.arange(-half, half + 1) * p.s_max / half)
 
 
-def detuning_offset(table: tuple, omega: np.ndarray, pretension: np.ndarray) -> np.ndarray:
-    """Stroke (m) of `detuning_table` at the nearest grid pretension and wave frequency."""
-    tensions, omegas, best = table
+def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarray,
+                    amplitude: np.ndarray, held: np.ndarray | None = None,
+                    current: np.ndarray | None = None,
+                    failed: np.ndarray | None = None) -> tuple:
+    """(stroke (m), whether the stroke now is inside the tongue or slacks the line) of
+    each member: the stroke is `Detuning`'s choice at the grid pretension nearest
+    `pretension` (N), the table interpolated linearly to `omega` (rad/s), for a wave of
+    `amplitude` (m). `current` (m; None: 0) is the stroke now: while its offset is out of
+    the tongue (a_c > amplitude, line taut), a target's a_c counts as the smallest a_c of
+    the offsets the stroke passes on its way there (the offset now excluded, unless it is
+    the target); from inside the tongue the target's own a_c counts. `held` (m, NaN: none)
+    is the target kept under the HOLD rule. `failed` ((n, OFFSETS) bool; None: none) marks
+    offsets seen to pump the pitch: they count as in the tongue (a_c 0) and rank below
+    every taut offset that has not failed."""
+    tensions, strokes = table.tensions, table.strokes
+    n = omega.size
     i = np.abs(pretension[:, None] - tensions[None, :]).argmin(1)
-    k = np.abs(omega[:, None] - omegas[None, :]).argmin(1)
-    return best[i, k]
+    half = strokes.size // 2
+    rows = i[:, None] - np.arange(-half, half + 1)[None, :]  # (n, OFFSETS) grid rows
+    valid = (rows >= 0) & (rows < tensions.size)
+    r = np.clip(rows, 0, tensions.size - 1)
+    at = _interpolator(table.omegas, omega, r)
+    slack = at(table.slack)
+    taut = valid & (amplitude[:, None] < slack)
+    now = _nearest(strokes, np.zeros(n) if current is None else current)
+    failed = np.zeros(rows.shape, bool) if failed is None else np.asarray(failed, bool)
+    critical = np.where(valid, np.where(failed, 0.0, at(table.critical)), -np.inf)
+    members = np.arange(n)
+    passed = np.where(_PATHS[now], critical[:, None, :], np.inf).min(-1)  # (n, OFFSETS)
+    stable = taut[members, now] & (critical[members, now] > amplitude)  # out of the tongue now
+    margin = np.where(taut, np.where(stable[:, None], passed, critical), slack)
+    level = np.where(valid, taut - 0.5 * failed, -1.0)  # taut, failed, slack, off the grid
+    best = np.lexsort((at(table.distance), margin, level), axis=-1)[:, -1]
+    if held is not None:
+        j = _nearest(strokes, np.nan_to_num(held))
+        keep = (np.isfinite(held) & taut[members, j] & ~failed[members, j]
+                & taut[members, best]
+                & (margin[members, j] >= HOLD * margin[members, best]))
+        best = np.where(keep, j, best)
+    return strokes[best], ~stable
+
+
+def _interpolator(omegas: np.ndarray, omega: np.ndarray, rows: np.ndarray):
+    """values (m, k) -> (n, OFFSETS): linear in w between the table's frequencies (held at
+    its ends) at the grid rows `rows` (n, OFFSETS); between a stable (infinite) a_c and a
+    finite one, the finite one."""
+    w = np.clip(omega, omegas[0], omegas[-1])
+    k0 = np.clip(np.searchsorted(omegas, w) - 1, 0, max(omegas.size - 2, 0))
+    k1 = np.minimum(k0 + 1, omegas.size - 1)
+    span = omegas[k1] - omegas[k0]
+    f = np.where(span > 0, (w - omegas[k0]) / np.where(span > 0, span, 1.0), 0.0)[:, None]
+
+    def at(values: np.ndarray) -> np.ndarray:
+        v0, v1 = values[rows, k0[:, None]], values[rows, k1[:, None]]
+        with np.errstate(invalid="ignore"):
+            mixed = v0 + f * (v1 - v0)
+        return np.where(f == 0, v0, np.where(f == 1, v1, np.where(np.isinf(v0) | np.isinf(v1),
+                                                                 np.minimum(v0, v1), mixed)))
+    return at
+
+
+def _nearest(strokes: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Index of the offset nearest each stroke s (m)."""
+    return np.abs(s[:, None] - strokes[None, :]).argmin(1)
+
+
+def _paths(m: int) -> np.ndarray:
+    """(m, m, m) bool: [c, j, q] whether the stroke passes offset q going from c to j
+    (q between them, c excluded; q = j = c when it stays)."""
+    c, j, q = np.ogrid[:m, :m, :m]
+    return ((q - c) * (q - j) <= 0) & ((q != c) | (j == c))
+
+
+_PATHS = _paths(OFFSETS)
 
 
 def _tongue_map(floater: str) -> tuple:
     """(tensions N, w1 at each rad/s, wave frequencies rad/s, a_c (tensions, omegas) m, NaN
-    where stable up to RANK_LIMIT breaking limits) of the floater installed at each tension
-    of a grid of step k_T s_max / (OFFSETS // 2) around PRETENSION_SPAN x T0."""
+    where stable up to RANK_LIMIT breaking limits, slack amplitude (tensions, omegas) m) of
+    the floater installed at each tension of a grid of step k_T s_max / (OFFSETS // 2)
+    around PRETENSION_SPAN x T0."""
     from tether_env.analysis.linear import linear_model
     from tether_env.analysis.stability import (
         floquet_critical_amplitude,
         floquet_system,
+        slack_amplitude,
         system_modes,
     )
     from tether_env.config.floater import load_floater
@@ -477,8 +656,9 @@ def _tongue_map(floater: str) -> tuple:
     lo = PRETENSION_SPAN[0] * p.pretension - p.k_tension * p.s_max
     hi = PRETENSION_SPAN[1] * p.pretension + p.k_tension * p.s_max
     tensions = lo + step * np.arange(int(math.ceil((hi - lo) / step)) + 1)
-    systems = [floquet_system(linear_model(model=build_model(
-        cfg.with_pretension(t), db=db, state_space=radiation), db=db)) for t in tensions]
+    lins = [linear_model(model=build_model(cfg.with_pretension(t), db=db, state_space=radiation),
+                         db=db) for t in tensions]
+    systems = [floquet_system(lin) for lin in lins]
     w1s = np.array([system_modes(s)["pitch"]["omega"] for s in systems])
     lo_w = max(1.5 * w1s.min(), float(db.omega[0]))
     hi_w = min(2.5 * w1s.max(), float(db.omega[-1]))
@@ -486,7 +666,8 @@ def _tongue_map(floater: str) -> tuple:
     limit = RANK_LIMIT * np.array([amplitude_limit(w, cfg.water_depth, cfg.g) for w in omegas])
     crit = np.array([floquet_critical_amplitude(s, omegas, limit=limit, **DETUNING_SEARCH)
                      ["critical_amplitude"] for s in systems])
-    return tensions, w1s, omegas, crit
+    slack = np.array([slack_amplitude(lin, omegas) for lin in lins])
+    return tensions, w1s, omegas, crit, slack
 
 
 # ----------------------------------------------------------------------------- both
