@@ -65,7 +65,8 @@ def main(n: int) -> None:
         out = np.empty(n), np.empty((3, n)), np.empty(n, bool), np.empty(n, bool)
         shell.finish_step(b.sim.y, b.sim.events, b._effort, b._clipped, b.steps, b.horizon,
                           b.termination, s.max_pitch, s.pitch_scale, s.action_cost,
-                          b.worst_step, b.breaking_load, *out, tr.sections, tr.state,
+                          b.worst_step, b.breaking_load, b.reward_kind, b.energy_unit,
+                          tr.energy_seen, *out, tr.sections, tr.state,
                           tr.squares, tr.sums, tr.counts, tr.sum_sq, tr.max_abs, tr.clipped,
                           tr.returns)
         t0 = lap("ends, rewards, episode metrics", t0)

@@ -21,7 +21,7 @@ from tether_env.dynamics.simulator import BatchSimulator
 from tether_env.envs import shell, tables
 from tether_env.envs.metrics import EpisodeTracker, from_row
 from tether_env.envs.sensing import OBS_LIMIT, Sensors
-from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
+from tether_env.envs.settings import CONTROLS, OBSERVATIONS, REWARDS, EnvSettings
 from tether_env.envs.tasks import EpisodeOptions, SeaSampler, episode_options, sea_sampler
 from tether_env.hydro import database
 from tether_env.waves.excitation import excitation_coefficients_many
@@ -128,7 +128,12 @@ class FloaterBatch:
         self._fast = None  # step_one's shell.StepArrays, built at its first step
         self._obs_row = None  # self._obs[0], made with it
         worst = (s.max_pitch / s.pitch_scale) ** 2 + s.action_cost * len(self.actuators)
-        self.worst_step = worst  # the largest cost one step can have
+        self.worst_step = worst  # the largest cost one step can have (pitch reward)
+        self.reward_kind = REWARDS.index(s.reward)
+        # J: what a fully-on damper takes in one control step from a pitch oscillation at w1
+        # of amplitude pitch_scale (the subharmonic reward's unit of actuator energy)
+        c_max = self.cfg.actuators.damper_max or 1.0
+        self.energy_unit = 0.5 * c_max * (self.w1 * s.pitch_scale) ** 2 * s.control_dt
 
     @property
     def action_dim(self) -> int:
@@ -260,9 +265,9 @@ class FloaterBatch:
         most = shell.finish_step(
             self.sim.y, self.sim.events, self._effort, self._clipped, self.steps,
             self.horizon, self.termination, s.max_pitch, s.pitch_scale, s.action_cost,
-            self.worst_step, self.breaking_load, rewards, terms, terminated, truncated,
-            t.sections, t.state, t.squares, t.sums, t.counts, t.sum_sq, t.max_abs, t.clipped,
-            t.returns)
+            self.worst_step, self.breaking_load, self.reward_kind, self.energy_unit,
+            t.energy_seen, rewards, terms, terminated, truncated, t.sections, t.state,
+            t.squares, t.sums, t.counts, t.sum_sq, t.max_abs, t.clipped, t.returns)
         if most >= t.squares.shape[2]:
             t.grow()
         named = dict(zip(("pitch", "effort", "terminal"), terms, strict=True))
@@ -318,7 +323,8 @@ class FloaterBatch:
             self.horizon, s.control_dt, TABLE_DT, float(s.ramp), self._eta, RATE_DT, sim.y,
             sim._args(), self.model.dt, self.substeps, sim.events,
             np.empty((1, len(L.CHANNELS))), self.termination, s.max_pitch, s.pitch_scale,
-            s.action_cost, self.worst_step, self.breaking_load, *self._outputs, t.sections,
+            s.action_cost, self.worst_step, self.breaking_load, self.reward_kind,
+            self.energy_unit, t.energy_seen, *self._outputs, t.sections,
             t.state, t.squares, t.sums, t.counts, t.sum_sq, t.max_abs, t.clipped, t.returns,
             self._raw, self.pretension, sensors.scale, sensors.select, sensors.tension,
             OBS_LIMIT, not sensors.noisy, self._obs, self._result)

@@ -70,6 +70,13 @@ class TetheredFloaterEnv(gym.Env):
     [0, 1], off is free; s / s_max in [-1, 1]). On failure "terminal" is minus the largest
     cost a step can have ((max_pitch / pitch_scale)^2 + action_cost k) times the steps left
     in the episode, so failing never pays. The reward is the sum of the terms.
+    `reward="subharmonic"` aims the terms at the benchmark's score instead: "pitch" is
+    -(p / pitch_scale)^2 with p the pitch band-passed within +-25 % of w1 (the filter of the
+    `subharmonic_pitch` metric, its output at this step), and "effort" is -action_cost
+    dE / E_u, dE (J) the actuator energy of this step (damper energy plus positive ram work,
+    the increments of `actuator_energy`) and E_u = c_max (w1 pitch_scale)^2 / 2 control_dt
+    (J) what a fully-on damper takes in one step from a pitch oscillation at w1 of amplitude
+    pitch_scale (the floater's nominal c_max, also for the tensioner ids).
 
     ## Starting State
     Rest in the pitch mode shape with pitch `initial_pitch` x N(0, 1) rad (or the exact

@@ -60,6 +60,7 @@ class EpisodeTracker:
         self.max_abs = np.zeros(n)
         self.clipped = np.zeros(n, np.int64)
         self.returns = np.zeros(n)
+        self.energy_seen = np.zeros(n)  # J, actuator energy already charged by the reward
 
     def start(self, i: int, wave_frequency: float) -> None:
         """Member i starts an episode in a sea of `wave_frequency` (rad/s)."""
@@ -77,6 +78,7 @@ class EpisodeTracker:
         self.sum_sq[i] = self.max_abs[i] = 0.0
         self.clipped[i] = 0
         self.returns[i] = 0.0
+        self.energy_seen[i] = 0.0
 
     def grow(self) -> None:
         """Double the capacity of `squares` (episodes longer than foreseen)."""

@@ -22,6 +22,9 @@ CHANNEL_UNITS = {"pitch": "rad", "pitch_rate": "rad/s", "surge": "m", "surge_rat
                  "heave": "m", "tension": "N", "tether_angle": "rad", "stroke": "m",
                  "damper": "N m s/rad", "elevation": "m", "elevation_rate": "m/s"}
 OBSERVATIONS = tuple(CHANNEL_UNITS)
+# the reward's forms (floater_env's "Rewards"): "pitch" charges the pitch and the squared
+# efforts, "subharmonic" the pitch band-passed around w1 and the actuator energy
+REWARDS = ("pitch", "subharmonic")
 MAX_CONTROL_STEPS = 1_000_000  # per episode
 MAX_LATENCY = 100  # control steps
 
@@ -44,7 +47,8 @@ class EnvSettings:
     n_components: int = 100  # irregular-sea components
     initial_pitch: float = 0.001  # rad, std of the initial pitch-mode perturbation
     pitch_scale: float = 0.1  # rad, pitch giving a unit cost per step
-    action_cost: float = 0.01  # weight of the squared actuator effort (fractions of limits)
+    action_cost: float = 0.01  # weight of the effort term (squared efforts or energy)
+    reward: str = "pitch"  # pitch | subharmonic (REWARDS)
     max_pitch: float = 0.5  # rad: beyond it the floater has capsized (terminated)
     breaking_load: float | None = None  # N; None: 10 x the nominal pretension
     observations: tuple | None = None  # channel names (OBSERVATIONS) seen; None: all
@@ -99,6 +103,7 @@ def _check(s: EnvSettings) -> None:
     _choice(s, "tether", ("rigid", "elastic", "lumped"))
     _choice(s, "ablation", ("full", "nc", "lm", "lmnc"))
     _choice(s, "hydrostatics", ("pitched", "heave"))
+    _choice(s, "reward", REWARDS)
     _positive(s, "control_dt", 10.0)
     _positive(s, "episode_duration", 1e5)
     if s.max_steps < 1 or s.max_steps > MAX_CONTROL_STEPS:

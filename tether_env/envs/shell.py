@@ -41,6 +41,7 @@ from tether_env.envs import tables
 DAMPER, TENSIONER = 0, 1  # actuator kinds, in the order of the action's components
 RUNNING, TIME_LIMIT, CAPSIZE, BREAKING, DIVERGED = range(5)  # metrics.TERMINATIONS
 N_RAW = 11  # the physical channels of settings.OBSERVATIONS
+PITCH_REWARD, SUBHARMONIC_REWARD = range(2)  # settings.REWARDS, in order
 
 
 @njit(cache=True)
@@ -90,12 +91,18 @@ def _failure(y, ev, max_pitch, breaking_load):
 
 @njit(cache=True)
 def finish_step(y, ev, effort, clipped, steps, horizon, termination, max_pitch, pitch_scale,
-                action_cost, worst_step, breaking_load, rewards, terms, terminated, truncated,
-                sections, state, squares, sums, counts, sum_sq, max_abs, n_clipped, returns):
+                action_cost, worst_step, breaking_load, reward_kind, energy_unit, energy_seen,
+                rewards, terms, terminated, truncated, sections, state, squares, sums,
+                counts, sum_sq, max_abs, n_clipped, returns):
     """After the kernel's control step: step counts, ends (terminated: failed now, its reason
     into termination; truncated: at the horizon), reward terms (3, n) = (pitch, effort,
     terminal) and rewards (n,), and the episode statistics (metrics.EpisodeTracker's arrays).
-    Returns the largest sample count, so the caller can grow `squares` in time."""
+    reward_kind PITCH_REWARD: pitch term of the pitch, effort term of the squared efforts;
+    SUBHARMONIC_REWARD: pitch term of the pitch band-passed around w1 (the sub-harmonic
+    metric's filter, its output of this step), effort term of the actuator energy of this
+    step (J, the increase of ev's damper energy and ram work over energy_seen (n,), updated)
+    over energy_unit (J). Returns the largest sample count, so the caller can grow
+    `squares` in time."""
     n = y.shape[0]
     most = 0
     for e in range(n):
@@ -111,14 +118,20 @@ def finish_step(y, ev, effort, clipped, steps, horizon, termination, max_pitch, 
         truncated[e] = trunc
         th = y[e, Y_TH]
         pitch = max_pitch if math.isnan(th) else min(max(th, -max_pitch), max_pitch)
-        cost = 0.0
-        for j in range(effort.shape[1]):
-            cost += effort[e, j] ** 2
-        terms[0, e] = -((pitch / pitch_scale) ** 2)
+        track_one(e, pitch, sections, state, squares, sums, counts, sum_sq, max_abs)
+        if reward_kind == SUBHARMONIC_REWARD:
+            energy = ev[e, E_DAMPER_ENERGY] + ev[e, E_RAM_WORK]
+            cost = (energy - energy_seen[e]) / energy_unit if math.isfinite(energy) else 0.0
+            energy_seen[e] = energy
+            terms[0, e] = -squares[e, 0, counts[e] - 1] / pitch_scale**2
+        else:
+            cost = 0.0
+            for j in range(effort.shape[1]):
+                cost += effort[e, j] ** 2
+            terms[0, e] = -((pitch / pitch_scale) ** 2)
         terms[1, e] = -action_cost * cost
         terms[2, e] = -worst_step * max(horizon - steps[e], 0) if failed else 0.0
         rewards[e] = terms[0, e] + terms[1, e] + terms[2, e]
-        track_one(e, pitch, sections, state, squares, sums, counts, sum_sq, max_abs)
         returns[e] += rewards[e]
         n_clipped[e] += clipped[e]
         most = max(most, counts[e])
@@ -211,7 +224,8 @@ STEP_FIELDS = (
     "y", "kernel_args", "dt", "substeps", "events", "channels",
     # ends, rewards, episode statistics (finish_step)
     "termination", "max_pitch", "pitch_scale", "action_cost", "worst_step",
-    "breaking_load", "rewards", "terms", "terminated", "truncated", "sections", "state",
+    "breaking_load", "reward_kind", "energy_unit", "energy_seen", "rewards", "terms",
+    "terminated", "truncated", "sections", "state",
     "squares", "sums", "counts", "sum_sq", "max_abs", "n_clipped", "returns",
     # observation (raw_channels, measure) and the result row
     "raw", "pretension", "obs_scale", "select", "tension", "limit", "measured", "obs",
@@ -242,7 +256,8 @@ def new_step_arrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0
                     due, omega, phase, c_re, c_im, amplitude, zeros, sizes, rows, horizon,
                     control_dt, table_dt, ramp, eta, rate_dt, y, kernel_args, dt, substeps,
                     events, channels, termination, max_pitch, pitch_scale, action_cost,
-                    worst_step, breaking_load, rewards, terms, terminated, truncated,
+                    worst_step, breaking_load, reward_kind, energy_unit, energy_seen, rewards,
+                    terms, terminated, truncated,
                     sections, state, squares, sums, counts, sum_sq, max_abs, n_clipped,
                     returns, raw, pretension, obs_scale, select, tension, limit, measured,
                     obs, result):
@@ -252,7 +267,8 @@ def new_step_arrays(kinds, command_scale, cmd, effort, clipped, t, steps, k0, g0
                       due, omega, phase, c_re, c_im, amplitude, zeros, sizes, rows, horizon,
                       control_dt, table_dt, ramp, eta, rate_dt, y, kernel_args, dt, substeps,
                       events, channels, termination, max_pitch, pitch_scale,
-                      action_cost, worst_step, breaking_load, rewards, terms, terminated,
+                      action_cost, worst_step, breaking_load, reward_kind, energy_unit,
+                      energy_seen, rewards, terms, terminated,
                       truncated, sections, state, squares, sums, counts, sum_sq, max_abs,
                       n_clipped, returns, raw, pretension, obs_scale, select, tension, limit,
                       measured, obs, result)
@@ -298,7 +314,8 @@ def step_one(s, a):
                                    s.channels)
     most = finish_step(s.y, s.events, s.effort, s.clipped, s.steps, s.horizon, s.termination,
                        s.max_pitch, s.pitch_scale, s.action_cost, s.worst_step,
-                       s.breaking_load, s.rewards, s.terms, s.terminated, s.truncated,
+                       s.breaking_load, s.reward_kind, s.energy_unit, s.energy_seen,
+                       s.rewards, s.terms, s.terminated, s.truncated,
                        s.sections, s.state, s.squares, s.sums, s.counts, s.sum_sq,
                        s.max_abs, s.n_clipped, s.returns)
     raw_channels(s.y, s.channels, s.eta, s.steps, s.k0, s.horizon + 1, s.rate_dt, s.raw)
