@@ -25,19 +25,28 @@ env:                       # EnvSettings overrides (the env's defaults otherwise
     weights: [0.8, 0.2]
   pretension_range: [0.85, 1.15]  # installation pretension drawn per episode: T0 +-15 %
   initial_pitch: 0.01      # rad, std of the random initial pitch (the suite's 0.005-0.015)
-  action_cost: 0.1         # reward weight of (c/c_max)^2: ten times the default, so that
-                           # the reward, like the score, charges the energy spent
+  # The reward aimed at the score (floater_env "Rewards"): the pitch band-passed around w1
+  # and the actuator energy. The default "pitch" reward is dominated by the wave-frequency
+  # pitch no damper removes: on the validation cells it gives skyhook -251.5 and
+  # constant_half -251.9 (scores 0.038 and 0.243), and PPO stayed at its initial
+  # constant_half-like policy (score 0.242 after 2 M steps).
+  reward: subharmonic
+  action_cost: 0.01        # per step, times the energy over a fully-on damper's at
+                           # pitch_scale. Validation score after 300k steps (one seed, gamma
+                           # 0.995): 0.26 at 0.01, 0.31 at 0.03, 0.38 at 0.05 (the score's
+                           # own weight is about 0.05); none below the initial 0.24
 n_envs: 16
-total_timesteps: 2000000   # meant to fit 10 minutes at ~9,000 steps/s (not measured: see README)
+total_timesteps: 500000    # 259 s of training in the main job (1,945 steps/s, 2 shared cores)
 seed: 0
 torch_threads: 1           # one torch thread: reproducible on CPU
-checkpoint_every: 500000
+checkpoint_every: 250000
 ppo:
   learning_rate: 3.0e-4
   n_steps: 256             # 4096 steps per rollout
   batch_size: 1024
   n_epochs: 5
-  gamma: 0.99              # ~5 s horizon at 0.05 s per step
+  gamma: 0.995             # ~10 s horizon at 0.05 s per step (0.99: 0.29 against 0.26
+                           # after 300k steps): the sub-harmonic grows over tens of seconds
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
@@ -49,7 +58,7 @@ ppo:
 validation:                # the learning curve (agents/validation.py)
   suite: quick             # its regular-wave tongue cells of the TLSPAR floater
   seeds: [7001, 7002]      # not quick's seed 0; training draws from its own generator
-  evaluations: 8
+  evaluations: 5
 benchmark:
   suite: quick             # the main job's benchmark: quick's TLSPAR cells
   first_seed: 1000000      # `tether-agents benchmark CONFIG` (the config's own episodes)

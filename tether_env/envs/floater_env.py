@@ -76,7 +76,9 @@ class TetheredFloaterEnv(gym.Env):
     dE / E_u, dE (J) the actuator energy of this step (damper energy plus positive ram work,
     the increments of `actuator_energy`) and E_u = c_max (w1 pitch_scale)^2 / 2 control_dt
     (J) what a fully-on damper takes in one step from a pitch oscillation at w1 of amplitude
-    pitch_scale (the floater's nominal c_max, also for the tensioner ids).
+    pitch_scale (the floater's nominal c_max, also for the tensioner ids). Its "terminal"
+    term is the pitch form's, which bounds the band-passed pitch term but not the energy
+    term: there failing is expensive, not provably never paying.
 
     ## Starting State
     Rest in the pitch mode shape with pitch `initial_pitch` x N(0, 1) rad (or the exact

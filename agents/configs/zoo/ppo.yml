@@ -31,7 +31,7 @@ default: &ppo
 SPMDamper-v1: *ppo
 TLSPARDamper-v1:             # the main job's config (agents/configs/tlspar_damper.yaml)
   <<: *ppo
-  n_timesteps: !!float 2e6
+  n_timesteps: !!float 5e5
   env_kwargs:
     episode_duration: 60.0
     sea:
@@ -42,10 +42,10 @@ TLSPARDamper-v1:             # the main job's config (agents/configs/tlspar_damp
       weights: [0.8, 0.2]
     pretension_range: [0.85, 1.15]
     initial_pitch: 0.01
-    action_cost: 0.1
+    reward: subharmonic
+    action_cost: 0.01
   n_steps: 256               # 4096 steps per rollout
   n_epochs: 5
-  gamma: 0.99                # ~5 s horizon at 0.05 s per step
 SPMTensioner-v1: *ppo
 SPMDamperTensioner-v1: *ppo
 TLSPARTensioner-v1: *ppo
