@@ -33,15 +33,16 @@ env:                       # EnvSettings overrides (the env's defaults otherwise
   reward: subharmonic
   action_cost: 0.01        # per step, times the energy over a fully-on damper's at
                            # pitch_scale. Validation score after 300k steps (one seed, gamma
-                           # 0.995): 0.26 at 0.01, 0.31 at 0.03, 0.38 at 0.05 (the score's
-                           # own weight is about 0.05); none below the initial 0.24
+                           # 0.995, learning rate 3e-4): 0.26 at 0.01, 0.31 at 0.03, 0.38
+                           # at 0.05 (about the score's own weight); initial policy 0.24
 n_envs: 16
-total_timesteps: 500000    # 259 s of training in the main job (1,945 steps/s, 2 shared cores)
+total_timesteps: 500000    # 259-341 s of training in the main job (1,480-1,950 steps/s on
+                           # 2 cores shared with other jobs)
 seed: 0
 torch_threads: 1           # one torch thread: reproducible on CPU
 checkpoint_every: 250000
 ppo:
-  learning_rate: 3.0e-4
+  learning_rate: 1.0e-3    # 3e-4: 0.26 after 300k steps against 0.19 (one seed each)
   n_steps: 256             # 4096 steps per rollout
   batch_size: 1024
   n_epochs: 5

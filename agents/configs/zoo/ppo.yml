@@ -44,6 +44,7 @@ TLSPARDamper-v1:             # the main job's config (agents/configs/tlspar_damp
     initial_pitch: 0.01
     reward: subharmonic
     action_cost: 0.01
+  learning_rate: !!float 1e-3
   n_steps: 256               # 4096 steps per rollout
   n_epochs: 5
 SPMTensioner-v1: *ppo
