@@ -42,7 +42,8 @@ def _run(kind: int, pitch: np.ndarray, energy: np.ndarray, effort: np.ndarray):
         y[:, L.Y_TH] = pitch[k]
         ev[:, L.E_DAMPER_ENERGY] = energy[k]
         shell.finish_step(y, ev, effort[k][:, None], np.zeros(n, bool), count, steps + 1,
-                          termination, 0.5, PS, COST, 1.0, 1e9, kind, E_UNIT,
+                          termination, 0.5, PS, COST, 1.0, 1e9, np.full(n, steps + 2), kind,
+                          E_UNIT,
                           t.energy_seen, rewards, terms, *ends, t.sections, t.state,
                           t.squares, t.sums, t.counts, t.sum_sq, t.max_abs, t.clipped,
                           t.returns)
