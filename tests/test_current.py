@@ -11,6 +11,7 @@ import sys
 import numpy as np
 import pytest
 
+from tests.statics import pendulum_offsets
 from tether_env.config.floater import load_floater
 from tether_env.dynamics.loads import current_drag
 from tether_env.errors import ConfigError
@@ -30,10 +31,7 @@ def _balance(cfg, speed):
                     for h in heights])
     force = np.trapezoid(f * dia, heights)
     moment = np.trapezoid(f * dia * (heights - cfg.cog_height), heights)
-    t0, l1, l2 = cfg.tether.pretension, cfg.tether.length, cfg.cog_height
-    angle = force / t0
-    pitch = (moment + l2 * t0 * angle) / (cfg.buoyancy * cfg.gm0 + l2 * t0)
-    return angle, pitch, l1 * angle + l2 * pitch
+    return pendulum_offsets(cfg, force, moment)
 
 
 @pytest.mark.parametrize("floater, speed", [("spm", 0.1), ("spm", -0.07), ("tlspar", 0.1)])

@@ -12,11 +12,10 @@ import numpy as np
 import pytest
 
 from tether_env.analysis.events import event_list
-from tether_env.cli.regular import after_failure
 from tether_env.config.floater import load_floater
 from tether_env.dynamics.kernel import SNAP_WINDOW
 from tether_env.errors import SimulationError
-from tether_env.experiments.regular import RegularCase, run_regular
+from tether_env.experiments.regular import RegularCase, after_failure, run_regular
 
 SWELL = RegularCase(6.0, 0.005)
 

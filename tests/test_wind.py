@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
+from tests.statics import pendulum_offsets
 from tether_env.config.floater import load_floater
 from tether_env.dynamics.loads import RHO_AIR, Wind, gust_series, kaimal_spectrum, wind_loads
 from tether_env.errors import ConfigError
@@ -61,10 +62,7 @@ def _balance(cfg, speed, intensity):
     force = q * (w.drag_coefficient * w.area + disc)
     moment = q * (w.drag_coefficient * w.area * (w.height - cfg.cog_height)
                   + disc * (w.hub_height - cfg.cog_height))
-    t0, l1, l2 = cfg.tether.pretension, cfg.tether.length, cfg.cog_height
-    angle = force / t0
-    pitch = (moment + l2 * t0 * angle) / (cfg.buoyancy * cfg.gm0 + l2 * t0)
-    return angle, pitch, l1 * angle + l2 * pitch
+    return pendulum_offsets(cfg, force, moment)
 
 
 @pytest.mark.parametrize("floater, speed, intensity", [("tlspar", 0.4, 0.0),

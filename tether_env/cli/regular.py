@@ -18,7 +18,6 @@ from tether_env.cli.common import (
     positive,
     seed_arg,
 )
-from tether_env.dynamics.layout import C_HEAVE, C_SURGE
 from tether_env.dynamics.loads import MAX_CURRENT, MAX_WIND, Wind
 
 UNITS = {"pitch": "rad", "surge": "m", "heave": "m", "tether_angle": "rad", "tension": "N",
@@ -80,22 +79,9 @@ def result_payload(res, cfg, args=None) -> dict:
     return payload
 
 
-def after_failure(res) -> dict:
-    """What the floater did after its tether was cut: the rise of its mean heave (from the
-    10 s before the cut to the last 10 s), its surge drift over that span and its mean surge
-    velocity over the last 10 s."""
-    t, x, z = res.time, res.series[:, C_SURGE], res.series[:, C_HEAVE]
-    before = (t >= res.failure - 10.0) & (t < res.failure)
-    late = t >= t[-1] - 10.0
-    span = t[late][-1] - t[late][0]
-    return {"time": res.failure, "heave_rise": float(z[late].mean() - z[before].mean()),
-            "surge_drift": float(x[late].mean() - x[before].mean()),
-            "surge_velocity": float((x[late][-1] - x[late][0]) / span) if span > 0 else None}
-
-
 def run(args) -> None:
     from tether_env.experiments.plots import plot_regular
-    from tether_env.experiments.regular import RegularCase, run_regular
+    from tether_env.experiments.regular import RegularCase, after_failure, run_regular
 
     cfg = floater_from_args(args)
     model = model_from_args(cfg, args)

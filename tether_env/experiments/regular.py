@@ -102,6 +102,8 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
     cases = list(cases)
     check_seed(seed)
     check_current(current)
+    if fail_at is not None:
+        _check_failure_time(fail_at, duration)
     check_floaters(len(cases), "regular-wave cases in one batch")
     check_duration(duration)
     db = database.load_for(cfg)
@@ -136,12 +138,30 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
             for i, case in enumerate(cases)]
 
 
-def _failure_step(fail_at, duration: float, dt: float, every: int) -> int:
-    """The physics step of a cut at `fail_at` s: a whole number of record steps, within the
-    run; SimulationError for a time outside (0, duration)."""
+def after_failure(res) -> dict:
+    """What the floater did after its tether was cut: the rise of its mean heave (from the
+    10 s before the cut to the last 10 s), its surge drift over that span and its mean surge
+    velocity over the last 10 s."""
+    t, x, z = res.time, res.series[:, L.C_SURGE], res.series[:, L.C_HEAVE]
+    before = (t >= res.failure - 10.0) & (t < res.failure)
+    late = t >= t[-1] - 10.0
+    span = t[late][-1] - t[late][0]
+    return {"time": res.failure, "heave_rise": float(z[late].mean() - z[before].mean()),
+            "surge_drift": float(x[late].mean() - x[before].mean()),
+            "surge_velocity": float((x[late][-1] - x[late][0]) / span) if span > 0 else None}
+
+
+def _check_failure_time(fail_at, duration: float) -> None:
+    """SimulationError unless the cut at `fail_at` (s) lies within the run (0, duration)."""
     if not (isinstance(fail_at, (int, float)) and 0.0 < fail_at < duration):
         raise SimulationError(f"tether failure time must lie within the run, 0..{duration:g} "
                               f"s, got {fail_at!r}")
+
+
+def _failure_step(fail_at, duration: float, dt: float, every: int) -> int:
+    """The physics step of a cut at `fail_at` s: a whole number of record steps, within the
+    run (`_check_failure_time`)."""
+    _check_failure_time(fail_at, duration)
     n_steps = max(1, int(round(duration / dt)))
     return min(max(every, int(round(fail_at / (dt * every))) * every), n_steps - 1)
 
