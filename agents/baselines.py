@@ -350,16 +350,20 @@ class Detuning(Baseline):
     stable up to `RANK_LIMIT` x the breaking limit counts as infinite) and the slack
     amplitude a_s at which the linear dynamic tension reaches the static tension
     (`slack_amplitude`). For the estimates w_hat, T_hat, a_hat the target is the offset, of
-    `OFFSETS` across +-s_max, that keeps the line taut (a_hat < a_s at tension T_hat - k_T s)
-    with the largest a_c, ties broken by the distance |w / (2 w1) - 1| from the principal
-    tongue's centre; if none keeps it taut, the one with the largest a_s. Once the offset
-    nearest the last command is out of the tongue (taut, a_c > a_hat), a target's a_c counts
-    as the smallest a_c of the offsets the stroke passes on its way there (a slew back
-    through the tongue lets the pitch grow); the held target is kept while it stays taut and
-    its a_c so counted is at least `HOLD` x the best's, so that estimate jitter near a grid
-    boundary does not flip it (`detuning_offset`). The linear tongue ends where the line
-    goes slack: paying out into slack (TLSPAR, 9 cm at 2.08 w1) makes the pitch larger than
-    passive although a_c grows there.
+    `OFFSETS` across +-s_max, that keeps the line taut or nearly (a_hat < SLACK_TOLERANCE
+    a_s at tension T_hat - k_T s) with the largest a_c, ties broken by the distance
+    |w / (2 w1) - 1| from the principal tongue's centre; if none does, the one with the
+    largest a_s. Once the offset nearest the last command is out of the tongue (taut,
+    a_c > a_hat), a target's a_c counts as the smallest a_c of the offsets the stroke passes
+    on its way there (a slew back through the tongue lets the pitch grow); the held target
+    is kept while it stays (nearly) taut and its a_c so counted is at least `HOLD` x the
+    best's, so that estimate jitter near a grid boundary does not flip it
+    (`detuning_offset`). The linear tongue ends where the line goes slack: paying out deep
+    into slack (TLSPAR, 9 cm at 2.08 w1: a_hat 1.3 a_s) makes the pitch larger than passive
+    although a_c grows there, while a wave just above the linear a_s slackens the line for
+    a small part of a cycle only: at 2.1 w1 and a = 3 a_c (a_hat 1.04 a_s at the offset
+    +2/3 s_max, 0.4 s of slack a minute) that offset removes the sub-harmonic and every
+    taut one pumps it.
 
     Online estimates (memory: call reset(n)), from exponential averages of time constant
     `tau` (s): w_hat = arccos(<eta_{k-1} (eta_k + eta_{k-2})> / <2 eta_{k-1}^2>) / dt from
@@ -372,7 +376,10 @@ class Detuning(Baseline):
     (d - k_T s) / T, d the wave's mean tension drift, so a least-squares fit of
     <tension> = a <eta^2> + b <s> over the episode (the stroke channel gives s) yields
     T_hat = -k_T s_max / b once the stroke has moved (until then, and when the fit is
-    ill-conditioned, the nominal T0 or `pretension`; clipped to 0.7-1.3 T0). The command
+    ill-conditioned, the nominal T0 or `pretension`; clipped to 0.7-1.3 T0). Steps within
+    tau s of a slack instant (tension channel <= SLACK_CHANNEL) stay out of the fit: the
+    snatch loads raise the mean tension, which reads as a smaller k_T s / T. Once a fit has
+    given T_hat, T_hat stays at the last good fit while the fit is ill-conditioned. The command
     moves toward the target by at most `slew` s_max per s (`_slewed`), or ESCAPE_SLEW if
     that is faster while the offset nearest the last command is in the tongue or slacks
     the line (there the pitch grows within a few periods); 0 until a wave is seen.
@@ -385,7 +392,8 @@ class Detuning(Baseline):
     exponentially over one sub-harmonic period 2 pi / v (which leaves of the harmonic pitch
     at w = 2 v, already attenuated about 10x by the band-pass, about 16 %); it is watched
     while the command sits on the held target: from DWELL sub-harmonic periods after
-    the command got there (the average's lag and the ring of the move pass), its least
+    the command got there, DWELL_CROSSED if the way there passed offsets in the tongue or
+    slack (the average's lag and the ring of the move pass), its least
     value is kept; once E exceeds GROWTH x that least value and GROWTH_FLOOR rad, the
     sub-harmonic is growing at this offset (with GROWTH 2 and growth rates of 0.02-0.2 /s,
     after 3.5-35 s), and the offset is marked failed for the rest of the episode (memory per
@@ -432,9 +440,13 @@ class Detuning(Baseline):
         failed = self._remember("failed", np.zeros((n, OFFSETS)))
         least = self._remember("least_envelope", np.full(n, np.inf))
         dwell = self._remember("dwell", np.zeros(n))  # s the command has sat on the target
+        crossed = self._remember("crossed", np.zeros(n))  # 1: the move passed the tongue
         at = np.isfinite(held) & (np.abs(now - np.nan_to_num(held)) <= 1e-6 * self.plant.s_max)
+        inside = self._remember("inside", np.zeros(n))  # last step's (`command`)
+        crossed[:] = np.where(at, crossed, np.maximum(inside, crossed * (dwell == 0)))
         dwell[:] = np.where(at, dwell + self.control_dt, 0.0)
-        there = dwell > DWELL * 2.0 * math.pi / period_rate
+        periods = np.where(crossed > 0, DWELL_CROSSED, DWELL)
+        there = dwell > periods * 2.0 * math.pi / period_rate
         least[:] = np.where(there, np.minimum(least, envelope), np.inf)
         grown = there & (envelope > GROWTH * least) & (envelope > GROWTH_FLOOR)
         j = _nearest(self.table.strokes, np.nan_to_num(held))
@@ -473,14 +485,18 @@ class Detuning(Baseline):
         x2 = self._average("stroke_mean", ch["stroke"])
         y = self._average("tension_mean", ch["tension"])
         sums = self._remember("fit", np.zeros((6, x1.size)))
-        sums += np.array([x1 * x1, x1 * x2, x2 * x2, x1 * y, x2 * y, np.ones_like(x1)])
+        since = self._remember("since_slack", np.full(x1.size, np.inf))  # s
+        since[:] = np.where(ch["tension"] <= SLACK_CHANNEL, 0.0, since + self.control_dt)
+        taut = since > self.tau  # no slack within the averages' memory (about tau)
+        sums += taut * np.array([x1 * x1, x1 * x2, x2 * x2, x1 * y, x2 * y, np.ones_like(x1)])
         s11, s12, s22, v1, v2, count = sums
         det = s11 * s22 - s12 * s12
         ok = (s22 > FIT_STROKE ** 2 * count) & (det > 1e-6 * s11 * s22)
         b = np.where(ok, (s11 * v2 - s12 * v1) / np.where(ok, det, 1.0), 0.0)
-        t_hat = np.where(b < 0, -p.k_tension * p.s_max / np.where(b < 0, b, -1.0),
-                         self.pretension or p.pretension)
-        return np.clip(t_hat, PRETENSION_SPAN[0] * p.pretension,
+        last = self._remember("pretension_fit", np.full(x1.size, float(
+            self.pretension or p.pretension)))  # the last good fit, else the nominal
+        last[:] = np.where(b < 0, -p.k_tension * p.s_max / np.where(b < 0, b, -1.0), last)
+        return np.clip(last, PRETENSION_SPAN[0] * p.pretension,
                        PRETENSION_SPAN[1] * p.pretension)
 
     def command(self, ch, n):
@@ -495,6 +511,7 @@ class Detuning(Baseline):
                                     now, failed)
         s = np.where(np.isfinite(w), s, 0.0)
         held[:] = np.where(np.isfinite(w), s, np.nan)
+        self._remember("inside", np.zeros(n))[:] = inside
         slew = np.where(inside, np.maximum(self.slew, ESCAPE_SLEW), self.slew)
         return {"tensioner": self._slewed(s / self.plant.s_max, slew)}
 
@@ -505,12 +522,15 @@ class Detuning(Baseline):
         return mean
 
 
+SLACK_TOLERANCE = 1.1  # Detuning counts an offset as taut up to this many linear a_s
+SLACK_CHANNEL = -0.95  # tension channel (T_line / T - 1) at or below which the line is slack
 FIT_STROKE = 0.2  # Detuning fits the pretension once the RMS averaged stroke / s_max exceeds it
 RANK_LIMIT = 4.0  # Detuning ranks offsets by a_c up to this many breaking limits
 ESCAPE_SLEW = 0.3  # s_max per s: Detuning's least slew while its stroke is in the tongue
 # (1 s_max per s rang the TLSPAR line slack at the start of episodes)
 HOLD = 0.9  # Detuning keeps its target while its a_c is at least this fraction of the best's
 GROWTH = 2.0  # Detuning marks its offset failed once the sub-harmonic envelope grows this much
+DWELL_CROSSED = 4.0  # ... and after a move through the tongue or slack (its ring decays)
 DWELL = 2.0  # sub-harmonic periods on a target before Detuning starts judging its growth
 GROWTH_FLOOR = 0.01  # rad: ... and exceeds this (half the suites' 0.02 rad tongue mark)
 DETUNING_OMEGAS = 31  # wave-frequency grid of the detuning table
@@ -567,7 +587,8 @@ def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarra
     the target); from inside the tongue the target's own a_c counts. `held` (m, NaN: none)
     is the target kept under the HOLD rule. `failed` ((n, OFFSETS) bool; None: none) marks
     offsets seen to pump the pitch: they count as in the tongue (a_c 0) and rank below
-    every taut offset that has not failed."""
+    every taut offset that has not failed. An offset counts as taut while
+    `amplitude` < SLACK_TOLERANCE a_s."""
     tensions, strokes = table.tensions, table.strokes
     n = omega.size
     i = np.abs(pretension[:, None] - tensions[None, :]).argmin(1)
@@ -584,13 +605,14 @@ def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarra
     members = np.arange(n)
     passed = np.where(_PATHS[now], critical[:, None, :], np.inf).min(-1)  # (n, OFFSETS)
     stable = taut[members, now] & (critical[members, now] > amplitude)  # out of the tongue now
-    margin = np.where(taut, np.where(stable[:, None], passed, critical), slack)
-    level = np.where(valid, taut - 0.5 * failed, -1.0)  # taut, failed, slack, off the grid
+    near = valid & (amplitude[:, None] < SLACK_TOLERANCE * slack)  # taut or nearly
+    margin = np.where(near, np.where(stable[:, None], passed, critical), slack)
+    level = np.where(valid, near - 0.5 * failed, -1.0)  # taut, failed, slack, off the grid
     best = np.lexsort((at(table.distance), margin, level), axis=-1)[:, -1]
     if held is not None:
         j = _nearest(strokes, np.nan_to_num(held))
-        keep = (np.isfinite(held) & taut[members, j] & ~failed[members, j]
-                & taut[members, best]
+        keep = (np.isfinite(held) & near[members, j] & ~failed[members, j]
+                & near[members, best]
                 & (margin[members, j] >= HOLD * margin[members, best]))
         best = np.where(keep, j, best)
     return strokes[best], ~stable

@@ -23,6 +23,8 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import numpy as np
+
 from agents import score as S
 from agents.benchmark import (
     RESULTS,
@@ -181,6 +183,7 @@ class SuiteRun:
                 if old is not None:
                     self.stored.pop(key)
         self.series = self._stored_series()
+        self.series_changed, self.series_written = False, None
 
     def _tethers(self, spec) -> list[str]:
         return list(dict.fromkeys(c.tether for c in self._cases(spec)))
@@ -241,7 +244,9 @@ class SuiteRun:
             self.series[name, case, seed] = {
                 "policy": name, "env_id": task["spec"]["env_id"], "case": case, "seed": seed,
                 "control_dt": task["settings"]["control_dt"],
-                "fingerprint": self.fps[name, case], **{k: series[k] for k in SERIES_KEYS}}
+                "fingerprint": self.fps[name, case],
+                **{k: np.asarray(series[k], float) for k in SERIES_KEYS}}
+            self.series_changed = True
 
     def write(self) -> None:
         self.payload["results"] = self.rows()
@@ -251,7 +256,10 @@ class SuiteRun:
         series = sorted((e for e in self.series.values() if (e["case"], e["seed"]) in chosen),
                         key=lambda e: (
             order.get(e["policy"], len(order)), e["policy"], e["case"], e["seed"]))
-        write_json(self.series_path, {"series": series})  # in policy order, however run
+        keys = [(e["policy"], e["case"], e["seed"]) for e in series]
+        if self.series_changed or keys != self.series_written:  # compact: it is arrays
+            write_json(self.series_path, {"series": series}, indent=None)
+            self.series_changed, self.series_written = False, keys
 
     def rows(self) -> list[dict]:
         from agents.baselines import plant

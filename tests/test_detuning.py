@@ -7,7 +7,18 @@ import numpy as np
 import pytest
 
 from agents import load_policy
-from agents.baselines import HOLD, OFFSETS, Passive, TongueTable, detuning_offset, plant
+from agents.baselines import (
+    DWELL,
+    DWELL_CROSSED,
+    GROWTH,
+    HOLD,
+    OFFSETS,
+    SLACK_TOLERANCE,
+    Passive,
+    TongueTable,
+    detuning_offset,
+    plant,
+)
 from agents.benchmark import run_episodes
 from tether_env.envs.settings import OBSERVATIONS, EnvSettings
 
@@ -225,3 +236,47 @@ def test_failed_offsets_rank_below_every_taut_offset():
                                      np.array([STROKES[0]]), np.array([STROKES[0]]), failed)
     assert stroke[0] == pytest.approx(STROKES[HALF + 1])
     assert inside[0]  # the command sits on a failed offset: it leaves at the escape slew
+
+
+def test_an_offset_that_only_just_slacks_the_line_counts_as_taut():
+    """Rows 6-9 taut but deep in the tongue (a_c 0.3-0.5 m under a 1.6 m wave); row 4
+    (offset +2) far out of it (a_c 5 m) with a linear a_s a little below the wave: within
+    SLACK_TOLERANCE it counts as taut and wins; a deeper slack (a_s 1.3 m) does not."""
+    critical = [1, 1, 1, 0.2, 5, 0.2, 0.3, 0.4, 0.5, 0.4, 1, 1, 1]
+    slack = [1.0] * 4 + [1.5] + [1.0] + [3.0] * 7
+    assert 1.5 < 1.6 < SLACK_TOLERANCE * 1.5 and 1.6 > SLACK_TOLERANCE * 1.3
+    assert _pick(_table(critical, slack), 7.0, 1.6) == pytest.approx(STROKES[HALF + 2])
+    slack[4] = 1.3
+    assert _pick(_table(critical, slack), 7.0, 1.6) == pytest.approx(STROKES[HALF - 2])
+
+
+def _first_failure(inside_on_the_way: float) -> float:
+    """Seconds on the target until the safeguard marks it, for a sub-harmonic envelope
+    E = 0.02 (1 + t / 2) rad growing on the target after a move whose steps were (1) or
+    were not (0) inside the tongue."""
+    law = load_policy("TLSPARTensioner-v1/detuning")
+    law.reset(1)
+    v = 0.5 * 2.0 * plant("tlspar").w1
+    held, start = np.array([0.005]), np.array([-0.005])
+    law._remember("inside", np.zeros(1))[:] = inside_on_the_way
+    law.failed_offsets(np.array([0.02]), held, start, np.array([v]))  # moving
+    for k in range(1, 4000):
+        t = k * law.control_dt
+        failed = law.failed_offsets(np.array([0.02 * (1 + t / 2.0)]), held, held.copy(),
+                                    np.array([v]))
+        if failed.any():
+            return t
+    return math.inf
+
+
+def test_after_a_move_through_the_tongue_the_safeguard_waits_longer():
+    """The envelope ring of a move through the tongue is not judged as growth: judging
+    starts DWELL_CROSSED sub-harmonic periods after such a move, DWELL after one outside
+    it. From the start t_d (the first control step past it) the least envelope is E(t_d),
+    so E passes GROWTH x E(t_d) within a step of t = 2 (GROWTH (1 + t_d / 2) - 1)."""
+    period = 2 * math.pi / (0.5 * 2.0 * plant("tlspar").w1)
+    plain, crossed = _first_failure(0.0), _first_failure(1.0)
+    dt = load_policy("TLSPARTensioner-v1/detuning").control_dt
+    for got, dwell in ((plain, DWELL), (crossed, DWELL_CROSSED)):
+        t_d = (math.floor(dwell * period / dt) + 1) * dt
+        assert 0 < got - 2 * (GROWTH * (1 + t_d / 2) - 1) <= dt + 1e-9

@@ -8,6 +8,7 @@ import pytest
 
 from agents import load_policy, tuning
 from agents.baselines import (
+    FIT_STROKE,
     AntiPumping,
     PitchScheduledDamper,
     SkyhookDamper,
@@ -202,3 +203,30 @@ def test_detuning_estimates_the_installation_pretension():
         ch = {c: np.array([obs[CH[c]]], np.float64) for c in law.needs()}
         law.wave_frequency(ch)
         assert law.pretension_estimate(ch)[0] == pytest.approx(t_true, rel=0.05)
+
+
+def test_detuning_keeps_its_last_good_pretension_fit():
+    """The synthetic line of the test above at 1.25 T0: once fitted, T_hat stays at the fit
+    when the stroke then rests at 0 for long enough that the fit's stroke excitation falls
+    below FIT_STROKE (ill-conditioned), instead of returning to the nominal T0."""
+    p = plant("spm")
+    law = dataclasses.replace(load_policy("SPMTensioner-v1/detuning"), slew=0.5)
+    law.reset(1)
+    t_true, stroke = 1.25 * p.pretension, 0.0
+    steps = int(max(60.0, 3.0 * law.tau) / DT)
+    for k in range(steps * 12):
+        t = k * DT
+        eta = 1.2 * min(1.0, t / 10) * math.sin(2 * W1 * t)
+        obs = np.zeros(len(OBSERVATIONS), np.float32)
+        obs[CH["elevation"]] = eta
+        obs[CH["elevation_rate"]] = 1.2 * min(1.0, t / 10) * 2 * math.cos(2 * W1 * t)
+        obs[CH["stroke"]] = stroke if k < steps else 0.0  # then held at 0
+        obs[CH["tension"]] = (0.05 * p.pretension * eta ** 2
+                              - p.k_tension * p.s_max * obs[CH["stroke"]]) / t_true
+        stroke = float(law(obs)[0])
+        if k == steps - 1:
+            fitted = float(law._memory["pretension_fit"][0])
+    gram = law._memory["fit"]
+    assert gram[2, 0] < FIT_STROKE ** 2 * gram[5, 0]  # the fit is ill-conditioned now
+    assert fitted == pytest.approx(t_true, rel=0.05)
+    assert float(law._memory["pretension_fit"][0]) == pytest.approx(fitted, rel=0.02)

@@ -31,6 +31,7 @@ which removes the ripple and changes B only near w_cut. Default: no taper.
 
 from __future__ import annotations
 
+import hashlib
 import math
 from dataclasses import dataclass, field
 
@@ -616,7 +617,23 @@ def fit_for_floater(cfg, db: HydroDatabase | None = None, **kwargs) -> Radiation
         db = load_for(cfg)
     band = kwargs.pop("omega_band", None) or WAVE_BANDS.get(cfg.name) or wave_band(db)
     kwargs.setdefault("max_pole", MAX_POLE_DEFAULT / math.sqrt(froude_origin(db)[1]))
-    return fit_state_space(db, band, **kwargs)
+    if any(isinstance(v, np.ndarray) for v in kwargs.values()):
+        return fit_state_space(db, band, **kwargs)
+    key = (_fit_key(db), tuple(band), tuple(sorted(kwargs.items())))
+    if key not in _FITS:  # every env and model of a floater refits the same data otherwise
+        _FITS[key] = fit_state_space(db, band, **kwargs)
+    return _FITS[key]
+
+
+_FITS: dict = {}  # fit_for_floater's fits in this process, by database content and options
+
+
+def _fit_key(db: HydroDatabase) -> str:
+    """Digest of what `fit_state_space` reads from a database."""
+    digest = hashlib.sha256(repr((db.floater, db.attrs)).encode())
+    for arr in (db.omega, db.added_mass, db.radiation_damping):
+        digest.update(np.ascontiguousarray(arr, float).tobytes())
+    return digest.hexdigest()
 
 
 def froude_origin(db: HydroDatabase) -> tuple[str, float]:
