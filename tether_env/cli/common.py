@@ -189,3 +189,11 @@ def dispatch(parser: argparse.ArgumentParser, argv=None) -> int:
         sys.stderr.write(f"{parser.prog}: interrupted\n")
         return 130
     return 0
+
+
+def add_drift_arg(p) -> None:
+    """--drift off|newman: the slow-drift surge force from the mean-drift sidecar."""
+    p.add_argument("--drift", choices=("off", "newman"), default="off",
+                   help="slow-drift wave force: newman (Newman's approximation from the "
+                        "mean-drift coefficients of `tether-env hydro drift`, surge only) "
+                        "or off (default)")

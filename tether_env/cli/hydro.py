@@ -37,6 +37,18 @@ def register(sub) -> None:
     b.add_argument("--panel-size", type=positive("--panel-size"), default=None, help="m")
     add_json_flag(b)
     b.set_defaults(func=run_build)
+    d = hsub.add_parser("drift", help="mean-drift coefficients (Capytaine Kochin functions, "
+                                      "Maruo far field) into the sidecar FLOATER.drift.nc")
+    add_floater_args(d)
+    d.add_argument("--output", type=output_file, default=None,
+                   help="output file (default: FLOATER.drift.nc beside the database)")
+    d.add_argument("--n-omega", type=count("--n-omega", 4, MAX_N_OMEGA), default=48,
+                   help=f"number of frequencies (4 to {MAX_N_OMEGA}, default 48)")
+    d.add_argument("--omega-max", type=positive("--omega-max"), default=None,
+                   help="rad/s (default: the top of the floater's wave band)")
+    d.add_argument("--panel-size", type=positive("--panel-size"), default=None, help="m")
+    add_json_flag(d)
+    d.set_defaults(func=run_drift)
     m = hsub.add_parser("memory", help="radiation memory: Ogilvie check and state-space fit")
     add_floater_args(m)
     m.add_argument("--band", type=positive("--band"), nargs=2, metavar=("LO", "HI"),
@@ -70,10 +82,11 @@ def output_file(text: str) -> Path:
 
 
 def run_build(args) -> None:
+    # before Capytaine's import, which installs a stdout handler on a bare root logger
+    logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(message)s")
     require("capytaine", "bem", "tether-env hydro build")
     from tether_env.hydro.bem import build_database
 
-    logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(message)s")
     cfg = floater_from_args(args)
     n = args.n_omega or cfg.bem.n_omega
     top = args.omega_max or cfg.bem.omega_max
@@ -86,6 +99,34 @@ def run_build(args) -> None:
     payload = {"path": str(out), "n_omega": n, "omega": [float(omega[0]), float(omega[-1])],
                "n_panels": db.attrs["n_panels"], "units": {"omega": "rad/s"}}
     emit(args, payload, f"wrote {out} ({n} frequencies, {db.attrs['n_panels']} panels)")
+
+
+def run_drift(args) -> None:
+    # before Capytaine's import, which installs a stdout handler on a bare root logger
+    logging.basicConfig(level=logging.INFO, stream=sys.stderr, format="%(message)s")
+    require("capytaine", "bem", "tether-env hydro drift")
+    from tether_env.analysis.linear import linear_model
+    from tether_env.hydro import drift
+    from tether_env.hydro.radiation import wave_band
+
+    cfg = floater_from_args(args)
+    db = database.load_for(cfg)
+    top = min(args.omega_max or wave_band(db)[1], float(db.omega[-1]))
+    if not top > cfg.bem.omega_min:
+        raise TetherEnvError(f"--omega-max {top:g} rad/s must exceed the floater's "
+                             f"bem.omega_min {cfg.bem.omega_min:g} rad/s")
+    omega = np.linspace(cfg.bem.omega_min, top, args.n_omega)
+    table = drift.build_table(cfg, omega, panel_size=args.panel_size, progress=not args.json)
+    out = drift.save(table, args.output or drift.sidecar_path(database.database_path(cfg)))
+    coeff = drift.coefficients(table, linear_model(cfg, radiation="bem", db=db), omega)
+    payload = {"path": str(out), "n_omega": int(omega.size),
+               "omega": [float(omega[0]), float(omega[-1])],
+               "n_panels": table.attrs["n_panels"], "seconds": table.attrs["build_seconds"],
+               "drift_fixed": [float(v) for v in table.fixed()],
+               "drift_moving": [float(v) for v in coeff],
+               "units": {"omega": "rad/s", "drift": "N/m^2 (mean surge force / a^2)"}}
+    emit(args, payload, f"wrote {out} ({omega.size} frequencies, {table.attrs['n_panels']} "
+                        f"panels, {table.attrs['build_seconds']:.0f} s)")
 
 
 def run_memory(args) -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from tether_env.cli.common import (
+    add_drift_arg,
     add_floater_args,
     add_json_flag,
     add_model_args,
@@ -49,6 +50,7 @@ def register(sub) -> None:
     p.add_argument("--segment", type=positive("--segment"), default=None,
                    help="Welch segment length (s); default min(200, record/5)")
     p.add_argument("--no-progress", dest="progress", action="store_false")
+    add_drift_arg(p)
     add_model_args(p)
     add_plot_arg(p, "irregular")
     add_resume_args(p)
@@ -58,7 +60,11 @@ def register(sub) -> None:
 
 def run(args) -> None:
     from tether_env.analysis.linear import linear_model
-    from tether_env.experiments.irregular import analyse_irregular, run_irregular
+    from tether_env.experiments.irregular import (
+        analyse_irregular,
+        mean_drift_summary,
+        run_irregular,
+    )
     from tether_env.waves.sea import make_target
 
     cfg = floater_from_args(args)
@@ -68,15 +74,18 @@ def run(args) -> None:
     journal = journal_from_args(args, "irregular", cfg, spectrum=args.spectrum, hs=args.hs,
                                 tp=args.tp, t1=args.t1, gamma=args.gamma,
                                 duration=args.duration, seeds=seeds,
-                                components=args.components, **model_options(args))
+                                components=args.components, **model_options(args),
+                                **({"drift": args.drift} if args.drift != "off" else {}))
     with journal:
         run_ = run_irregular(cfg, spectrum, duration=args.duration, seeds=seeds, model=model,
                              n_components=args.components, progress=args.progress,
-                             journal=journal)
+                             journal=journal, drift=args.drift)
     lin = linear_model(model=model)
     res = analyse_irregular(run_, lin, discard=args.discard, segment_duration=args.segment)
     res.update(model=args.model, tether=args.tether, hydrostatics=args.hydrostatics,
-               spectrum=args.spectrum, components=args.components)
+               spectrum=args.spectrum, components=args.components, drift=args.drift)
+    if args.drift != "off":
+        res["mean_drift_force"] = mean_drift_summary(run_, spectrum, args.discard)
     path = plot_path(args, cfg, "irregular")
     if path:
         from tether_env.experiments.figures import plot_irregular

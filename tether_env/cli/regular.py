@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from tether_env.cli.common import (
+    add_drift_arg,
     add_floater_args,
     add_json_flag,
     add_model_args,
@@ -22,7 +23,7 @@ from tether_env.dynamics.loads import MAX_CURRENT, MAX_WIND, Wind
 
 UNITS = {"pitch": "rad", "surge": "m", "heave": "m", "tether_angle": "rad", "tension": "N",
          "window": "s", "omega": "rad/s", "amplitude": "m", "pretension": "N", "dt": "s",
-         "current": "m/s", "wind": "m/s", "gust_intensity": "-",
+         "current": "m/s", "wind": "m/s", "mean_drift_force": "N", "gust_intensity": "-",
          "events": "time s, duration s, tension N", "event_summary": "N, s",
          "after_failure": "heave_rise m, surge_drift m, surge_velocity m/s, time s"}
 
@@ -48,6 +49,7 @@ def register(sub) -> None:
                    default=0.0, metavar="I",
                    help="turbulence intensity of Kaimal gusts (std over the mean speed; 0: "
                         "steady), drawn from --seed")
+    add_drift_arg(p)
     seed_arg(p)
     add_model_args(p)
     p.add_argument("--plot", type=plot_file, metavar="FILE.png", default=None)
@@ -80,8 +82,11 @@ def result_payload(res, cfg, args=None) -> dict:
 
 
 def run(args) -> None:
+    from tether_env.dynamics.forcing import mean_drift
     from tether_env.experiments.plots import plot_regular
     from tether_env.experiments.regular import RegularCase, after_failure, run_regular
+    from tether_env.hydro import database
+    from tether_env.waves.synthesis import regular_components
 
     cfg = floater_from_args(args)
     model = model_from_args(cfg, args)
@@ -89,12 +94,16 @@ def run(args) -> None:
     (res,) = run_regular(cfg, [case], duration=args.duration, ramp=args.ramp,
                          seed=args.seed, model=model, current=args.current,
                          wind=Wind(args.wind, args.gust_intensity, args.seed),
-                         fail_at=args.fail_at)
+                         fail_at=args.fail_at, drift=args.drift)
     if args.plot:
         plot_regular(res, args.plot, cfg.name)
     payload = result_payload(res, cfg, args)
     payload["dt"] = model.dt
-    payload.update(current=args.current, wind=args.wind, gust_intensity=args.gust_intensity)
+    payload.update(current=args.current, wind=args.wind, gust_intensity=args.gust_intensity,
+                   drift=args.drift)
+    if args.drift != "off":
+        payload["mean_drift_force"] = mean_drift(model, database.load_for(cfg), regular_components(
+            args.amplitude, args.omega, cfg.water_depth, cfg.g))
     if res.failure is not None:
         payload["after_failure"] = after_failure(res)
     p = res.channels["pitch"]

@@ -2,7 +2,8 @@
 
 One function for every caller (regular runs, irregular runs, the environments), so that
 the same sea gives the same excitation, the same water velocity at the Morison drag strips
-and the same ramp wherever it is simulated; a steady current is added to the same tables.
+and the same ramp wherever it is simulated; a steady current, the wind and the slow-drift
+force (`waves.drift`, surge only) are added to the same tables.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import numpy as np
 
 from tether_env.dynamics.loads import Wind, check_current, current_drag, wind_loads
 from tether_env.dynamics.model import FloaterModel
+from tether_env.waves.drift import check_mode, mean_force, newman_series
 from tether_env.waves.excitation import elevation_series, excitation_series, kinematics_series
 from tether_env.waves.synthesis import WaveComponents, ramp_factor
 
@@ -30,10 +32,12 @@ class Forcing:
 
 def wave_forcing(model: FloaterModel, db, components: WaveComponents, duration: float,
                  ramp: float, dt: float, elevation: bool = True,
-                 current: float = 0.0, wind: Wind | None = None) -> Forcing:
+                 current: float = 0.0, wind: Wind | None = None,
+                 drift: str = "off") -> Forcing:
     """Tables covering `duration` s (plus a few samples for the last step's stages) of the
     sea `components` on `model` with hydro database `db`; ramp in s; a steady `current`
-    (m/s, +x) and a `wind` as `dynamics.loads` describes, under the same ramp."""
+    (m/s, +x) and a `wind` as `dynamics.loads` describes, under the same ramp; `drift`
+    "newman" adds the slow-drift surge force (`waves.drift.newman_series`)."""
     span = duration + 4 * dt
     force = excitation_series(components, db, span, dt, ramp=ramp)
     t = np.arange(force.shape[0]) * dt
@@ -52,5 +56,33 @@ def wave_forcing(model: FloaterModel, db, components: WaveComponents, duration: 
         force[:, 2] += my * r
     if wind is not None and wind.speed:
         force += wind_loads(model.cfg, wind, len(t), dt) * ramp_factor(t, ramp)[:, None]
+    if check_mode(drift) == "newman":
+        force[:, 0] += drift_force(model, db, components, t, ramp)
     eta = elevation_series(components, span, dt, ramp) if elevation else np.zeros(0)
     return Forcing(force, kin, eta)
+
+
+def drift_force(model: FloaterModel, db, components: WaveComponents, t, ramp: float):
+    """Newman slow-drift surge force (N) at times `t` (s) of the sea `components` on
+    `model`, with the coefficients of its mean-drift sidecar (`hydro.drift`)."""
+    from tether_env.hydro.drift import floater_coefficients
+
+    coeff = floater_coefficients(model, db, components.omega)
+    return newman_series(components, coeff, t, ramp)
+
+
+def mean_drift(model: FloaterModel, db, components: WaveComponents) -> float:
+    """Mean slow-drift surge force sum_i D(w_i) a_i^2 (N) of the sea `components`."""
+    from tether_env.hydro.drift import floater_coefficients
+
+    return mean_force(components, floater_coefficients(model, db, components.omega))
+
+
+def spectral_mean_drift(model: FloaterModel, db, spectrum, n_grid: int = 2000) -> float:
+    """The spectral sum 2 int D(w) S(w) dw (N) over the mean-drift sidecar's band, with the
+    one-sided density S (m^2 s/rad) of `spectrum` (trapezoid on n_grid points)."""
+    from tether_env.hydro.drift import floater_coefficients, load_for
+
+    table = load_for(model.cfg)
+    w = np.linspace(table.omega[0], table.omega[-1], n_grid)
+    return float(2.0 * np.trapezoid(floater_coefficients(model, db, w) * spectrum.density(w), w))

@@ -32,6 +32,7 @@ from tether_env.analysis.events import event_list
 from tether_env.analysis.linear import CHANNELS, LinearModel, linear_model
 from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics.budget import check_duration, check_run
+from tether_env.dynamics.forcing import drift_force
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError, WaveError
@@ -39,6 +40,7 @@ from tether_env.experiments.journal import Journal, pack_array, unpack_array
 from tether_env.experiments.progress import advance_recorded
 from tether_env.hydro import database
 from tether_env.waves import limits, synthesis
+from tether_env.waves.drift import check_mode
 from tether_env.waves.excitation import (
     elevation_series,
     excitation_series,
@@ -86,13 +88,14 @@ def run_irregular(cfg: FloaterConfig, spectrum, duration: float = 1200.0, seeds=
                   model: FloaterModel | None = None, tether: str = "elastic",
                   ablation: str = "full", n_components: int = synthesis.DEFAULT_COMPONENTS,
                   ramp: float = 10.0, progress: bool = False,
-                  journal: Journal | None = None) -> IrregularRun:
+                  journal: Journal | None = None, drift: str = "off") -> IrregularRun:
     """Integrate one realisation of `spectrum` per seed, all in one batch (SI units).
 
     With a `journal`, the seeds it holds (keys `seed/S`) are read from it, the others run
     in batches of `journal.batch_size` and each finished seed's record (channels and
     events) is kept in it; the run is then assembled from the journal's records, the same
-    whether it was interrupted and resumed or not."""
+    whether it was interrupted and resumed or not. `drift` "newman" adds the slow-drift
+    surge force of each sea (`dynamics.forcing.drift_force`)."""
     seeds = tuple(int(s) for s in np.atleast_1d(seeds))
     if not seeds or any(s < 0 for s in seeds):
         raise WaveError("irregular runs need one or more non-negative integer seeds")
@@ -115,7 +118,7 @@ def run_irregular(cfg: FloaterConfig, spectrum, duration: float = 1200.0, seeds=
         comps.append(c)
     n_total = max(1, int(round(duration / model.dt)) // every) * every
     sea = dict(model=model, db=db, duration=duration, ramp=ramp,
-               n_total=n_total, every=every, progress=progress)
+               n_total=n_total, every=every, progress=progress, drift=check_mode(drift))
     if journal is None:
         series, events = _simulate(comps, label="irregular run", **sea)
     else:
@@ -130,14 +133,30 @@ def run_irregular(cfg: FloaterConfig, spectrum, duration: float = 1200.0, seeds=
     return IrregularRun(cfg, spectrum, seeds, comps, t, eta, series, events, model)
 
 
-def _simulate(comps, model, db, duration, ramp, n_total, every, progress, label):
+def _simulate(comps, model, db, duration, ramp, n_total, every, progress, label, drift):
     """(records (n, n_t, 5), Events per sea) of one batch from rest, one sea per comps."""
     sim = BatchSimulator(model, len(comps), table_dt=TABLE_DT)
     for i, c in enumerate(comps):
         table = excitation_series(c, db, duration + 4 * TABLE_DT, TABLE_DT, ramp=ramp)
+        if drift == "newman":
+            table[:, 0] += drift_force(model, db, c, np.arange(len(table)) * TABLE_DT, ramp)
         sim.reset([i], state=model.rest_state(), table=table)
     series = advance_recorded(sim, n_total, every, progress, label)
     return series, [sim.events_of(i) for i in range(len(comps))]
+
+
+def mean_drift_summary(run: IrregularRun, spectrum, discard: float = DISCARD) -> dict:
+    """The slow-drift force's mean per seed, sum_i D_i a_i^2 (N), beside the spectral sum
+    2 int D S dw (N) and the mean surge offset of the records after `discard` s (m)."""
+    from tether_env.dynamics.forcing import mean_drift, spectral_mean_drift
+
+    db = database.load_for(run.cfg)
+    keep = run.time >= discard
+    return {"per_seed": [mean_drift(run.model, db, c) for c in run.components],
+            "spectral": spectral_mean_drift(run.model, db, spectrum),
+            "mean_surge": [float(np.mean(s[keep, CHANNELS.index("surge")]))
+                           for s in run.series],
+            "units": {"per_seed": "N", "spectral": "N", "mean_surge": "m"}}
 
 
 def _journaled_seeds(seeds, comps, journal: Journal, sea: dict):

@@ -92,13 +92,14 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
                 perturbation: float = PERTURBATION, progress: bool = False,
                 label: str = "regular runs", kicks=None,
                 current: float = 0.0, wind: Wind | None = None,
-                fail_at: float | None = None) -> list[RegularResult]:
+                fail_at: float | None = None, drift: str = "off") -> list[RegularResult]:
     """Run every case of `cases` (RegularCase list) together; return their analyses.
     With `progress`, the batch advances in chunks behind a progress bar on stderr.
     `kicks` (rad, one per case) replaces the initial pitches drawn from `seed`; `current`
     (m/s, +x) a steady current and `wind` a wind on every case (`dynamics.loads`);
     `fail_at` (s) cuts every tether then (`BatchSimulator.cut_tether`, at the record step
-    nearest to it)."""
+    nearest to it); `drift` "newman" the slow-drift surge force (`dynamics.forcing`), which
+    for a regular wave is the steady mean drift D(w) a^2."""
     cases = list(cases)
     check_seed(seed)
     check_current(current)
@@ -119,7 +120,7 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
         variant = cfg if case.pretension is None else cfg.with_pretension(case.pretension)
         comps = regular_components(case.amplitude, case.omega, db.water_depth, db.g)
         forcing = wave_forcing(model, db, comps, duration, ramp, TABLE_DT, elevation=False,
-                               current=current, wind=wind)
+                               current=current, wind=wind, drift=drift)
         sim.reset([i], state=model.mode_state(kick, variant), params=model.params_for(variant),
                   table=forcing.excitation, kinematics=forcing.kinematics)
     every = max(1, int(round(RECORD_DT / model.dt)))
