@@ -14,7 +14,12 @@ from tether_env.hydro import database
 from tether_env.hydro import drift as hdrift
 from tether_env.waves.drift import mean_force, newman_series
 from tether_env.waves.spectra import Jonswap
-from tether_env.waves.synthesis import make_components, regular_components, spectral_band, synthesise
+from tether_env.waves.synthesis import (
+    make_components,
+    regular_components,
+    spectral_band,
+    synthesise,
+)
 
 RHO, G = 1000.0, 9.81
 
@@ -124,25 +129,30 @@ def test_fixed_floater_drift_is_non_negative(name):
 
 
 @pytest.mark.bem
-def test_radiation_kochin_energy_matches_database_damping():
-    """Far field against near field: a unit motion radiates (1/2) w^2 B_jj; the far-field
-    flux with the drift's factor c2 is (w/k) c2 int |H_j|^2, so B_jj = 2 c2 int|H_j|^2 / (k w)
-    must equal the pressure-integrated damping of the shipped database (finite depth)."""
+def test_finite_depth_kochin_against_energy_identities():
+    """Far field against near field, in the SPM's finite depth (k h 0.4 to 10): a unit
+    motion radiates (1/2) w^2 B_jj, and the far-field flux with the drift's factor c2 is
+    (w/k) c2 int |H_j|^2, so 2 c2 int |H_j|^2 / (k w) must equal the pressure-integrated
+    damping of the shipped database; and the fixed body's optical theorem (energy kept)
+    makes the drift's linear term -2 pi rho w Re H_d(0) equal to c2 int |H_d|^2."""
     pytest.importorskip("capytaine")
     from tether_env.hydro.bem import make_body
 
     cfg = load_floater("spm")
     db = database.load_for(cfg)
-    omega = np.array([4.0, 9.0, 15.0])
+    omega = np.array([2.0, 4.0, 9.0, 15.0])
     body = make_body(cfg, 0.0065, 36)
-    theta, k, _, hr = hdrift.kochin_solve(body, omega, cfg.water_depth, cfg.rho, cfg.g)
+    theta, k, hd, hr = hdrift.kochin_solve(body, omega, cfg.water_depth, cfg.rho, cfg.g)
     c2 = hdrift.depth_coefficient(omega, k, cfg.water_depth, cfg.rho, cfg.g)
-    power = np.sum(np.abs(hr) ** 2, axis=-1) * (2 * np.pi / theta.size)
-    far = 2 * c2[:, None] * power / (k * omega)[:, None]
+    dtheta = 2 * np.pi / theta.size
+    far = 2 * c2[:, None] * np.sum(np.abs(hr) ** 2, axis=-1) * dtheta / (k * omega)[:, None]
     for i, w in enumerate(omega):
         near = np.diag(db.interp_damping(w))
-        for j in (0, 1, 2):
-            assert far[i, j] == pytest.approx(near[j], rel=0.03, abs=1e-6 * abs(near).max())
+        for j in (0, 1, 2):  # measured within 2.6 % (a coarser mesh than the database's)
+            assert far[i, j] == pytest.approx(near[j], rel=0.04), (w, j)
+    linear = -2 * np.pi * cfg.rho * omega * hd[:, 0].real
+    quadratic = c2 * np.sum(np.abs(hd) ** 2, axis=-1) * dtheta
+    assert np.allclose(linear, quadratic, rtol=0.02)  # measured within 0.5 %
 
 
 def test_drift_off_leaves_tables_bit_identical():
@@ -161,3 +171,21 @@ def test_drift_off_leaves_tables_bit_identical():
     assert np.allclose(diff[-10:, 0], coeff * 0.02**2, rtol=1e-9)  # after the ramp
     with pytest.raises(WaveError):
         wave_forcing(model, db, comps, 5.0, 1.0, 0.005, drift="yes")
+
+
+def test_regular_mean_drift_offsets_follow_the_pendulum_balance():
+    """With --drift newman a regular wave adds the steady force D(w) a^2 at the CoG: the
+    mean surge and tether angle move by what the small-angle statics predict for it."""
+    from tests.statics import pendulum_offsets
+    from tether_env.experiments.regular import RegularCase, run_regular
+
+    cfg = load_floater("spm")
+    case = RegularCase(7.0, 0.03)
+    runs = {d: run_regular(cfg, [case], duration=60.0, ramp=5.0, drift=d)[0]
+            for d in ("off", "newman")}
+    force = hdrift.floater_coefficients(build_model(cfg), database.load_for(cfg), [7.0])[0]
+    angle, pitch, surge = pendulum_offsets(cfg, force * 0.03**2, 0.0)
+    mean = {ch: runs["newman"].channels[ch]["mean"] - runs["off"].channels[ch]["mean"]
+            for ch in ("surge", "tether_angle")}
+    assert mean["surge"] == pytest.approx(surge, rel=0.10)
+    assert mean["tether_angle"] == pytest.approx(angle, rel=0.10)

@@ -18,6 +18,8 @@ pitch moment (it needs a near-field pressure integration, which is not done here
 
 The sidecar FLOATER.drift.nc sits beside the floater's database and is written by
 `tether-env hydro drift FLOATER`; the first-order database files are left as they are.
+In finite depth the Kochin functions are rescaled by 1/tanh(k h) (KOCHIN_DEPTH_NOTE), which
+two identities independent of the drift formula confirm.
 """
 
 from __future__ import annotations
@@ -33,6 +35,11 @@ from tether_env.errors import HydroDataError
 
 FORMAT_TAG = "tether_env mean-drift sidecar v1"
 VECTOR = ("wave", "surge", "heave", "pitch")  # v = (1, X_surge, X_heave, X_pitch)
+KOCHIN_DEPTH_NOTE = (
+    "Capytaine 3.0's finite-depth Kochin functions are scaled here by 1/tanh(k h): without "
+    "it the far-field energy of a unit motion is tanh^2(k h) times (1/2) w^2 B of the "
+    "pressure-integrated damping and the fixed body's optical theorem fails by tanh(k h); "
+    "with it both hold (tests/test_drift.py); deep water needs no factor")
 N_THETA = 72  # Kochin directions on [0, 2 pi): the periodic trapezoid is spectrally exact
 
 
@@ -113,7 +120,11 @@ def kochin_solve(body, omega, depth: float | None, rho: float, g: float,
             h_rad[:, j] = (ds["kochin_radiation"].sel(radiating_dof=name).squeeze(drop=True)
                            .transpose("omega", "theta").values)
     k = np.asarray(ds["wavenumber"].values, float).reshape(-1)
-    return theta, k, np.asarray(h_diff).reshape(len(omega), n_theta), h_rad
+    h_diff = np.asarray(h_diff).reshape(len(omega), n_theta)
+    if depth is not None and np.isfinite(depth):
+        scale = 1.0 / np.tanh(k * depth)  # see KOCHIN_DEPTH_NOTE
+        h_diff, h_rad = h_diff * scale[:, None], h_rad * scale[:, None, None]
+    return theta, k, h_diff, h_rad
 
 
 def build_table(cfg, omega, panel_size=None, n_theta_mesh=None, progress=False) -> DriftTable:
@@ -127,8 +138,9 @@ def build_table(cfg, omega, panel_size=None, n_theta_mesh=None, progress=False) 
     q = quadratic_form(omega, k, hd, hr, theta, cfg.water_depth, cfg.rho, cfg.g)
     attrs = {"source": "Capytaine Kochin functions, Maruo far-field mean drift (surge)",
              "capytaine_version": _capytaine().__version__, "floater": cfg.name,
-             "panel_size": panel_size or cfg.bem.panel_size, "n_panels": int(body.mesh.nb_faces),
-             "n_kochin_directions": len(theta), "water_depth": cfg.water_depth,
+             "panel_size": panel_size or cfg.bem.panel_size,
+             "n_panels": int(body.mesh.nb_faces), "n_kochin_directions": len(theta),
+             "kochin_depth_scaling": KOCHIN_DEPTH_NOTE, "water_depth": cfg.water_depth,
              "draft": cfg.draft, "build_seconds": time.perf_counter() - t0}
     return DriftTable(np.asarray(omega, float), q, attrs)
 
