@@ -189,3 +189,19 @@ def test_regular_mean_drift_offsets_follow_the_pendulum_balance():
             for ch in ("surge", "tether_angle")}
     assert mean["surge"] == pytest.approx(surge, rel=0.10)
     assert mean["tether_angle"] == pytest.approx(angle, rel=0.10)
+
+
+def test_froude_scaled_floater_has_the_scaled_drift(tmp_path):
+    """`tether-env scale` carries the sidecar: the scaled floater, with its own linear RAO,
+    has the model's mean drift force times s^3 at the scaled frequency and amplitude."""
+    from tether_env.cli.scale import scale_files
+
+    s = 50.0
+    info = scale_files("spm", s, tmp_path)
+    big = load_floater(info["config"])
+    small = load_floater("spm")
+    w = np.array([3.0, 4.8, 9.6, 15.0])
+    d_small = hdrift.floater_coefficients(build_model(small), database.load_for(small), w)
+    d_big = hdrift.floater_coefficients(build_model(big), database.load_for(big),
+                                        w / np.sqrt(s))
+    assert np.allclose(d_big * s**2, d_small * s**3, rtol=1e-3)

@@ -30,7 +30,7 @@ def scale_files(floater: str, factor: float, out: str | Path) -> dict:
     from tether_env.config.scaling import check_factor, floater_mapping, scale_floater, scaled_name
     from tether_env.dynamics.modes import coupled_modes
     from tether_env.files import make_dir, write_text
-    from tether_env.hydro import database
+    from tether_env.hydro import database, drift
     from tether_env.hydro.scaling import scale_database
 
     cfg = load_floater(floater)
@@ -41,6 +41,9 @@ def scale_files(floater: str, factor: float, out: str | Path) -> dict:
     db = database.load_for(cfg)
     scaled = scale_floater(cfg, s, database=f"{name}.nc")
     db_path = database.save(scale_database(db, s), out / f"{name}.nc")
+    side = drift.sidecar_path(database.database_path(cfg))
+    if side.is_file():  # the mean-drift coefficients follow the database
+        drift.save(drift.scale_table(drift.load(side), s), drift.sidecar_path(db_path))
     yaml_path = out / f"{name}.yaml"
     header = (f"# {scaled.description}: written by `tether-env scale {floater} --factor {s:g}` "
               f"from {cfg.source}\n")

@@ -224,3 +224,16 @@ def floater_coefficients(model, db, omega) -> np.ndarray:
         lin = linear_model(model=model, radiation=radiation, db=db)
         out[inside] = coefficients(table, lin, w[inside])
     return out
+
+
+def scale_table(table: DriftTable, factor: float) -> DriftTable:
+    """`table` Froude-scaled by `factor` (`hydro.scaling`): frequencies x s^-0.5 and Q_ab x
+    s^(1 + p_a + p_b), p = 1 for the pitch entry of v (rad/m scales as 1/s, so its
+    coefficient as s) and 0 for the others (D is a force over a length squared: s^3/s^2)."""
+    from tether_env.config.scaling import check_factor
+
+    s = check_factor(factor)
+    p = np.array([0.0, 0.0, 0.0, 1.0])  # v = (1, m/m, m/m, rad/m)
+    power = 1.0 + p[:, None] + p[None, :]
+    attrs = dict(table.attrs, froude_factor=s)
+    return DriftTable(table.omega / np.sqrt(s), table.quadratic * s ** power, attrs)
