@@ -205,3 +205,18 @@ def test_froude_scaled_floater_has_the_scaled_drift(tmp_path):
     d_big = hdrift.floater_coefficients(build_model(big), database.load_for(big),
                                         w / np.sqrt(s))
     assert np.allclose(d_big * s**2, d_small * s**3, rtol=1e-3)
+
+
+def test_regular_json_reports_the_mean_drift_force():
+    import json
+    import subprocess
+    import sys
+
+    cmd = [sys.executable, "-m", "tether_env.cli.main", "regular", "spm", "--omega", "7",
+           "--amplitude", "0.02", "--duration", "5", "--drift", "newman", "--json"]
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
+    payload = json.loads(out)
+    cfg = load_floater("spm")
+    coeff = hdrift.floater_coefficients(build_model(cfg), database.load_for(cfg), [7.0])[0]
+    assert payload["drift"] == "newman"
+    assert payload["mean_drift_force"] == pytest.approx(coeff * 0.02**2, rel=1e-12)
