@@ -220,3 +220,22 @@ def test_regular_json_reports_the_mean_drift_force():
     coeff = hdrift.floater_coefficients(build_model(cfg), database.load_for(cfg), [7.0])[0]
     assert payload["drift"] == "newman"
     assert payload["mean_drift_force"] == pytest.approx(coeff * 0.02**2, rel=1e-12)
+
+
+def test_sidecar_round_trip_and_bad_files(tmp_path):
+    from tether_env.errors import HydroDataError
+
+    table = hdrift.load_for(load_floater("spm"))
+    path = hdrift.save(table, tmp_path / "x.drift.nc")
+    again = hdrift.load(path)
+    assert np.array_equal(again.quadratic, table.quadratic)
+    assert np.array_equal(again.omega, table.omega)
+    with pytest.raises(HydroDataError, match="not found"):
+        hdrift.load(tmp_path / "none.drift.nc")
+    (tmp_path / "junk.drift.nc").write_bytes(b"not netcdf")
+    with pytest.raises(HydroDataError, match="junk"):
+        hdrift.load(tmp_path / "junk.drift.nc")
+    with pytest.raises(HydroDataError, match="not a tether_env mean-drift"):
+        hdrift.load(database.PACKAGED_DIR / "spm.nc")
+    with pytest.raises(HydroDataError, match="outside"):
+        table.drift([table.omega[-1] * 2], np.zeros((1, 3)))

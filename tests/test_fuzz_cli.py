@@ -140,6 +140,9 @@ LONG = {  # command -> invocation, options that only take bad values here (else 
     "hydro build": (["hydro", "build", "spm"],
                     {"--n-omega": BAD_COUNT, "--omega-max": st.one_of(NOT_NUMBERS, NEGATIVE),
                      "--panel-size": st.one_of(NOT_NUMBERS, NEGATIVE)}),
+    "hydro drift": (["hydro", "drift", "spm"],
+                    {"--n-omega": BAD_COUNT, "--omega-max": st.one_of(NOT_NUMBERS, NEGATIVE),
+                     "--panel-size": st.one_of(NOT_NUMBERS, NEGATIVE)}),
     "hydro memory": (["hydro", "memory", "spm"], {"--max-order": BAD_COUNT}),
 }
 
