@@ -78,11 +78,11 @@ def mean_drift(model: FloaterModel, db, components: WaveComponents) -> float:
     return mean_force(components, floater_coefficients(model, db, components.omega))
 
 
-def spectral_mean_drift(model: FloaterModel, db, spectrum, n_grid: int = 2000) -> float:
-    """The spectral sum 2 int D(w) S(w) dw (N) over the mean-drift sidecar's band, with the
-    one-sided density S (m^2 s/rad) of `spectrum` (trapezoid on n_grid points)."""
-    from tether_env.hydro.drift import floater_coefficients, load_for
+def spectral_mean_drift(model: FloaterModel, db, spectrum, n_grid: int = 4000) -> float:
+    """The spectral sum 2 int D(w) S(w) dw (N) over the spectrum's support (D as
+    `hydro.drift.floater_coefficients` extends it), with the one-sided density S
+    (m^2 s/rad) of `spectrum` (trapezoid on n_grid points)."""
+    from tether_env.hydro.drift import floater_coefficients
 
-    table = load_for(model.cfg)
-    w = np.linspace(table.omega[0], table.omega[-1], n_grid)
+    w = np.linspace(*spectrum.support(), n_grid)
     return float(2.0 * np.trapezoid(floater_coefficients(model, db, w) * spectrum.density(w), w))

@@ -211,18 +211,21 @@ def coefficients(table: DriftTable, lin, omega) -> np.ndarray:
 def floater_coefficients(model, db, omega) -> np.ndarray:
     """D(w) (N/m^2) at `omega` (rad/s) of the simulator's floater `model` (a FloaterModel)
     with hydro database `db`: its sidecar's Q with the model's linear RAO (BEM radiation,
-    or the model's constant one); zero outside the sidecar's band, where no coefficient
-    is known (the first-order excitation likewise ends at the database's band)."""
+    or the model's constant one). Below the sidecar's band D is 0 (long waves pass the body
+    without reflection); above it D keeps its value at the band's top, the short-wave
+    plateau of a wall-sided hull whose motions are small there (SPM's D stays within 5 %
+    of 310 N/m^2 from 20 to 40 rad/s, 0.94 x a reflecting cylinder's 2/3 rho g R; TLSPAR's
+    sidecar ends at 12 rad/s, 0.93 x its wide section's 2/3 rho g R)."""
     from tether_env.analysis.linear import linear_model
 
     table = load_for(model.cfg)
     w = np.atleast_1d(np.asarray(omega, float))
-    inside = (w >= table.omega[0]) & (w <= table.omega[-1])
+    inside = w >= table.omega[0]
     out = np.zeros(w.shape)
     if inside.any():
         radiation = "bem" if model.radiation == "memory" else "constant"
         lin = linear_model(model=model, radiation=radiation, db=db)
-        out[inside] = coefficients(table, lin, w[inside])
+        out[inside] = coefficients(table, lin, np.minimum(w[inside], table.omega[-1]))
     return out
 
 
