@@ -118,6 +118,8 @@ class Baseline:
                              f"{', '.join(self.controls)})")
         self._index = {c: self.observations.index(c) for c in self.needs()}
         self._memory = None
+        self._fresh: dict = {}  # key -> (n,) bool: members whose memory `key` restarts
+        self._axes: dict = {}  # key -> the members' axis of that memory
 
     @property
     def floater(self) -> str:
@@ -143,6 +145,16 @@ class Baseline:
     def reset(self, n: int = 1) -> None:
         """Forget the memory; the next calls are the first steps of n episodes."""
         self._memory = None
+        self._fresh = {}
+
+    def reset_members(self, members) -> None:
+        """Forget the memory of some members of the current batch only (indices, or an (n,)
+        bool mask): their next step is the first of a new episode, as after reset(n); the
+        other members carry on (a vector env's autoreset)."""
+        for key, value in (self._memory or {}).items():
+            mask = np.zeros(value.shape[self._axes[key]], bool)
+            mask[members] = True
+            self._fresh[key] = self._fresh.get(key, False) | mask
 
     def __call__(self, obs) -> np.ndarray:
         x = np.asarray(obs, np.float64)
@@ -188,14 +200,21 @@ class Baseline:
             out.append(x)
         return out[0], out[1]
 
-    def _remember(self, key: str, initial: np.ndarray) -> np.ndarray:
-        """The memory `key` of the current batch ((n,) array, `initial` after a reset)."""
+    def _remember(self, key: str, initial: np.ndarray, axis: int = -1) -> np.ndarray:
+        """The memory `key` of the current batch (an array with the n members along `axis`;
+        `initial` after a reset, and for the members restarted by `reset_members`)."""
         if self._memory is None:
             self._memory = {}
         value = self._memory.setdefault(key, np.array(initial, np.float64))
+        self._axes[key] = axis
         if value.shape != np.shape(initial):
-            raise ValueError(f"{type(self).__name__} remembers {value.shape[-1]} episodes "
-                             f"but got {np.shape(initial)[-1]} observations: call reset(n)")
+            raise ValueError(f"{type(self).__name__} remembers {value.shape[axis]} episodes "
+                             f"but got {np.shape(initial)[axis]} observations: call reset(n)")
+        fresh = self._fresh.pop(key, None)
+        if fresh is not None and fresh.any():
+            where = [slice(None)] * value.ndim
+            where[axis] = fresh
+            value[tuple(where)] = np.asarray(initial, np.float64)[tuple(where)]
         return value
 
 
@@ -429,7 +448,7 @@ class Detuning(Baseline):
         target (m, NaN: none) failed if E grew by GROWTH while the command `now` (m) sat
         on it; `period_rate` is v (rad/s)."""
         n = envelope.size
-        failed = self._remember("failed", np.zeros((n, OFFSETS)))
+        failed = self._remember("failed", np.zeros((n, OFFSETS)), axis=0)
         least = self._remember("least_envelope", np.full(n, np.inf))
         dwell = self._remember("dwell", np.zeros(n))  # s the command has sat on the target
         at = np.isfinite(held) & (np.abs(now - np.nan_to_num(held)) <= 1e-6 * self.plant.s_max)
@@ -699,6 +718,10 @@ class Combined(Baseline):
     def reset(self, n: int = 1) -> None:
         self.damper.reset(n)
         self.tensioner.reset(n)
+
+    def reset_members(self, members) -> None:
+        self.damper.reset_members(members)
+        self.tensioner.reset_members(members)
 
 
 # ----------------------------------------------------------------------------- episodes

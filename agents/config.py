@@ -89,6 +89,16 @@ class ValidationSettings:
 
 
 @dataclass(frozen=True)
+class ResidualSettings:
+    """Residual PPO (`agents.residual`): the env gets clip(b + scale * u, -1, 1), b the
+    tuned baseline's action, u PPO's; empty `baseline`: plain PPO."""
+
+    baseline: str = ""  # a baseline of the env id (e.g. "skyhook"), "": no residual
+    scale: float = 0.5  # env action units per unit PPO action, in (0, 2]
+    observe_baseline: bool = False  # PPO also sees b (appended to the observation)
+
+
+@dataclass(frozen=True)
 class AgentConfig:
     """One training-and-benchmark job."""
 
@@ -101,6 +111,7 @@ class AgentConfig:
     ppo: PPOSettings = field(default_factory=PPOSettings)
     benchmark: BenchmarkSettings = field(default_factory=BenchmarkSettings)
     validation: ValidationSettings = field(default_factory=ValidationSettings)
+    residual: ResidualSettings = field(default_factory=ResidualSettings)
     env: dict = field(default_factory=dict)  # EnvSettings overrides
     source: str = ""  # file the config was loaded from
 
@@ -110,7 +121,12 @@ class AgentConfig:
         return [b.first_seed + k for k in range(b.episodes)]
 
     def to_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        """The fields as a dict; `residual` only when set (plain PPO runs keep the hashes
+        they had before residual PPO existed)."""
+        out = dataclasses.asdict(self)
+        if not self.residual.baseline:
+            out.pop("residual")
+        return out
 
     def with_timesteps(self, total_timesteps: int) -> AgentConfig:
         return dataclasses.replace(self, total_timesteps=int(total_timesteps))
@@ -263,7 +279,23 @@ def validate(cfg: AgentConfig) -> None:
     for k, seed in enumerate(v.seeds):
         _within(seed, 0, MAX_SEED, s, f"validation.seeds[{k}]")
     env_spec(cfg)
+    _check_residual(cfg)
     _check_episode_length(cfg)
+
+
+def _check_residual(cfg: AgentConfig) -> None:
+    """The residual's baseline is one of the env id's (not passive); its scale in (0, 2]."""
+    r, s = cfg.residual, cfg.source or "config"
+    if not r.baseline:
+        return
+    from agents.policies import registry
+
+    key = cfg.env_id.split(":", 1)[-1]
+    names = [n.split("/", 1)[1] for n in registry() if n.startswith(key + "/")
+             and not n.endswith("/passive")]
+    _require(r.baseline in names, s, "residual.baseline",
+             f"must be a baseline of {key} ({', '.join(names)}), got {r.baseline!r}")
+    _within(r.scale, 0, 2, s, "residual.scale", lo_open=True)
 
 
 def _check_episode_length(cfg: AgentConfig) -> None:

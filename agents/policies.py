@@ -176,7 +176,8 @@ def trained_policy(path: str | Path):
 
 class TrainedPolicy:
     """A PPO model with the policy protocol: `env_id` from its sidecar (None if it has
-    none), memoryless `reset(n)`, and the model's deterministic actions."""
+    none), `reset(n)` (a residual model's baseline; a plain model has no memory), and the
+    model's deterministic actions."""
 
     def __init__(self, model):
         from agents import checkpoint
@@ -188,7 +189,7 @@ class TrainedPolicy:
             else env_id
 
     def reset(self, n: int = 1) -> None:
-        """No memory."""
+        self.model.reset(n)
 
     def __call__(self, obs):
         return self.model(obs)

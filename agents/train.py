@@ -126,13 +126,20 @@ class Progress:
 
 
 def make_training_env(config: AgentConfig, stats: Path | None = None):
-    """SB3 VecEnv: the batched floaters, episode statistics, optional VecNormalize (fresh, or
-    the statistics file `stats` of a resumed run)."""
+    """SB3 VecEnv: the batched floaters (behind the residual wrapper when the config has
+    one, `agents.residual`), episode statistics, optional VecNormalize (fresh, or the
+    statistics file `stats` of a resumed run)."""
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
     from tether_env.envs.sb3 import SB3VecEnv
 
-    venv = VecMonitor(SB3VecEnv(config.n_envs, settings=env_settings(config)))
+    venv = SB3VecEnv(config.n_envs, settings=env_settings(config))
+    spec = residual_spec(config)
+    if spec is not None:
+        from agents.residual import ResidualVecEnv
+
+        venv = ResidualVecEnv(venv, spec)
+    venv = VecMonitor(venv)
     if not config.ppo.normalize:
         return venv
     if stats is None:
@@ -141,6 +148,15 @@ def make_training_env(config: AgentConfig, stats: Path | None = None):
     norm.set_venv(venv)
     norm.training = True
     return norm
+
+
+def residual_spec(config: AgentConfig):
+    """The config's `agents.residual.ResidualSpec`, None for plain PPO."""
+    if not config.residual.baseline:
+        return None
+    from agents.residual import ResidualSpec
+
+    return ResidualSpec.for_config(config)
 
 
 class Curve:
@@ -158,6 +174,7 @@ class Curve:
         write_json(out / VALIDATION_INFO, {**self.set.describe(), "suite": v.suite,
                                            "baselines": self.baselines})
         self.path, self.columns = out / VALIDATION, COLUMNS
+        self.residual = residual_spec(config)
         prepare_log(self.path, timesteps, say, COLUMNS)
         self.rows = [dict(zip(COLUMNS, (int(r[0]), *map(float, r[1:])), strict=True))
                      for r in list(csv.reader(io.StringIO(read_text(self.path))))[1:]]
@@ -172,8 +189,12 @@ class Curve:
     def evaluate(self, model, timesteps: int) -> dict:
         from agents.validation import LivePolicy
 
-        result = {"timesteps": int(timesteps),
-                  **self.set.evaluate(LivePolicy(model, model.get_vec_normalize_env()))}
+        policy = LivePolicy(model, model.get_vec_normalize_env())
+        if self.residual is not None:
+            from agents.residual import ResidualPolicy
+
+            policy = ResidualPolicy(self.residual, policy)
+        result = {"timesteps": int(timesteps), **self.set.evaluate(policy)}
         self.rows = [r for r in self.rows if r["timesteps"] < timesteps] + [result]
         with open(self.path, "a", newline="") as file:
             csv.writer(file).writerow([result["timesteps"], *(
@@ -316,8 +337,9 @@ def _identity(config: AgentConfig) -> dict:
     keep = {k: v for k, v in cfg.items()
             if k not in ("total_timesteps", "checkpoint_every", "source", "benchmark",
                          "validation")}
+    spec = residual_spec(config)
     return {"env_id": config.env_id, "config_hash": checkpoint.training_hash(cfg),
-            "training_config": keep}
+            "training_config": keep, **({} if spec is None else {"residual": spec.to_dict()})}
 
 
 def prepare_log(path: Path, timesteps: int, progress: Callable[[str], None] | None,

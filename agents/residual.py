@@ -1,0 +1,172 @@
+"""Residual PPO ("residual RL"): PPO learns a correction to a tuned baseline's command.
+
+The env receives a = clip(b + scale * clip(u, -1, 1), -1, 1): b the baseline's action on the
+raw observation, u PPO's action, both in the env's action units ([-1, 1]; damper -1 -> c = 0,
++1 -> c_max), so u = 0 leaves the baseline's own command and PPO starts from the baseline.
+With `observe_baseline`, PPO's observation is the env's with b appended (one value per action
+dimension, in [-1, 1]).
+
+`ResidualSpec` is what a trained model needs to be run again without the config: the
+baseline's registry name, its parameters (tuned gains and the env's observation channels,
+control_dt and pitch_scale, so a later `agents/gains.json` does not change it), the scale and
+whether b is observed; training saves it in the model's sidecar (`agents.checkpoint`).
+`ResidualVecEnv` is the SB3 wrapper training runs; `ResidualPolicy` the same composition at
+evaluation, around the model's deterministic actions.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from gymnasium import spaces
+from stable_baselines3.common.vec_env import VecEnvWrapper
+
+from tether_env.errors import TetherEnvError
+
+ENV_KEYWORDS = ("observations", "control_dt", "pitch_scale")  # taken from the env settings
+
+
+@dataclass(frozen=True)
+class ResidualSpec:
+    """The composite's definition (module docstring)."""
+
+    baseline: str  # registry name, "<env_id>/<baseline>"
+    params: dict  # the baseline's parameters (JSON values; observations as a list)
+    scale: float  # env action units per unit PPO action
+    observe_baseline: bool
+
+    @classmethod
+    def for_config(cls, config) -> ResidualSpec | None:
+        """The spec of an AgentConfig (None without a residual): its baseline as
+        `load_policy` builds it on the config's env settings."""
+        from agents.config import env_settings
+        from agents.policies import load_policy
+
+        r = config.residual
+        if not r.baseline:
+            return None
+        name = f"{config.env_id.split(':', 1)[-1]}/{r.baseline}"
+        base = load_policy(name, env_settings(config))
+        scalar = (bool, int, float, str, type(None))
+        params = {f.name: getattr(base, f.name) for f in dataclasses.fields(base)
+                  if f.init and f.name != "env_id"}
+        params["observations"] = list(params["observations"])
+        bad = [k for k, v in params.items() if k != "observations" and
+               not isinstance(v, scalar)]
+        if bad:
+            raise TetherEnvError(f"residual.baseline {r.baseline!r}: its parameters "
+                                 f"{', '.join(bad)} are not plain values; residual PPO needs "
+                                 f"a single-law baseline")
+        return cls(name, params, float(r.scale), bool(r.observe_baseline))
+
+    @classmethod
+    def from_dict(cls, data, where: str) -> ResidualSpec:
+        """The spec saved in a sidecar (`where`: its path, for messages)."""
+        ok = isinstance(data, dict) and isinstance(data.get("baseline"), str) and \
+            isinstance(data.get("params"), dict) and \
+            isinstance(data.get("scale"), (int, float)) and \
+            not isinstance(data.get("scale"), bool) and \
+            isinstance(data.get("observe_baseline"), bool)
+        if not ok:
+            raise TetherEnvError(f"{where}: 'residual' must be an object with baseline (str), "
+                                 f"params (object), scale (number), observe_baseline (bool)")
+        if not 0 < data["scale"] <= 2:
+            raise TetherEnvError(f"{where}: residual scale must lie in (0, 2], got "
+                                 f"{data['scale']!r}")
+        return cls(data["baseline"], dict(data["params"]), float(data["scale"]),
+                   data["observe_baseline"])
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    def build_baseline(self):
+        """A fresh baseline with the saved parameters."""
+        from agents.policies import load_policy
+
+        params = {**self.params, "observations": tuple(self.params["observations"])}
+        try:
+            return load_policy(self.baseline, **params)
+        except ValueError as exc:
+            raise TetherEnvError(f"residual baseline: {exc}") from None
+
+    def observed(self, obs: np.ndarray, base: np.ndarray) -> np.ndarray:
+        """PPO's observation (n, d [+ k]) of env observations (n, d) with the baseline's
+        actions (n, k)."""
+        if not self.observe_baseline:
+            return obs
+        return np.concatenate([obs, base], axis=1).astype(np.float32)
+
+    def compose(self, base: np.ndarray, correction: np.ndarray) -> np.ndarray:
+        """The env's action: clip(b + scale * clip(u, -1, 1), -1, 1), float32."""
+        u = np.clip(np.asarray(correction, np.float64), -1.0, 1.0)
+        return np.clip(np.asarray(base, np.float64) + self.scale * u, -1.0,
+                       1.0).astype(np.float32)
+
+
+class ResidualVecEnv(VecEnvWrapper):
+    """The SB3 VecEnv `venv` seen through the residual: actions are PPO's corrections; the
+    baseline runs on the raw observations, reset for all members at `reset()` and for each
+    member whose episode ends (the wrapped env resets it in the same step). With
+    `observe_baseline` the observations, terminal ones included, carry b."""
+
+    def __init__(self, venv, spec: ResidualSpec):
+        # not `spec`: SB3 VecEnvs have a gymnasium `spec` attribute
+        self.residual, self.baseline = spec, spec.build_baseline()
+        space = venv.observation_space
+        if spec.observe_baseline:
+            k = venv.action_space.shape[0]
+            space = spaces.Box(np.concatenate([space.low, -np.ones(k, np.float32)]),
+                               np.concatenate([space.high, np.ones(k, np.float32)]),
+                               dtype=np.float32)
+        super().__init__(venv, observation_space=space)
+        self._base: np.ndarray | None = None
+
+    def reset(self) -> np.ndarray:
+        obs = self.venv.reset()
+        self.baseline.reset(self.num_envs)
+        self._base = self.baseline(obs)
+        return self.residual.observed(obs, self._base)
+
+    def step_async(self, actions: np.ndarray) -> None:
+        if self._base is None:
+            raise RuntimeError("ResidualVecEnv: step_async() before reset()")
+        self.venv.step_async(self.residual.compose(self._base, actions))
+
+    def step_wait(self):
+        obs, rewards, dones, infos = self.venv.step_wait()
+        done = np.flatnonzero(dones)
+        if done.size and self.residual.observe_baseline:
+            # b at the terminal observations, from a copy that continues the old episodes
+            ending = np.array(obs)
+            for i in done:
+                ending[i] = infos[i]["terminal_observation"]
+            last = copy.deepcopy(self.baseline)(ending)
+            for i in done:
+                infos[i]["terminal_observation"] = self.residual.observed(
+                    ending[i:i + 1], last[i:i + 1])[0]
+        if done.size:
+            self.baseline.reset_members(done)
+        self._base = self.baseline(obs)
+        return self.residual.observed(obs, self._base), rewards, dones, infos
+
+
+class ResidualPolicy:
+    """The composite as a batch policy: the baseline on the observations, `correction`
+    (PPO's deterministic actions on PPO's observation) scaled on top (`ResidualSpec`)."""
+
+    def __init__(self, spec: ResidualSpec, correction: Callable[[np.ndarray], np.ndarray]):
+        self.spec, self.correction = spec, correction
+        self.baseline = spec.build_baseline()
+
+    def reset(self, n: int = 1) -> None:
+        self.baseline.reset(n)
+
+    def __call__(self, obs) -> np.ndarray:
+        x = np.asarray(obs, np.float32).reshape(-1, np.shape(obs)[-1])
+        base = self.baseline(x)
+        action = self.spec.compose(base, self.correction(self.spec.observed(x, base)))
+        return action if np.ndim(obs) == 2 else action[0]

@@ -1,0 +1,245 @@
+"""Residual PPO (agents.residual): the wrapper, per-member baseline resets, the loaded
+composite and the config option."""
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from agents.config import load_config
+from agents.policies import load_policy, registry
+from tether_env.envs.settings import OBSERVATIONS
+from tether_env.errors import ConfigError
+
+pytest.importorskip("stable_baselines3")
+
+ALL_LAWS = sorted(n for n in registry() if n.startswith("TLSPARDamperTensioner-v1/"))
+
+
+def _observations(steps: int, n: int, seed: int) -> np.ndarray:
+    """(steps, n, channels) smooth random observations (a few sinusoids and noise)."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(steps)[:, None, None] * 0.05
+    w = rng.uniform(2.0, 7.0, (1, n, len(OBSERVATIONS)))
+    phase = rng.uniform(0, 2 * np.pi, (1, n, len(OBSERVATIONS)))
+    return (0.5 * np.sin(w * t + phase) + 0.05 * rng.standard_normal(
+        (steps, n, len(OBSERVATIONS)))).astype(np.float32)
+
+
+@pytest.mark.parametrize("name", ALL_LAWS)
+@pytest.mark.parametrize("as_mask", [False, True])
+def test_reset_members_restarts_only_those_members(name, as_mask):
+    """Batched with one member restarted = each member run alone (the restarted one by a
+    fresh policy from the restart on)."""
+    obs = _observations(60, 3, seed=len(name))
+    cut = 25
+    batch = load_policy(name)
+    batch.reset(3)
+    got = [batch(obs[k]) for k in range(cut)]
+    batch.reset_members(np.array([False, True, False]) if as_mask else [1])
+    got = np.array(got + [batch(obs[k]) for k in range(cut, len(obs))])
+    for i in range(3):
+        alone = load_policy(name)
+        alone.reset(1)
+        start = cut if i == 1 else 0
+        ref = np.array([alone(obs[k, i:i + 1])[0] for k in range(start, len(obs))])
+        np.testing.assert_array_equal(got[start:, i], ref)
+
+
+def _residual_settings(scale=0.5, observe=False) -> dict:
+    return {"baseline": "skyhook", "scale": scale, "observe_baseline": observe}
+
+
+def _config_dict(residual: dict, **extra) -> dict:
+    return {"env_id": "tether_env:TLSPARDamper-v1",
+            "env": {"episode_duration": 1.0, "initial_pitch": 0.05,
+                    "sea": {"kind": "regular", "omega_ratio": [1.9, 2.1],
+                            "amplitude": [0.03, 0.07]}},
+            "n_envs": 3, "total_timesteps": 96, "seed": 3, "checkpoint_every": 10_000,
+            "ppo": {"n_steps": 16, "batch_size": 48, "n_epochs": 1, "net_arch": [8, 8],
+                    "log_std_init": -1.5},
+            "validation": {"evaluations": 0}, "residual": residual, **extra}
+
+
+def _config(tmp_path, residual: dict):
+    path = tmp_path / "residual.yaml"
+    path.write_text(yaml.safe_dump(_config_dict(residual)))
+    return load_config(path)
+
+
+@pytest.mark.parametrize("observe", [False, True])
+def test_wrapper_at_zero_correction_is_the_baseline(tmp_path, observe):
+    """Zero PPO actions through the wrapper give the trajectories of the baseline run on
+    the plain env (two autoresets included: 20-step episodes, 50 steps)."""
+    from agents.config import env_settings
+    from agents.residual import ResidualSpec, ResidualVecEnv
+    from tether_env.envs.sb3 import SB3VecEnv
+
+    cfg = _config(tmp_path, _residual_settings(observe=observe))
+    spec = ResidualSpec.for_config(cfg)
+    settings = env_settings(cfg)
+    wrapped = ResidualVecEnv(SB3VecEnv(3, settings=settings), spec)
+    plain = SB3VecEnv(3, settings=settings)
+    baseline = load_policy("TLSPARDamper-v1/skyhook", settings)
+    wrapped.seed(40)
+    plain.seed(40)
+    obs_w, obs_p = wrapped.reset(), plain.reset()
+    baseline.reset(3)
+    ends = 0
+    for _ in range(50):
+        action = baseline(obs_p)
+        if observe:
+            np.testing.assert_array_equal(obs_w[:, -1:], action)
+        np.testing.assert_array_equal(obs_w[:, :obs_p.shape[1]], obs_p)
+        obs_w, r_w, d_w, _ = wrapped.step(np.zeros((3, 1), np.float32))
+        obs_p, r_p, d_p, _ = plain.step(action)
+        np.testing.assert_array_equal(r_w, r_p)
+        np.testing.assert_array_equal(d_w, d_p)
+        if d_p.any():
+            assert d_p.all()  # one time limit for all members
+            baseline.reset(3)
+            ends += 1
+    assert ends == 2
+
+
+class Scripted:
+    """A stand-in SB3 VecEnv: given observations; member `ends_member` ends at `ends_at`."""
+
+    def __init__(self, obs: np.ndarray, ends_member: int, ends_at: int):
+        from gymnasium import spaces
+        from stable_baselines3.common.vec_env.base_vec_env import VecEnv
+
+        class Env(VecEnv):
+            def __init__(inner):
+                super().__init__(obs.shape[1], spaces.Box(-9, 9, (obs.shape[2],), np.float32),
+                                 spaces.Box(-1, 1, (1,), np.float32))
+                inner.k, inner.sent = 0, []
+
+            def reset(inner):
+                inner.k = 0
+                return obs[0].copy()
+
+            def step_async(inner, actions):
+                inner.sent.append(np.array(actions))
+
+            def step_wait(inner):
+                inner.k += 1
+                done = np.zeros(obs.shape[1], bool)
+                done[ends_member] = inner.k == ends_at
+                infos = [{} for _ in range(obs.shape[1])]
+                if done.any():
+                    infos[ends_member]["terminal_observation"] = obs[inner.k, ends_member]
+                return obs[inner.k].copy(), np.zeros(obs.shape[1], np.float32), done, infos
+
+            def close(inner): ...
+            def get_attr(inner, *a, **k): return [None] * obs.shape[1]
+            def set_attr(inner, *a, **k): ...
+            def env_method(inner, *a, **k): return [None] * obs.shape[1]
+            def env_is_wrapped(inner, *a, **k): return [False] * obs.shape[1]
+
+        self.env = Env()
+
+
+def test_wrapper_resets_the_baseline_of_the_member_whose_episode_ends(tmp_path):
+    """Member 1 ends at step 12 (the others carry on): the env then gets, for member 1, a
+    fresh baseline's actions from its new first observation; for the others, those of a
+    baseline that never restarted. (Here the new first observation is the scripted next
+    one, standing in for the reset member's.)"""
+    from agents.residual import ResidualSpec, ResidualVecEnv
+
+    spec = ResidualSpec.for_config(_config(tmp_path, _residual_settings(observe=True)))
+    obs = _observations(40, 3, seed=9)
+    fake = Scripted(obs, ends_member=1, ends_at=12).env
+    wrapped = ResidualVecEnv(fake, spec)
+    first = wrapped.reset()
+    seen = [first]
+    for _ in range(len(obs) - 1):
+        seen.append(wrapped.step(np.zeros((3, 1), np.float32))[0])
+    sent = np.array(fake.sent)[:, :, 0]  # (steps, members) the env received
+    for i in range(3):
+        alone = load_policy("TLSPARDamper-v1/skyhook")
+        alone.reset(1)
+        start = 12 if i == 1 else 0
+        ref = np.array([alone(obs[k, i:i + 1])[0, 0] for k in range(start, len(obs) - 1)])
+        np.testing.assert_array_equal(sent[start:, i], ref)
+        np.testing.assert_array_equal(np.array(seen)[start:-1, i, -1], ref)
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    from agents.train import train
+
+    out = tmp_path_factory.mktemp("residual_run")
+    path = out / "cfg.yaml"
+    path.write_text(yaml.safe_dump(_config_dict(_residual_settings(scale=0.7,
+                                                                   observe=True))))
+    train(load_config(path), out / "run")
+    return out / "run"
+
+
+def test_loaded_composite_is_baseline_plus_scaled_model_action(trained):
+    """load_policy(model.zip) = clip(skyhook + 0.7 * the model's deterministic action on
+    the normalised observation with the skyhook's action appended), step after step."""
+    import pickle
+
+    from stable_baselines3 import PPO
+
+    from agents.config import env_settings
+    from tether_env.envs.sb3 import SB3VecEnv
+
+    sidecar = json.loads((trained / "model.json").read_text())
+    assert sidecar["residual"]["baseline"] == "TLSPARDamper-v1/skyhook"
+    model = PPO.load(trained / "model.zip", device="cpu")
+    with open(trained / "vecnormalize.pkl", "rb") as f:
+        norm = pickle.load(f)  # noqa: S301 (written by this test)
+    cfg = load_config(trained.parent / "cfg.yaml")
+    policy = load_policy(str(trained / "model.zip"))
+    baseline = load_policy("TLSPARDamper-v1/skyhook", env_settings(cfg))
+    env = SB3VecEnv(3, settings=env_settings(cfg))
+    env.seed(5)
+    obs = env.reset()
+    policy.reset(3)
+    baseline.reset(3)
+    moved = 0.0
+    for _ in range(15):
+        b = baseline(obs)
+        x = norm.normalize_obs(np.concatenate([obs, b], axis=1)).astype(np.float32)
+        u = np.clip(model.predict(x, deterministic=True)[0], -1, 1)
+        expected = np.clip(b + 0.7 * u, -1, 1).astype(np.float32)
+        got = policy(obs)
+        np.testing.assert_array_equal(got, expected)
+        moved = max(moved, float(np.max(np.abs(got - b))))
+        obs = env.step(got)[0]
+    assert moved > 0  # the model's correction is not nil: the check sees the model
+    assert policy.identity()["residual"]["scale"] == 0.7
+    policy.check_spaces(len(OBSERVATIONS), 1)  # the env's 11 channels, not the model's 12
+
+
+def test_initial_correction_is_near_zero(tmp_path):
+    """A fresh residual model's mean action is ~0 (SB3 initialises the action layer with
+    gain 0.01), so training starts at the baseline."""
+    from agents.train import build_model, make_training_env
+
+    cfg = _config(tmp_path, _residual_settings())
+    venv = make_training_env(cfg)
+    model = build_model(cfg, venv)
+    obs = venv.reset()
+    u = model.predict(obs, deterministic=True)[0]
+    assert np.max(np.abs(u)) < 0.05
+    venv.close()
+
+
+def test_config_residual_option(tmp_path):
+    plain = _config_dict(_residual_settings())
+    plain.pop("residual")
+    path = tmp_path / "plain.yaml"
+    path.write_text(yaml.safe_dump(plain))
+    assert "residual" not in load_config(path).to_dict()  # plain runs keep their hash
+    for bad, key in (({"baseline": "passive"}, "residual.baseline"),
+                     ({"baseline": "detuning"}, "residual.baseline"),
+                     ({"baseline": "skyhook", "scale": 0.0}, "residual.scale"),
+                     ({"baseline": "skyhook", "scale": 2.5}, "residual.scale")):
+        path.write_text(yaml.safe_dump(_config_dict(bad)))
+        with pytest.raises(ConfigError, match=key):
+            load_config(path)
