@@ -3,13 +3,14 @@
 NAME is "<env_id>/<baseline>" (e.g. "SPMDamper-v1/skyhook"; a "tether_env:" prefix on the
 id is accepted) for a built-in baseline (`agents.baselines`), or a path to a saved SB3 PPO
 model `.zip` (loaded with its same-step statistics beside it, `agents.ppo_policy`; loading
-runs pickle: trusted files only). No trained policy is shipped yet, so every listed policy is
-a baseline. Every env id has `passive` and at least two baselines besides it: the damper ids
-constant, constant_half, skyhook, pitch_scheduled; the tensioner ids detuning,
-tension_regulation, anti_pumping; the both-actuator ids all of those (each leaving the other
-actuator passive) and the combinations skyhook_detuning and skyhook_anti_pumping. The
-tunable baselines take their gains from `agents/gains.json` (written by `tether-agents tune
---out`, `agents.tuning`); constant and constant_half are fixed references.
+runs pickle: trusted files only; a residual model, `agents.residual`, runs as the tuned
+baseline plus its scaled correction, as trained). No trained policy is shipped yet, so every
+listed policy is a baseline. Every env id has `passive` and at least two baselines besides
+it: the damper ids constant, constant_half, skyhook, pitch_scheduled; the tensioner ids
+detuning, tension_regulation, anti_pumping; the both-actuator ids all of those (each leaving
+the other actuator passive) and the combinations skyhook_detuning and skyhook_anti_pumping.
+The tunable baselines take their gains from `agents/gains.json` (written by `tether-agents
+tune --out`, `agents.tuning`); constant and constant_half are fixed references.
 """
 
 from __future__ import annotations

@@ -1,5 +1,6 @@
-# The main job (`tether-agents run tlspar_damper --out DIR`): PPO from scratch on the TLSPAR
-# spar's semi-active keel damper, benchmarked on the `quick` suite's TLSPAR cells beside the
+# The main job (`tether-agents run tlspar_damper --out DIR`): residual PPO on the TLSPAR
+# spar's semi-active keel damper (a correction learned from scratch on top of the tuned
+# skyhook, `residual` below), benchmarked on the `quick` suite's TLSPAR cells beside the
 # tuned damper baselines, with a validation learning curve.
 # Flagship id: best tuned baseline's score on the validation cells (quick's regular tongue
 # cells, seeds 7001-7002; lower is better, passive 1): SPMDamper 0.013 (skyhook),
@@ -32,29 +33,44 @@ env:                       # EnvSettings overrides (the env's defaults otherwise
   # constant_half-like policy (score 0.242 after 2 M steps).
   reward: subharmonic
   action_cost: 0.01        # per step, times the energy over a fully-on damper's at
-                           # pitch_scale. Validation score after 300k steps (one seed, gamma
-                           # 0.995, learning rate 3e-4): 0.26 at 0.01, 0.31 at 0.03, 0.38
-                           # at 0.05 (about the score's own weight); initial policy 0.24
+                           # pitch_scale. Plain PPO's validation score after 300k steps (one
+                           # seed, gamma 0.995, learning rate 3e-4): 0.26 at 0.01, 0.31 at
+                           # 0.03, 0.38 at 0.05 (about the score's own weight); initial
+                           # policy 0.24 (residual PPO kept 0.01, not varied)
+# Residual PPO (agents/residual.py): the env gets clip(skyhook + 0.5 u, -1, 1), u PPO's
+# action, the skyhook with its tuned gains (agents/gains.json, saved with the model); at u = 0
+# it is the tuned skyhook, so training starts at its score. Plain PPO from scratch reached
+# 0.19-0.23 on the validation cells after 500k steps (skyhook 0.038). Validation score
+# (one seed each, 0 / 100k / 200k steps): scale 0.5, lr 3e-4, log_std -2: 0.0374, 0.0343,
+# 0.0328; scale 0.25, lr 3e-4, log_std -1.5: 0.0372, 0.0382, 0.0356; scale 0.5, lr 1e-3,
+# log_std -1.5: 0.0374, 0.0360, 0.0340 (0.0367 at 300k); scale 1 with the skyhook's action
+# observed, lr 1e-3: 0.0373, 0.0362, 0.0410 (0.0390 at 300k). Caveat: the skyhook's level
+# was tuned on a coarse grid (0.1-1, 5 points); level 0.9 scores 0.032 on the same
+# validation cells, about what the residual reaches.
+residual:
+  baseline: skyhook
+  scale: 0.5               # env action units per unit PPO action: c moves by up to c_max / 4
+  observe_baseline: false  # PPO sees the env's observations only
 n_envs: 16
-total_timesteps: 500000    # 259-341 s of training in the main job (1,480-1,950 steps/s on
-                           # 2 cores shared with other jobs)
+total_timesteps: 500000    # 228 s of training in the main job (2,200 steps/s on 2 cores
+                           # shared with other jobs; 255 s for the whole job)
 seed: 0
 torch_threads: 1           # one torch thread: reproducible on CPU
 checkpoint_every: 250000
 ppo:
-  learning_rate: 1.0e-3    # 3e-4: 0.26 after 300k steps against 0.19 (one seed each)
+  learning_rate: 3.0e-4    # residual: 0.0328 after 200k steps against 0.0340 at 1e-3
   n_steps: 256             # 4096 steps per rollout
   batch_size: 1024
   n_epochs: 5
-  gamma: 0.995             # ~10 s horizon at 0.05 s per step (0.99: 0.29 against 0.26
-                           # after 300k steps): the sub-harmonic grows over tens of seconds
+  gamma: 0.995             # ~10 s horizon at 0.05 s per step (plain PPO, 0.99: 0.29 against
+                           # 0.26 after 300k steps): the sub-harmonic grows over tens of seconds
   gae_lambda: 0.95
   clip_range: 0.2
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
   net_arch: [64, 64]
-  log_std_init: -1.0
+  log_std_init: -2.0       # std 0.14 x scale 0.5: exploration of +-0.07 in the action
   normalize: true
 validation:                # the learning curve (agents/validation.py)
   suite: quick             # its regular-wave tongue cells of the TLSPAR floater

@@ -29,7 +29,9 @@ default: &ppo
     log_std_init: -1.0
 
 SPMDamper-v1: *ppo
-TLSPARDamper-v1:             # the main job's config (agents/configs/tlspar_damper.yaml)
+TLSPARDamper-v1:             # the main job's config (agents/configs/tlspar_damper.yaml), but
+                             # plain PPO: rl-zoo3 does not run the main job's residual
+                             # wrapper (agents/residual.py), so it trains from zero action
   <<: *ppo
   n_timesteps: !!float 5e5
   env_kwargs:
@@ -44,9 +46,12 @@ TLSPARDamper-v1:             # the main job's config (agents/configs/tlspar_damp
     initial_pitch: 0.01
     reward: subharmonic
     action_cost: 0.01
-  learning_rate: !!float 1e-3
+  learning_rate: !!float 3e-4
   n_steps: 256               # 4096 steps per rollout
   n_epochs: 5
+  policy_kwargs:
+    net_arch: [64, 64]
+    log_std_init: -2.0
 SPMTensioner-v1: *ppo
 SPMDamperTensioner-v1: *ppo
 TLSPARTensioner-v1: *ppo
