@@ -3,13 +3,14 @@
 NAME is "<env_id>/<baseline>" (e.g. "SPMDamper-v1/skyhook"; a "tether_env:" prefix on the
 id is accepted) for a built-in baseline (`agents.baselines`), or a path to a saved SB3 PPO
 model `.zip` (loaded with its same-step statistics beside it, `agents.ppo_policy`; loading
-runs pickle: trusted files only). No trained policy is shipped yet, so every listed policy is
-a baseline. Every env id has `passive` and at least two baselines besides it: the damper ids
-constant, constant_half, skyhook, pitch_scheduled; the tensioner ids detuning,
-tension_regulation, anti_pumping; the both-actuator ids all of those (each leaving the other
-actuator passive) and the combinations skyhook_detuning and skyhook_anti_pumping. The
-tunable baselines take their gains from `agents/gains.json` (written by `tether-agents tune
---out`, `agents.tuning`); constant and constant_half are fixed references.
+runs pickle: trusted files only; a residual model, `agents.residual`, runs as the tuned
+baseline plus its scaled correction, as trained). No trained policy is shipped yet, so every
+listed policy is a baseline. Every env id has `passive` and at least two baselines besides
+it: the damper ids constant, constant_half, skyhook, pitch_scheduled; the tensioner ids
+detuning, tension_regulation, anti_pumping; the both-actuator ids all of those (each leaving
+the other actuator passive) and the combinations skyhook_detuning and skyhook_anti_pumping.
+The tunable baselines take their gains from `agents/gains.json` (written by `tether-agents
+tune --out`, `agents.tuning`); constant and constant_half are fixed references.
 """
 
 from __future__ import annotations
@@ -176,7 +177,8 @@ def trained_policy(path: str | Path):
 
 class TrainedPolicy:
     """A PPO model with the policy protocol: `env_id` from its sidecar (None if it has
-    none), memoryless `reset(n)`, and the model's deterministic actions."""
+    none), `reset(n)` (a residual model's baseline; a plain model has no memory), and the
+    model's deterministic actions."""
 
     def __init__(self, model):
         from agents import checkpoint
@@ -188,7 +190,7 @@ class TrainedPolicy:
             else env_id
 
     def reset(self, n: int = 1) -> None:
-        """No memory."""
+        self.model.reset(n)
 
     def __call__(self, obs):
         return self.model(obs)
