@@ -24,7 +24,7 @@ with the gains the tuning search (`agents.tuning`, `tether-agents tune`) shipped
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -426,11 +426,11 @@ class Detuning(Baseline):
     slew: float = 0.1
     pretension: float | None = None
     actuator = "tensioner"
-    table: TongueTable | None = field(init=False, repr=False, compare=False, default=None)
 
-    def __post_init__(self):
-        super().__post_init__()
-        self.table = detuning_table(self.floater)
+    @property
+    def table(self) -> TongueTable:
+        """The floater's `TongueTable`, built (or read from the disk cache) at first use."""
+        return detuning_table(self.floater)
 
     def needs(self):
         return ("pitch", "pitch_rate", "tension", "stroke", "elevation", "elevation_rate")
@@ -581,16 +581,43 @@ def detuning_table(floater: str) -> TongueTable:
     """The `TongueTable` of a floater, computed once per floater (and machine:
     `agents.disk_cache`; the first build takes 13-16 s per floater on this machine)."""
     from agents.disk_cache import cached_arrays
-    from tether_env.config.floater import load_floater
 
     tensions, w1s, omegas, crit, slack = cached_arrays(
-        "tongue_map", repr(load_floater(floater)), lambda: _tongue_map(floater))
+        "tongue_map", _tongue_map_key(floater), lambda: _tongue_map(floater))
     p = plant(floater)
     half = OFFSETS // 2
     return TongueTable(tensions=tensions, omegas=omegas,
                        critical=np.where(np.isfinite(crit), crit, np.inf), slack=slack,
                        distance=np.abs(omegas[None, :] / (2.0 * w1s[:, None]) - 1.0),
                        strokes=np.arange(-half, half + 1) * p.s_max / half)
+
+
+def _tongue_map_key(floater: str) -> str:
+    from tether_env.config.floater import load_floater
+
+    return repr(load_floater(floater))
+
+
+def prefetch_detuning_tables(floaters) -> object | None:
+    """Start building the tongue maps of `floaters` that the disk cache lacks in a
+    background process (they take 13-16 s each while the caller compiles and runs other
+    work); returns the process (join it before the tables are used) or None."""
+    import multiprocessing
+
+    from agents.disk_cache import is_cached
+
+    missing = sorted(f for f in set(floaters) if not is_cached("tongue_map", _tongue_map_key(f)))
+    if not missing:
+        return None
+    process = multiprocessing.get_context("spawn").Process(
+        target=_build_tables, args=(missing,), daemon=True)
+    process.start()
+    return process
+
+
+def _build_tables(floaters: list[str]) -> None:
+    for floater in floaters:
+        detuning_table(floater)
 
 
 def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarray,

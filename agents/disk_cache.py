@@ -48,13 +48,27 @@ def code_digest() -> str:
     return h.hexdigest()
 
 
-def cached_arrays(name: str, key: str, compute: Callable[[], tuple]) -> tuple:
-    """compute() (a tuple of arrays), or the stored result of the same name, key and code."""
+def _entry(name: str, key: str) -> Path | None:
+    """The entry's file (None when the cache is disabled)."""
     folder = cache_dir()
     if folder is None:
-        return compute()
+        return None
     digest = hashlib.sha256(f"{name}\n{key}\n{code_digest()}".encode()).hexdigest()[:32]
-    path = folder / f"{name}-{digest}.npz"
+    return folder / f"{name}-{digest}.npz"
+
+
+def is_cached(name: str, key: str) -> bool:
+    """Whether an entry of this name, key and code is stored (False when disabled)."""
+    path = _entry(name, key)
+    return path is not None and path.is_file()
+
+
+def cached_arrays(name: str, key: str, compute: Callable[[], tuple]) -> tuple:
+    """compute() (a tuple of arrays), or the stored result of the same name, key and code."""
+    path = _entry(name, key)
+    if path is None:
+        return compute()
+    folder = path.parent
     try:
         with np.load(path) as stored:
             return tuple(stored[f"a{i}"] for i in range(len(stored.files)))

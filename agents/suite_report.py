@@ -266,9 +266,10 @@ def cases_section(payload: dict) -> list[str]:
     return lines + [""]
 
 
-def write_suite_report(folder: str | Path) -> dict:
+def write_suite_report(folder: str | Path, workers: int | None = None) -> dict:
     """Write DIR/report.md and DIR/figures/*.png for a suite results folder; returns
-    {"report": path, "figures": [paths]}."""
+    {"report": path, "figures": [paths]}. The figures are drawn on `workers` processes
+    (`agents.plots.suite.draw_all`; 1: in this process)."""
     from agents.plots import suite as plots
 
     folder = Path(folder)
@@ -307,24 +308,32 @@ def write_suite_report(folder: str | Path) -> dict:
         lines.append(f"- no {SERIES} in the folder: the pitch spectra and time series are "
                      f"skipped")
     lines.append("")
+    env_cases = {env_id: [cases[c] for c in {r["case"] for rows in policies.values()
+                                             for r in rows} if c in cases]
+                 for env_id, policies in envs.items()}
+    by_floater = plots.series_by_floater(series, cases) if series is not None else {}
+    jobs = {}  # (section, index) -> (plot function, its arguments)
     for env_id, policies in envs.items():
-        floater_cases = [cases[c] for c in {r["case"] for rows in policies.values()
-                                            for r in rows} if c in cases]
-        made = [plots.heatmaps(env_id, policies, floater_cases, sweeps, fig_dir),
-                plots.pareto(env_id, policies, sweeps, fig_dir)]
-        made = [m for m in made if m is not None]
+        jobs["env", env_id, 0] = ("heatmaps", (env_id, policies, env_cases[env_id], sweeps,
+                                               fig_dir))
+        jobs["env", env_id, 1] = ("pareto", (env_id, policies, sweeps, fig_dir))
+    for floater, entries in by_floater.items():
+        jobs["series", floater, 0] = ("spectra", (floater, entries, cases, fig_dir))
+        jobs["series", floater, 1] = ("time_series", (floater, entries, fig_dir))
+    drawn = plots.draw_all(jobs, workers)
+    for env_id, policies in envs.items():
+        made = [m for m in (drawn["env", env_id, 0], drawn["env", env_id, 1]) if m is not None]
         figures += made
         section = env_section(env_id, policies, sweeps, payload.get("failed"),
                               [f"{FIGURES}/{m.name}" for m in made])
-        if not any(c.get("omega_ratio") is not None for c in floater_cases):
+        if not any(c.get("omega_ratio") is not None for c in env_cases[env_id]):
             section.insert(2, f"No grid cells for {env_id}: no heat map.\n")
         lines += section
     if series is not None:
         lines.append("## Pitch spectra and time series (the series cell of each floater)")
         lines.append("")
-        for floater, entries in plots.series_by_floater(series, cases).items():
-            made = [plots.spectra(floater, entries, cases, fig_dir)]
-            made += plots.time_series(floater, entries, fig_dir)
+        for floater in by_floater:
+            made = [drawn["series", floater, 0], *drawn["series", floater, 1]]
             made = [m for m in made if m is not None]
             figures += made
             lines += [f"![{m.stem}]({FIGURES}/{m.name})" for m in made] + [""]

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from agents import score as S
+from agents.baselines import Combined, Detuning, prefetch_detuning_tables
 from agents.benchmark import (
     RESULTS,
     content_hash,
@@ -261,6 +262,11 @@ class SuiteRun:
             write_json(self.series_path, {"series": series}, indent=None)
             self.series_changed, self.series_written = False, keys
 
+    def missing(self, spec: PolicySpec) -> bool:
+        """Whether some cell of `spec` is still to run."""
+        return any((spec.name, case.name, seed) not in self.cells
+                   for case in self._cases(spec) for seed in self.suite.seeds)
+
     def rows(self) -> list[dict]:
         from agents.baselines import plant
 
@@ -288,6 +294,17 @@ class SuiteRun:
             if floater not in best or e["subharmonic_pitch"] > best[floater][0]:
                 best[floater] = (e["subharmonic_pitch"], (case, seed))
         return {f: cell for f, (_, cell) in best.items()}
+
+
+def _detuning_floaters(policies) -> set[str]:
+    """Floaters whose detuning table the policies (or their parts) use."""
+    out = set()
+    for policy in policies:
+        for law in (policy.damper, policy.tensioner) if isinstance(policy, Combined) \
+                else (policy,):
+            if isinstance(law, Detuning):
+                out.add(law.floater)
+    return out
 
 
 def _description(spec: PolicySpec, policy) -> str:
@@ -341,9 +358,13 @@ def run_suite(suite: Suite, out_dir, policies: list[str] | None = None, workers:
     if reused:
         say(f"benchmark: {reused} finished cell(s) reused from {run.path}")
     t0 = time.perf_counter()
+    tables = prefetch_detuning_tables(_detuning_floaters(
+        run.policies[s.name] for s in others if run.missing(s)))
     for phase, specs in (("passive", passive), ("policies", None)):
         if specs is None:  # the series cells are known once the passive runs are in
             specs = others + passive
+            if tables is not None:  # built beside the passive runs; else built here
+                tables.join()
         tasks = run.tasks(specs, run.series_cells() if phase == "policies" else {},
                           keep_max=phase == "passive")
         say(f"benchmark: {suite.name}: {phase}: {len(tasks)} batch(es), "

@@ -147,7 +147,7 @@ def test_heat_map_cells_show_the_rows_seed_means(tmp_path, monkeypatch):
                                 for ax in fig.axes if ax.get_title()}
         return save(fig, path, **kw)
     monkeypatch.setattr(plots, "save_figure", keep)
-    write_suite_report(folder)
+    write_suite_report(folder, workers=1)  # drawn here, where the patch applies
     payload = json.loads((folder / "benchmark.json").read_text())
     grid = {c["name"] for c in payload["cases"] if c.get("omega_ratio") is not None}
     panels = drawn["heatmap_SPMDamper-v1.png"]
@@ -161,3 +161,16 @@ def test_heat_map_cells_show_the_rows_seed_means(tmp_path, monkeypatch):
             mark = "" if len(red) == len(rows) else "*"
             expected.append(f"{np.mean(red):.3f}{mark}" if red else "not in tongue")
         assert texts == sorted(expected)
+
+
+def test_figures_drawn_in_worker_processes_match_those_drawn_here(tmp_path):
+    """The report's text and figure list do not depend on where the figures are drawn."""
+    from agents.plots.suite import draw_all
+
+    here = synthetic_folder(tmp_path / "here")
+    there = synthetic_folder(tmp_path / "there")
+    a, b = write_suite_report(here, workers=1), write_suite_report(there, workers=2)
+    assert [Path(f).name for f in a["figures"]] == [Path(f).name for f in b["figures"]]
+    assert Path(a["report"]).read_text() == Path(b["report"]).read_text()
+    with pytest.raises(ValueError, match="unknown figure"):
+        draw_all({"x": ("savefig", ())})

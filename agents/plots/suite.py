@@ -7,8 +7,11 @@ those of the report's tables (`agents.suite_report.NAMES`).
 
 from __future__ import annotations
 
+import multiprocessing
+import os
 import re
 from collections import defaultdict
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +24,29 @@ FONT = {"font.size": 10, "axes.titlesize": 10, "axes.labelsize": 10, "legend.fon
         "axes.titley": 1.0}
 DPI = 100  # the report's PNGs: 10-pt text stays readable, fewer pixels to draw
 FLOOR = 1e-4  # log axes: where zeros are drawn when no positive value sets the floor
+
+
+DRAWERS = ("time_series", "spectra", "heatmaps", "pareto")  # the report's figures, slowest first
+
+
+def draw_all(jobs: dict, workers: int | None = None) -> dict:
+    """{key: what the plot function returns} for jobs {key: (name in DRAWERS, arguments)},
+    drawn on up to `workers` processes (default: min(2, CPUs); one: in this process)."""
+    for name, _ in jobs.values():
+        if name not in DRAWERS:
+            raise ValueError(f"unknown figure {name!r}; known: {', '.join(DRAWERS)}")
+    workers = workers or min(2, os.cpu_count() or 1)
+    if workers <= 1 or len(jobs) <= 1:
+        return {key: _draw(*job) for key, job in jobs.items()}
+    order = sorted(jobs, key=lambda key: DRAWERS.index(jobs[key][0]))
+    context = multiprocessing.get_context("spawn")  # no fork of a process with threads
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        futures = {key: pool.submit(_draw, *jobs[key]) for key in order}
+        return {key: futures[key].result() for key in jobs}
+
+
+def _draw(name: str, args: tuple):
+    return globals()[name](*args)
 
 
 def _wrap(text: str, width_in: float) -> list[str]:
