@@ -4,11 +4,10 @@
 # tuned damper baselines, with a validation learning curve.
 # Flagship id: best tuned baseline's score on the validation cells (quick's regular tongue
 # cells, seeds 7001-7002; lower is better, passive 1): SPMDamper 0.013 (skyhook),
-# TLSPARDamper 0.038 (skyhook), SPMTensioner 0.040 (detuning), TLSPARTensioner 0.068
-# (detuning). The TLSPAR damper leaves the most room over the best baseline among the damper
-# ids (a damper's score is mostly its energy: the spar's baselines spend 0.15-5.5 J there);
-# the TLSPAR tensioner leaves more, but PPO on it was not tried within the main job's
-# minutes (a damper id was chosen as the safer bet; not measured).
+# TLSPARDamper 0.038 (skyhook), SPMTensioner 0.023 (detuning), TLSPARTensioner 0.030
+# (detuning; session 9's rules and gains, 0.040 and 0.068 before). The TLSPAR damper leaves
+# the most room over the best baseline (a damper's score is mostly its energy: the spar's
+# baselines spend 0.15-5.5 J there).
 env_id: tether_env:TLSPARDamper-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 60.0   # s, as the quick suite: 1200 control steps of 0.05 s
