@@ -1,16 +1,19 @@
 """The policy registry: `load_policy(NAME)` and the list `tether-agents policies` prints.
 
-NAME is "<env_id>/<baseline>" (e.g. "SPMDamper-v1/skyhook"; a "tether_env:" prefix on the
-id is accepted) for a built-in baseline (`agents.baselines`), or a path to a saved SB3 PPO
-model `.zip` (loaded with its same-step statistics beside it, `agents.ppo_policy`; loading
-runs pickle: trusted files only; a residual model, `agents.residual`, runs as the tuned
-baseline plus its scaled correction, as trained). No trained policy is shipped yet, so every
-listed policy is a baseline. Every env id has `passive` and at least two baselines besides
-it: the damper ids constant, constant_half, skyhook, pitch_scheduled; the tensioner ids
-detuning, tension_regulation, anti_pumping; the both-actuator ids all of those (each leaving
-the other actuator passive) and the combinations skyhook_detuning and skyhook_anti_pumping.
-The tunable baselines take their gains from `agents/gains.json` (written by `tether-agents
-tune --out`, `agents.tuning`); constant and constant_half are fixed references.
+NAME is "<env_id>/<baseline>" (e.g. "SPMDamper-v1/skyhook"; a "tether_env:" prefix on the id
+is accepted) for a built-in baseline (`agents.baselines`), "<env_id>/ppo" for the trained
+policy shipped with the package (`agents/shipped/<env_id>/`: model, statistics, sidecar, the
+config that trained it and `shipped.json`, its command, revision and results), or a path to
+a saved SB3 PPO model `.zip` (loaded with its same-step statistics beside it,
+`agents.ppo_policy`; loading runs pickle: trusted files only; a residual model,
+`agents.residual`, runs as the tuned baseline plus its scaled correction, as trained). The
+directory is `shipped/`, not `policies/`, which would shadow this module. Every env id has
+`passive` and at least two baselines besides it: the damper ids constant, constant_half,
+skyhook, pitch_scheduled; the tensioner ids detuning, tension_regulation, anti_pumping; the
+both-actuator ids all of those (each leaving the other actuator passive) and the
+combinations skyhook_detuning and skyhook_anti_pumping. The tunable baselines take their
+gains from `agents/gains.json` (written by `tether-agents tune --out`, `agents.tuning`);
+constant and constant_half are fixed references.
 """
 
 from __future__ import annotations
@@ -49,6 +52,9 @@ PASSIVE = (B.Passive, {}, "every actuator passive (damper off, stroke 0)")
 
 
 GAINS = Path(__file__).with_name("gains.json")  # the tuned gains (agents.tuning)
+SHIPPED = Path(__file__).with_name("shipped")  # the shipped trained policies, one dir per id
+SHIPPED_INFO = "shipped.json"  # beside each shipped model: how it was made, its results
+TRAINED = "ppo"  # a shipped policy's name on its id: "<env_id>/ppo"
 
 
 @lru_cache(maxsize=1)
@@ -104,17 +110,34 @@ def registry() -> dict[str, tuple[str, Callable, str]]:
             for name, (factory, text) in _entries(control).items()}
 
 
+def shipped() -> dict[str, tuple[str, Path, dict]]:
+    """{"<env_id>/ppo": (env_id, model path, its shipped.json)} of the shipped trained
+    policies (the ids with `agents/shipped/<env_id>/model.zip` and its shipped.json)."""
+    out = {}
+    for env_id in ENVS:
+        folder = SHIPPED / env_id
+        if (folder / "model.zip").is_file() and (folder / SHIPPED_INFO).is_file():
+            info = json.loads((folder / SHIPPED_INFO).read_text())
+            out[f"{env_id}/{TRAINED}"] = (env_id, folder / "model.zip", info)
+    return out
+
+
 def policy_list() -> list[dict]:
-    """[{"name", "kind": "baseline", "env_id", "description"}] of every built-in policy."""
-    return [{"name": name, "kind": "baseline", "env_id": env_id, "description": text}
+    """[{"name", "kind": "baseline" | "trained", "env_id", "description"}] of every built-in
+    policy: the baselines, then the shipped trained policies."""
+    rows = [{"name": name, "kind": "baseline", "env_id": env_id, "description": text}
             for name, (env_id, _, text) in registry().items()]
+    return rows + [{"name": name, "kind": "trained", "env_id": env_id,
+                    "description": info["description"]}
+                   for name, (env_id, _, info) in shipped().items()]
 
 
 def load_policy(name: str, env=None, **params):
-    """The policy called `name` ("<env_id>/<baseline>" or a saved model's path).
+    """The policy called `name` ("<env_id>/<baseline>", "<env_id>/ppo" or a saved model's
+    path).
 
     `params`: a baseline's parameters (its dataclass fields, e.g. `gain=2.0`) in place of
-    its defaults; ValueError naming an unknown one.
+    its defaults; ValueError naming an unknown one (a trained policy takes none).
 
     `env` (optional): the env (or its EnvSettings) the baseline will run on; the baseline
     then reads that env's observation channels, control_dt and pitch_scale, and a fixed
@@ -127,10 +150,17 @@ def load_policy(name: str, env=None, **params):
     if text.endswith(".zip") or Path(text).is_file():
         return trained_policy(text)
     key = text.split(":", 1)[1] if text.startswith("tether_env:") else text
-    table = registry()
+    table, trained = registry(), shipped()
+    if key in trained:
+        env_id, path, info = trained[key]
+        if params:
+            raise ValueError(f"{text}: a trained policy takes no parameters, got "
+                             f"{', '.join(sorted(params))}")
+        _env_keywords(env, env_id)  # an env of another id is an error
+        return trained_policy(path, info)
     if key not in table:
-        raise ValueError(f"unknown policy {text!r}; valid: {', '.join(table)}, or a path to "
-                         f"a saved model .zip")
+        raise ValueError(f"unknown policy {text!r}; valid: {', '.join([*table, *trained])}, "
+                         f"or a path to a saved model .zip")
     env_id, factory, _ = table[key]
     policy = factory(env_id, _env_keywords(env, env_id))
     return _with_params(policy, params, text) if params else policy
@@ -166,24 +196,27 @@ def _env_keywords(env, env_id: str) -> dict:
     return keywords
 
 
-def trained_policy(path: str | Path):
-    """A saved SB3 PPO model as a policy (`TrainedPolicy`)."""
+def trained_policy(path: str | Path, metadata: dict | None = None):
+    """A saved SB3 PPO model as a policy (`TrainedPolicy`); `metadata`: a shipped one's
+    shipped.json."""
     from agents.ppo_policy import PPOPolicy
     from tether_env.extras import require
 
     require("stable_baselines3", "train", "loading a trained policy")
-    return TrainedPolicy(PPOPolicy.from_path(path))
+    return TrainedPolicy(PPOPolicy.from_path(path), metadata)
 
 
 class TrainedPolicy:
     """A PPO model with the policy protocol: `env_id` from its sidecar (None if it has
     none), `reset(n)` (a residual model's baseline; a plain model has no memory), and the
-    model's deterministic actions."""
+    model's deterministic actions. `metadata`: a shipped policy's shipped.json (command,
+    revision, timesteps, results), None for a model loaded by path."""
 
-    def __init__(self, model):
+    def __init__(self, model, metadata: dict | None = None):
         from agents import checkpoint
 
         self.model = model
+        self.metadata = metadata
         info = checkpoint.read_sidecar(model.model_path)
         env_id = info["env_id"] if info else None
         self.env_id = env_id.split(":", 1)[1] if env_id and env_id.startswith("tether_env:") \

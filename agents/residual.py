@@ -28,6 +28,7 @@ from stable_baselines3.common.vec_env import VecEnvWrapper
 from tether_env.errors import TetherEnvError
 
 ENV_KEYWORDS = ("observations", "control_dt", "pitch_scale")  # taken from the env settings
+PARTS = ("damper", "tensioner")  # a two-law baseline's laws (agents.baselines.Combined)
 
 
 @dataclass(frozen=True)
@@ -51,17 +52,8 @@ class ResidualSpec:
             return None
         name = f"{config.env_id.split(':', 1)[-1]}/{r.baseline}"
         base = load_policy(name, env_settings(config))
-        scalar = (bool, int, float, str, type(None))
-        params = {f.name: getattr(base, f.name) for f in dataclasses.fields(base)
-                  if f.init and f.name != "env_id"}
-        params["observations"] = list(params["observations"])
-        bad = [k for k, v in params.items() if k != "observations" and
-               not isinstance(v, scalar)]
-        if bad:
-            raise TetherEnvError(f"residual.baseline {r.baseline!r}: its parameters "
-                                 f"{', '.join(bad)} are not plain values; residual PPO needs "
-                                 f"a single-law baseline")
-        return cls(name, params, float(r.scale), bool(r.observe_baseline))
+        return cls(name, _plain_params(base, r.baseline), float(r.scale),
+                   bool(r.observe_baseline))
 
     @classmethod
     def from_dict(cls, data, where: str) -> ResidualSpec:
@@ -84,14 +76,27 @@ class ResidualSpec:
         return dataclasses.asdict(self)
 
     def build_baseline(self):
-        """A fresh baseline with the saved parameters."""
+        """A fresh baseline with the saved parameters (a two-law baseline: each law with
+        its own)."""
+        from agents import baselines as B
         from agents.policies import load_policy
 
-        params = {**self.params, "observations": tuple(self.params["observations"])}
+        def build(name: str, params: dict):
+            params = {**params, "observations": tuple(params["observations"])}
+            return load_policy(name, **params)
+
         try:
-            return load_policy(self.baseline, **params)
-        except ValueError as exc:
-            raise TetherEnvError(f"residual baseline: {exc}") from None
+            parts = {k: v for k, v in self.params.items() if k in PARTS}
+            if not parts:
+                return build(self.baseline, self.params)
+            env_id, _ = self.baseline.split("/", 1)
+            laws = {k: build(f"{env_id}/{v['law']}", {n: x for n, x in v.items() if n != "law"})
+                    for k, v in parts.items()}
+            own = {k: v for k, v in self.params.items() if k not in PARTS}
+            own["observations"] = tuple(own["observations"])
+            return B.Combined(env_id=env_id, **laws, **own)
+        except (ValueError, KeyError, TypeError) as exc:
+            raise TetherEnvError(f"residual baseline {self.baseline}: {exc}") from None
 
     def observed(self, obs: np.ndarray, base: np.ndarray) -> np.ndarray:
         """PPO's observation (n, d [+ k]) of env observations (n, d) with the baseline's
@@ -105,6 +110,30 @@ class ResidualSpec:
         u = np.clip(np.asarray(correction, np.float64), -1.0, 1.0)
         return np.clip(np.asarray(base, np.float64) + self.scale * u, -1.0,
                        1.0).astype(np.float32)
+
+
+def _plain_params(base, law: str) -> dict:
+    """The JSON parameters of the baseline `base` (registry law `law`): its init fields but
+    env_id, observations as a list; a two-law baseline's "damper" and "tensioner" entries
+    are each law's own, with its registry name under "law"."""
+    from agents import baselines as B
+    from agents.policies import COMBINED
+
+    scalar = (bool, int, float, str, type(None))
+    params = {f.name: getattr(base, f.name) for f in dataclasses.fields(base)
+              if f.init and f.name != "env_id"}
+    if isinstance(base, B.Combined) and law in COMBINED:
+        for part, name in zip(PARTS, COMBINED[law], strict=True):
+            params[part] = {"law": name, **_plain_params(params[part], name)}
+    params["observations"] = list(params["observations"])
+    bad = [k for k, v in params.items() if k not in ("observations", *PARTS) and
+           not isinstance(v, scalar)]
+    bad += [k for k in PARTS if k in params and not isinstance(params[k], dict)]
+    if bad:
+        raise TetherEnvError(f"residual.baseline {law!r}: its parameters {', '.join(bad)} are "
+                             f"not plain values; residual PPO needs a single-law baseline or a "
+                             f"damper-tensioner combination")
+    return params
 
 
 class ResidualVecEnv(VecEnvWrapper):

@@ -105,17 +105,18 @@ def _specs(suite: Suite, names: list[str] | None, say) -> list[PolicySpec]:
 
 
 def default_policies(listed: list[dict]) -> list[str]:
-    """The baselines run when none are named: every baseline of `listed` (the registry's
-    list), except the single-actuator laws on the both-actuator ids, whose episodes are
-    those of the same law on the single-actuator id (the other actuator passive, the same
-    floater): there only the combinations and passive run by default."""
+    """The baselines run when none are named: every baseline of `listed` (the registry's list; not
+    the shipped trained policies, which run when named), except the single-actuator laws on
+    the both-actuator ids, whose episodes are those of the same law on the single-actuator
+    id (the other actuator passive, the same floater): there only the combinations and
+    passive run by default."""
     from agents.policies import COMBINED
 
     def kept(p: dict) -> bool:
         law = p["name"].rsplit("/", 1)[1]
         return ENVS[p["env_id"]][1] != "damper_tensioner" or law in COMBINED or \
             law == "passive"
-    return [p["name"] for p in listed if kept(p)]
+    return [p["name"] for p in listed if p["kind"] == "baseline" and kept(p)]
 
 
 def _env_id(name: str) -> str:
@@ -309,11 +310,12 @@ def _detuning_floaters(policies) -> set[str]:
 
 def _description(spec: PolicySpec, policy) -> str:
     """The registry's description of a baseline (with a sweep's parameter), else repr."""
-    from agents.policies import registry
+    from agents.policies import registry, shipped
 
     entry = registry().get(spec.base)
     if entry is None:
-        return repr(policy)
+        key = spec.base.split(":", 1)[-1]
+        return shipped()[key][2]["description"] if key in shipped() else repr(policy)
     return entry[2] + "".join(f"; {k} = {v:g}" for k, v in spec.params)
 
 
