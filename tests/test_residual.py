@@ -243,3 +243,40 @@ def test_config_residual_option(tmp_path):
         path.write_text(yaml.safe_dump(_config_dict(bad)))
         with pytest.raises(ConfigError, match=key):
             load_config(path)
+
+
+def test_two_law_baseline_round_trips_and_zero_correction_is_the_combination(tmp_path):
+    """A residual on a damper-tensioner combination: its spec survives JSON (the sidecar)
+    and rebuilds the same combined law; zero PPO actions through the wrapper give the
+    combination's own trajectories on the plain env."""
+    from agents.config import env_settings
+    from agents.residual import ResidualSpec, ResidualVecEnv
+    from tether_env.envs.sb3 import SB3VecEnv
+
+    data = _config_dict({"baseline": "skyhook_detuning", "scale": 0.5})
+    data["env_id"] = "tether_env:TLSPARDamperTensioner-v1"
+    path = tmp_path / "both.yaml"
+    path.write_text(yaml.safe_dump(data))
+    cfg = load_config(path)
+    settings = env_settings(cfg)
+    spec = ResidualSpec.from_dict(json.loads(json.dumps(ResidualSpec.for_config(cfg).to_dict())),
+                                  "sidecar")
+    combination = load_policy("TLSPARDamperTensioner-v1/skyhook_detuning", settings)
+    assert spec.build_baseline() == combination
+    wrapped = ResidualVecEnv(SB3VecEnv(2, settings=settings), spec)
+    plain = SB3VecEnv(2, settings=settings)
+    wrapped.seed(8)
+    plain.seed(8)
+    obs_w, obs_p = wrapped.reset(), plain.reset()
+    combination.reset(2)
+    ends = 0
+    for _ in range(30):
+        np.testing.assert_array_equal(obs_w, obs_p)
+        action = combination(obs_p)
+        obs_w, r_w, _, _ = wrapped.step(np.zeros((2, 2), np.float32))
+        obs_p, r_p, d_p, _ = plain.step(action)
+        np.testing.assert_array_equal(r_w, r_p)
+        if d_p.any():  # one time limit for both members (20 steps)
+            combination.reset(2)
+            ends += 1
+    assert ends == 1

@@ -1,0 +1,86 @@
+"""The shipped trained policies (agents/shipped/<env_id>/): one per env id, loadable by
+name, listed as trained, with the command and revision that made them."""
+
+import json
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+from agents.cli import main
+from agents.policies import SHIPPED, load_policy, policy_list, shipped
+from tether_env.envs.registration import ENVS
+from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
+
+pytest.importorskip("stable_baselines3")
+
+
+def _obs(n: int, seed: int) -> np.ndarray:
+    """(n, channels) random observations in the env's scaled range."""
+    return np.random.default_rng(seed).uniform(-1, 1, (n, len(OBSERVATIONS))).astype(np.float32)
+
+
+@pytest.mark.parametrize("env_id", list(ENVS))
+def test_every_id_has_a_shipped_policy_by_name(env_id):
+    a, b = load_policy(f"{env_id}/ppo"), load_policy(f"tether_env:{env_id}/ppo")
+    assert a.env_id == b.env_id == env_id
+    dim = len(CONTROLS[ENVS[env_id][1]])  # one action per actuator of the id
+    a.reset(4)
+    batch = a(_obs(4, 1))
+    assert batch.shape == (4, dim) and batch.dtype == np.float32 and np.all(np.abs(batch) <= 1)
+    a.reset(1)
+    one = a(_obs(4, 1)[0])
+    assert one.shape == (dim,)
+    np.testing.assert_array_equal(one, batch[0])  # one observation = member 0 of a batch
+
+
+@pytest.mark.parametrize("env_id", list(ENVS))
+def test_metadata_names_the_command_revision_and_config(env_id):
+    info = load_policy(f"{env_id}/ppo").metadata
+    folder = SHIPPED / env_id
+    assert info["env_id"] == env_id and info["name"] == f"{env_id}/ppo"
+    assert info["command"].startswith("tether-agents train agents/configs/")
+    assert len(info["revision"]) == 40 and int(info["revision"], 16) >= 0
+    assert (folder / info["config"]).is_file()
+    sidecar = json.loads((folder / "model.json").read_text())
+    assert sidecar["env_id"].split(":")[-1] == env_id
+    assert sidecar["residual"]["baseline"] == info["residual_baseline"]
+    curve = info["validation"]["curve"]
+    assert curve[0]["timesteps"] == 0 and curve[-1]["timesteps"] == info["timesteps"]
+    for name in ("model.zip", "vecnormalize.pkl"):  # a 64x64 MLP: small files
+        assert (folder / name).stat().st_size < 400_000
+
+
+def test_listed_as_trained_by_the_cli(capsys):
+    assert main(["policies", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["policies"]
+    trained = {r["name"]: r for r in rows if r["kind"] == "trained"}
+    assert set(trained) == {f"{e}/ppo" for e in ENVS} == set(shipped())
+    assert all(r["env_id"] == n.split("/")[0] and r["description"] for n, r in trained.items())
+    assert [r for r in policy_list() if r["kind"] == "trained"] == list(trained.values())
+
+
+@pytest.mark.parametrize("env_id", list(ENVS))
+def test_a_short_rollout_runs(env_id):
+    env = gym.make(f"tether_env:{env_id}", episode_duration=0.5)
+    policy = load_policy(f"{env_id}/ppo", env)
+    obs, _ = env.reset(seed=3, options={"sea": {"kind": "regular", "omega_ratio": 2.0,
+                                                "amplitude": 0.03}})
+    policy.reset(1)
+    steps = 0
+    done = False
+    while not done:
+        obs, reward, term, trunc, _ = env.step(policy(obs))
+        assert np.isfinite(reward)
+        steps, done = steps + 1, term or trunc
+    assert steps == 10
+    env.close()
+
+
+def test_bad_use_of_a_shipped_name():
+    with pytest.raises(ValueError, match="takes no parameters"):
+        load_policy("SPMDamper-v1/ppo", gain=2.0)
+    with pytest.raises(ValueError, match="the policy is for SPMDamper-v1"):
+        load_policy("SPMDamper-v1/ppo", EnvSettings(floater="tlspar", control="damper"))
+    with pytest.raises(ValueError, match="unknown policy 'SPMDamper-v1/ppo2'"):
+        load_policy("SPMDamper-v1/ppo2")
