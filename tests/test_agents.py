@@ -73,8 +73,10 @@ def test_bad_config_names_the_key_and_the_file(tmp_path, change, names):
 
 
 def test_unknown_config_name():
-    with pytest.raises(ConfigError, match="spm_damper, tlspar_damper"):
+    with pytest.raises(ConfigError) as err:
         load_config("no_such_config")
+    assert all(f"{n}," in str(err.value) or f"{n})" in str(err.value)
+               for n in ("spm_damper", "tlspar_damper", "spm_tensioner"))
 
 
 # --- baselines on batches -------------------------------------------------------------------

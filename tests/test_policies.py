@@ -118,7 +118,8 @@ def test_cli_lists_every_policy_as_strict_json(capsys):
     assert out.count("\n") == 1 and list(payload) == ["policies"]
     rows = payload["policies"]
     assert [r["name"] for r in rows] == NAMES
-    assert all(set(r) == {"name", "kind", "env_id", "description"} and r["kind"] == "baseline"
+    assert all(set(r) == {"name", "kind", "env_id", "description"}
+               and r["kind"] == ("trained" if r["name"].endswith("/ppo") else "baseline")
                and r["name"].startswith(r["env_id"] + "/") for r in rows)
     for env_id in ENVS:  # passive and at least two more for every id
         names = {r["name"].split("/")[1] for r in rows if r["env_id"] == env_id}

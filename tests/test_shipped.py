@@ -9,6 +9,7 @@ import pytest
 
 from agents.cli import main
 from agents.policies import SHIPPED, load_policy, policy_list, shipped
+from agents.suite_runner import RESULTS
 from tether_env.envs.registration import ENVS
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
 
@@ -84,3 +85,31 @@ def test_bad_use_of_a_shipped_name():
         load_policy("SPMDamper-v1/ppo", EnvSettings(floater="tlspar", control="damper"))
     with pytest.raises(ValueError, match="unknown policy 'SPMDamper-v1/ppo2'"):
         load_policy("SPMDamper-v1/ppo2")
+
+
+def test_a_suite_benchmark_runs_a_shipped_policy_by_name(tmp_path, capsys):
+    """`tether-agents benchmark SUITE --policies <env_id>/ppo`: its rows beside passive's,
+    listed as trained with the shipped description; the same episode as run_episodes."""
+    import yaml
+
+    from agents.benchmark import run_episodes
+    from agents.suite_runner import BAND
+    from agents.suites import parse_suite
+
+    data = {"name": "one", "seeds": [2], "episode_duration": 3.0, "initial_pitch": 0.05,
+            "cases": [{"name": "tongue", "floater": "tlspar", "group": "regular_grid",
+                       "sea": {"kind": "regular", "omega_ratio": 2.0, "amplitude": 0.05}}]}
+    (tmp_path / "one.yaml").write_text(yaml.safe_dump(data))
+    assert main(["benchmark", str(tmp_path / "one.yaml"), "--policies", "TLSPARDamper-v1/ppo",
+                 "--out", str(tmp_path / "run"), "--no-report", "--json"]) == 0
+    rows = {r["policy"]: r for r in json.loads(capsys.readouterr().out)["results"]}
+    assert set(rows) == {"TLSPARDamper-v1/ppo", "TLSPARDamper-v1/passive"}
+    (listed,) = [p for p in json.loads((tmp_path / "run" / RESULTS).read_text())["policies"]
+                 if p["name"] == "TLSPARDamper-v1/ppo"]
+    assert listed["kind"] == "trained"
+    assert listed["description"] == shipped()["TLSPARDamper-v1/ppo"][2]["description"]
+    settings = EnvSettings(floater="tlspar", control="damper", episode_duration=3.0)
+    alone, _ = run_episodes(load_policy("TLSPARDamper-v1/ppo", settings), settings, [2], BAND,
+                            options=[parse_suite(data).cases[0].options(2)])
+    for key in ("actuator_energy", "subharmonic_pitch", "max_tension"):
+        assert alone[0][key] == pytest.approx(rows["TLSPARDamper-v1/ppo"][key], rel=1e-9)
