@@ -2,10 +2,11 @@
 
 Trains PPO from scratch as configured (`agents.train`, with its validation curve), then runs
 the config's suite (`benchmark.suite`, default `quick`) restricted to the trained id's
-floater: the trained model, every tuned baseline of that id and its sweeps
-(`agents.suite_runner`); writes the suite report (`agents.suite_report`) and appends a
-learning-curve section: DIR/figures/learning_curve.png, the validation score against the
-timesteps with the best tuned baseline's score on the same cells and passive (1).
+floater: the trained model, the id's shipped trained policy (`<env_id>/ppo`, if shipped),
+every tuned baseline of that id and its sweeps (`agents.suite_runner`); writes the suite
+report (`agents.suite_report`) and appends a learning-curve section:
+DIR/figures/learning_curve.png, the validation score against the timesteps with the best
+tuned baseline's score on the same cells and passive (1).
 """
 
 from __future__ import annotations
@@ -42,15 +43,23 @@ def id_baselines(env_id: str) -> list[str]:
     return [n for n in default_policies(policy_list()) if n.startswith(key + "/")]
 
 
+def id_shipped(env_id: str) -> list[str]:
+    """The shipped trained policy of `env_id` ([] if none is shipped)."""
+    from agents.policies import shipped
+
+    return [n for n in shipped() if n.startswith(env_key(env_id) + "/")]
+
+
 def benchmark(config, out: Path, model_path: Path, progress: Callable[[str], None]) -> dict:
-    """The suite benchmark of the trained model and the id's baselines, and its report."""
+    """The suite benchmark of the trained model, the id's shipped policy and its baselines,
+    and its report."""
     from agents.suite_report import write_suite_report
     from agents.suite_runner import run_suite
     from agents.suites import load_suite
 
     suite = suite_for(load_suite(config.benchmark.suite), config.env_id)
-    payload = run_suite(suite, out, policies=[str(model_path), *id_baselines(config.env_id)],
-                        progress=progress)
+    names = [str(model_path), *id_shipped(config.env_id), *id_baselines(config.env_id)]
+    payload = run_suite(suite, out, policies=names, progress=progress)
     progress("benchmark: writing the report")
     return {"payload": payload, "report": write_suite_report(out)}
 

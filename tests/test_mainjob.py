@@ -112,6 +112,7 @@ def test_run_trains_benchmarks_and_reports_the_learning_curve(run):
     assert [int(r["timesteps"]) for r in logged] == [r["timesteps"] for r in rows]
     policies = {r["policy"] for r in payload["results"]}
     assert str(out / "model.zip") in policies and "TLSPARDamper-v1/passive" in policies
+    assert "TLSPARDamper-v1/ppo" in policies  # the shipped policy beside the fresh one
     assert all(p.startswith("TLSPARDamper-v1/") or p.endswith("model.zip") for p in policies)
     assert (out / "figures" / "learning_curve.png").is_file()
     report = (out / "report.md").read_text()
