@@ -40,7 +40,10 @@ def test_policy_shapes_range_and_an_episode(name, envs):
     policy.reset(1)
     single = policy(_obs(1, 0)[0])
     assert single.shape == k and single.dtype == np.float32
-    np.testing.assert_array_equal(single, batch[0])  # the same first step, member 0
+    if name.endswith("/ppo"):  # a network: torch sums in a batch-size dependent order
+        np.testing.assert_allclose(single, batch[0], rtol=1e-5, atol=1e-6)
+    else:  # the same first step, member 0
+        np.testing.assert_array_equal(single, batch[0])
     run = rollout(env, policy, seed=1)
     assert run["steps"] == 60 and np.isfinite(run["return"])
     assert run["metrics"]["clipped_actions"] == 0

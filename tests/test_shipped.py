@@ -32,7 +32,9 @@ def test_every_id_has_a_shipped_policy_by_name(env_id):
     a.reset(1)
     one = a(_obs(4, 1)[0])
     assert one.shape == (dim,)
-    np.testing.assert_array_equal(one, batch[0])  # one observation = member 0 of a batch
+    # one observation = member 0 of a batch, to float32 rounding: torch's matrix products
+    # sum in a batch-size dependent order
+    np.testing.assert_allclose(one, batch[0], rtol=1e-5, atol=1e-6)
 
 
 @pytest.mark.parametrize("env_id", list(ENVS))
