@@ -40,7 +40,10 @@ def test_policy_shapes_range_and_an_episode(name, envs):
     policy.reset(1)
     single = policy(_obs(1, 0)[0])
     assert single.shape == k and single.dtype == np.float32
-    np.testing.assert_array_equal(single, batch[0])  # the same first step, member 0
+    if name.endswith("/ppo"):  # a network: torch sums in a batch-size dependent order
+        np.testing.assert_allclose(single, batch[0], rtol=1e-5, atol=1e-6)
+    else:  # the same first step, member 0
+        np.testing.assert_array_equal(single, batch[0])
     run = rollout(env, policy, seed=1)
     assert run["steps"] == 60 and np.isfinite(run["return"])
     assert run["metrics"]["clipped_actions"] == 0
@@ -118,7 +121,8 @@ def test_cli_lists_every_policy_as_strict_json(capsys):
     assert out.count("\n") == 1 and list(payload) == ["policies"]
     rows = payload["policies"]
     assert [r["name"] for r in rows] == NAMES
-    assert all(set(r) == {"name", "kind", "env_id", "description"} and r["kind"] == "baseline"
+    assert all(set(r) == {"name", "kind", "env_id", "description"}
+               and r["kind"] == ("trained" if r["name"].endswith("/ppo") else "baseline")
                and r["name"].startswith(r["env_id"] + "/") for r in rows)
     for env_id in ENVS:  # passive and at least two more for every id
         names = {r["name"].split("/")[1] for r in rows if r["env_id"] == env_id}
