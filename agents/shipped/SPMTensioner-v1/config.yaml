@@ -1,3 +1,5 @@
+# Shipped model: trained for 200704 timesteps (`tether-agents train agents/configs/spm_tensioner.yaml --out DIR --timesteps 200000`), not the total_timesteps below (the
+# session's time did not allow the full budget; shipped.json records the run).
 # Residual PPO on the SPM buoy's tether tensioner: the shipped policy SPMTensioner-v1/ppo
 # (agents/shipped/SPMTensioner-v1/, trained by `tether-agents train agents/configs/spm_tensioner.yaml
 # --out DIR`). PPO settings, reward and budget as tlspar_damper.yaml (the main job's config,

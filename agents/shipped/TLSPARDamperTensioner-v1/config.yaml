@@ -1,3 +1,5 @@
+# Shipped model: trained for 151552 timesteps (`tether-agents train agents/configs/tlspar_damper_tensioner.yaml --out DIR --timesteps 150000`), not the total_timesteps below (the
+# session's time did not allow the full budget; shipped.json records the run).
 # Residual PPO on the TLSPAR spar's damper and tensioner together: the shipped policy TLSPARDamperTensioner-v1/ppo
 # (agents/shipped/TLSPARDamperTensioner-v1/, trained by `tether-agents train agents/configs/tlspar_damper_tensioner.yaml
 # --out DIR`). PPO settings, reward and budget as tlspar_damper.yaml (the main job's config,

@@ -1,3 +1,5 @@
+# Shipped model: trained for 151552 timesteps (`tether-agents train agents/configs/tlspar_tensioner.yaml --out DIR --timesteps 150000`), not the total_timesteps below (the
+# session's time did not allow the full budget; shipped.json records the run).
 # Residual PPO on the TLSPAR spar's tether tensioner: the shipped policy TLSPARTensioner-v1/ppo
 # (agents/shipped/TLSPARTensioner-v1/, trained by `tether-agents train agents/configs/tlspar_tensioner.yaml
 # --out DIR`). PPO settings, reward and budget as tlspar_damper.yaml (the main job's config,
