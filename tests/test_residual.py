@@ -68,39 +68,49 @@ def _config(tmp_path, residual: dict):
     return load_config(path)
 
 
-@pytest.mark.parametrize("observe", [False, True])
-def test_wrapper_at_zero_correction_is_the_baseline(tmp_path, observe):
-    """Zero PPO actions through the wrapper give the trajectories of the baseline run on
-    the plain env (two autoresets included: 20-step episodes, 50 steps)."""
-    from agents.config import env_settings
-    from agents.residual import ResidualSpec, ResidualVecEnv
+def _zero_correction_ends(spec, settings, baseline, n: int, seed: int, steps: int,
+                          observe: bool = False) -> int:
+    """Step the residual wrapper with zero PPO actions beside the plain env driven by
+    `baseline`, asserting equal observations (the baseline's action appended when
+    `observe`), rewards and dones; the number of (all-member) episode ends."""
+    from agents.residual import ResidualVecEnv
     from tether_env.envs.sb3 import SB3VecEnv
 
-    cfg = _config(tmp_path, _residual_settings(observe=observe))
-    spec = ResidualSpec.for_config(cfg)
-    settings = env_settings(cfg)
-    wrapped = ResidualVecEnv(SB3VecEnv(3, settings=settings), spec)
-    plain = SB3VecEnv(3, settings=settings)
-    baseline = load_policy("TLSPARDamper-v1/skyhook", settings)
-    wrapped.seed(40)
-    plain.seed(40)
+    wrapped = ResidualVecEnv(SB3VecEnv(n, settings=settings), spec)
+    plain = SB3VecEnv(n, settings=settings)
+    wrapped.seed(seed)
+    plain.seed(seed)
     obs_w, obs_p = wrapped.reset(), plain.reset()
-    baseline.reset(3)
+    baseline.reset(n)
     ends = 0
-    for _ in range(50):
+    for _ in range(steps):
         action = baseline(obs_p)
         if observe:
             np.testing.assert_array_equal(obs_w[:, -1:], action)
         np.testing.assert_array_equal(obs_w[:, :obs_p.shape[1]], obs_p)
-        obs_w, r_w, d_w, _ = wrapped.step(np.zeros((3, 1), np.float32))
+        obs_w, r_w, d_w, _ = wrapped.step(np.zeros(action.shape, np.float32))
         obs_p, r_p, d_p, _ = plain.step(action)
         np.testing.assert_array_equal(r_w, r_p)
         np.testing.assert_array_equal(d_w, d_p)
         if d_p.any():
             assert d_p.all()  # one time limit for all members
-            baseline.reset(3)
+            baseline.reset(n)
             ends += 1
-    assert ends == 2
+    return ends
+
+
+@pytest.mark.parametrize("observe", [False, True])
+def test_wrapper_at_zero_correction_is_the_baseline(tmp_path, observe):
+    """Zero PPO actions through the wrapper give the trajectories of the baseline run on
+    the plain env (two autoresets included: 20-step episodes, 50 steps)."""
+    from agents.config import env_settings
+    from agents.residual import ResidualSpec
+
+    cfg = _config(tmp_path, _residual_settings(observe=observe))
+    spec = ResidualSpec.for_config(cfg)
+    settings = env_settings(cfg)
+    baseline = load_policy("TLSPARDamper-v1/skyhook", settings)
+    assert _zero_correction_ends(spec, settings, baseline, 3, 40, 50, observe) == 2
 
 
 class Scripted:
@@ -250,8 +260,7 @@ def test_two_law_baseline_round_trips_and_zero_correction_is_the_combination(tmp
     and rebuilds the same combined law; zero PPO actions through the wrapper give the
     combination's own trajectories on the plain env."""
     from agents.config import env_settings
-    from agents.residual import ResidualSpec, ResidualVecEnv
-    from tether_env.envs.sb3 import SB3VecEnv
+    from agents.residual import ResidualSpec
 
     data = _config_dict({"baseline": "skyhook_detuning", "scale": 0.5})
     data["env_id"] = "tether_env:TLSPARDamperTensioner-v1"
@@ -263,20 +272,4 @@ def test_two_law_baseline_round_trips_and_zero_correction_is_the_combination(tmp
                                   "sidecar")
     combination = load_policy("TLSPARDamperTensioner-v1/skyhook_detuning", settings)
     assert spec.build_baseline() == combination
-    wrapped = ResidualVecEnv(SB3VecEnv(2, settings=settings), spec)
-    plain = SB3VecEnv(2, settings=settings)
-    wrapped.seed(8)
-    plain.seed(8)
-    obs_w, obs_p = wrapped.reset(), plain.reset()
-    combination.reset(2)
-    ends = 0
-    for _ in range(30):
-        np.testing.assert_array_equal(obs_w, obs_p)
-        action = combination(obs_p)
-        obs_w, r_w, _, _ = wrapped.step(np.zeros((2, 2), np.float32))
-        obs_p, r_p, d_p, _ = plain.step(action)
-        np.testing.assert_array_equal(r_w, r_p)
-        if d_p.any():  # one time limit for both members (20 steps)
-            combination.reset(2)
-            ends += 1
-    assert ends == 1
+    assert _zero_correction_ends(spec, settings, combination, 2, 8, 30) == 1

@@ -143,18 +143,24 @@ MISMATCH = 0.10  # relative difference of depth, draft or geometry beyond which 
 # belongs to another floater
 
 
+def read_netcdf(path: Path, missing: str, make: str, noun: str) -> xr.Dataset:
+    """The dataset in `path`, loaded; HydroDataError "`missing`: path (`make`)" if there is
+    no such file, "path: not a readable NetCDF `noun`" if it cannot be read."""
+    if not path.is_file():
+        raise HydroDataError(f"{missing}: {path} ({make})")
+    try:
+        with xr.open_dataset(path, engine="scipy") as handle:
+            return handle.load()
+    except Exception as exc:  # noqa: BLE001 - any reader failure means a broken file
+        raise HydroDataError(f"{path}: not a readable NetCDF {noun} ({exc})") from None
+
+
 def load(path: str | Path) -> HydroDatabase:
     """Read and validate a database file; a truncated, malformed or foreign file raises
     HydroDataError naming the file and what is wrong."""
     path = Path(path)
-    if not path.is_file():
-        raise HydroDataError(f"hydrodynamic database not found: {path} "
-                             f"(make it with `tether-env hydro build FLOATER`)")
-    try:
-        with xr.open_dataset(path, engine="scipy") as handle:
-            ds = handle.load()
-    except Exception as exc:  # noqa: BLE001 - any reader failure means a broken file
-        raise HydroDataError(f"{path}: not a readable NetCDF database ({exc})") from None
+    ds = read_netcdf(path, "hydrodynamic database not found",
+                     "make it with `tether-env hydro build FLOATER`", "database")
     if ds.attrs.get("format") != FORMAT_TAG:
         raise HydroDataError(f"{path}: not a tether_env hydrodynamic database "
                              f"(format attribute {ds.attrs.get('format')!r})")

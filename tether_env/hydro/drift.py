@@ -32,6 +32,7 @@ import numpy as np
 import xarray as xr
 
 from tether_env.errors import HydroDataError
+from tether_env.hydro.database import read_netcdf
 
 FORMAT_TAG = "tether_env mean-drift sidecar v1"
 VECTOR = ("wave", "surge", "heave", "pitch")  # v = (1, X_surge, X_heave, X_pitch)
@@ -174,14 +175,8 @@ def save(table: DriftTable, path: str | Path) -> Path:
 def load(path: str | Path) -> DriftTable:
     """Read a sidecar; HydroDataError naming the file if missing or malformed."""
     path = Path(path)
-    if not path.is_file():
-        raise HydroDataError(f"mean-drift coefficients not found: {path} "
-                             f"(make them with `tether-env hydro drift FLOATER`)")
-    try:
-        with xr.open_dataset(path, engine="scipy") as handle:
-            ds = handle.load()
-    except Exception as exc:  # noqa: BLE001 - any reader failure means a broken file
-        raise HydroDataError(f"{path}: not a readable NetCDF file ({exc})") from None
+    ds = read_netcdf(path, "mean-drift coefficients not found",
+                     "make them with `tether-env hydro drift FLOATER`", "file")
     if ds.attrs.get("format") != FORMAT_TAG or "drift_quadratic" not in ds:
         raise HydroDataError(f"{path}: not a tether_env mean-drift sidecar")
     q = np.asarray(ds["drift_quadratic"].values, float)
