@@ -14,16 +14,19 @@ import numpy as np
 
 from tether_env.dynamics.loads import Wind, check_current, current_drag, wind_loads
 from tether_env.dynamics.model import FloaterModel
+from tether_env.dynamics.wetted import linear_table, wave_coefficients
 from tether_env.waves.drift import check_mode, mean_force, newman_series
 from tether_env.waves.excitation import elevation_series, excitation_series, kinematics_series
-from tether_env.waves.synthesis import WaveComponents, ramp_factor
+from tether_env.waves.synthesis import WaveComponents, harmonic_sum, ramp_factor
 
 
 @dataclass(frozen=True)
 class Forcing:
-    """Tables on the grid t_k = k dt (s): wave force (n_t, 3) N, N, N m at the CoG; water
-    velocity (u, w) at the drag strips' mean depths (n_t, 2 n_strips) m/s, or None without
-    strips; elevation at the floater (n_t,) m. All include the ramp."""
+    """Tables on the grid t_k = k dt (s): wave force (n_t, 3) N, N, N m at the CoG (less,
+    for nonlinear hydrostatics, the linearised wetted-hull pressure of `dynamics.wetted`);
+    kinematics (n_t, model.kin_width): water velocity (u, w) at the drag strips' mean depths
+    m/s, then the nonlinear hydrostatics' wave columns, or None without either; elevation
+    at the floater (n_t,) m. All include the ramp."""
 
     excitation: np.ndarray
     kinematics: np.ndarray | None
@@ -42,13 +45,20 @@ def wave_forcing(model: FloaterModel, db, components: WaveComponents, duration: 
     force = excitation_series(components, db, span, dt, ramp=ramp)
     t = np.arange(force.shape[0]) * dt
     kin = None
+    if model.kin_width:
+        kin = np.empty((len(t), model.kin_width))
     if model.n_strips:
         z = model.strip_heights - model.cfg.draft
         u, w, _, _ = kinematics_series(components, z, t, ramp=ramp)
-        kin = np.empty((len(t), 2 * model.n_strips))
-        kin[:, 0::2], kin[:, 1::2] = u, w
+        kin[:, 0:2 * model.n_strips:2], kin[:, 1:2 * model.n_strips:2] = u, w
         if current:
-            kin[:, 0::2] += check_current(current) * ramp_factor(t, ramp)[:, None]
+            kin[:, 0:2 * model.n_strips:2] += (check_current(current)
+                                               * ramp_factor(t, ramp)[:, None])
+    if model.fk_columns:
+        cols = wave_columns(model, components, t, ramp)
+        kin[:, 2 * model.n_strips:] = cols
+        force -= linear_table(cols, model.fk_slices, model.fk_grid, model.cfg.rho * model.cfg.g,
+                              model.cfg.draft, model.cfg.cog_height)
     elif current:
         fx, my = current_drag(model.cfg, current)
         r = ramp_factor(t, ramp)
@@ -60,6 +70,14 @@ def wave_forcing(model: FloaterModel, db, components: WaveComponents, duration: 
         force[:, 0] += drift_force(model, db, components, t, ramp)
     eta = elevation_series(components, span, dt, ramp) if elevation else np.zeros(0)
     return Forcing(force, kin, eta)
+
+
+def wave_columns(model: FloaterModel, components: WaveComponents, t, ramp: float):
+    """The nonlinear hydrostatics' wave columns (`dynamics.wetted`) at times t (s), ramped:
+    (n_t, model.fk_columns)."""
+    coeffs = wave_coefficients(components, model.fk_grid, model.cfg.rho, model.cfg.g)
+    return harmonic_sum(components.omega, components.phase, coeffs, t) \
+        * ramp_factor(t, ramp)[:, None]
 
 
 def drift_force(model: FloaterModel, db, components: WaveComponents, t, ramp: float):

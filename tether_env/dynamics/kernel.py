@@ -63,6 +63,7 @@ from tether_env.dynamics.layout import (
     E_WAS_SLACK,
     HYDRO_FROZEN,
     HYDRO_HEAVE,
+    HYDRO_NONLINEAR,
     LN_AVX,
     LN_AVZ,
     LN_AX,
@@ -117,6 +118,7 @@ from tether_env.dynamics.layout import (
     Y_STROKE,
 )
 from tether_env.dynamics.line_forces import line_block, line_parameters
+from tether_env.dynamics.wetted import wave_delta
 
 LANE_MIN = 4  # floaters from which a serial call uses the lanes (below, their loops' set-up
 # costs more than they save; both paths give the same numbers)
@@ -266,6 +268,10 @@ def _floater_forces(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, hydro, radia
     e0, e1, e2 = excitation_at(table, dte, t)
     d0, d1, d2 = hull_drag(x, z, th, vx, vz, vth, t, kin, dte, strip_z, strip_k, p[P_L2])
     sn, cs = pitch_sincos(th)
+    if hydro == HYDRO_NONLINEAR:
+        n0, n1, n2 = wave_delta(x, z, sn, cs, t, kin, dte, 2 * strip_z.shape[0], p[P_RHOG],
+                                p[P_KG], p[P_DRAFT], shared[9], shared[10])
+        e0, e1, e2 = e0 + n0, e1 + n1, e2 + n2
     fb, mhs = _buoyancy(z, sn, cs, p, zb, area, inertia, hydro)
     q0 = e0 + d0 - (p[P_DAMP] * vx + p[P_DAMP + 1] * vz + p[P_DAMP + 2] * vth)
     q1 = e1 + d1 + fb - p[P_WEIGHT] - (p[P_DAMP + 3] * vx + p[P_DAMP + 4] * vz
@@ -399,7 +405,8 @@ def rhs(y, t, table, kin, dte, cmd_s, cmd_c, p, shared, flags, dy, aux, work):
     (the RK4 stages that need no angle skip its atan2), a length-3 one all three.
 
     shared = (section bounds, areas, inertias, strip heights, strip drag constants, A_r
-    columns, A_r values, B_r, C_r) of the design; flags = (tether model, hydrostatics
+    columns, A_r values, B_r, C_r, wetted-hull slices, stretched-depth grid: `wetted`) of
+    the design; flags = (tether model, hydrostatics
     mode, linear mooring). work: scratch of `rhs_work_size(ny)` floats for the
     lumped line (the massless tethers take an empty one).
     """
@@ -1146,8 +1153,10 @@ _NO_REC = np.empty((0, 0, 5))
 
 
 def _on_lanes(flags, shared) -> bool:
-    """Whether a batch can be stepped in SIMD lanes: elastic tether, no hull strips."""
-    return flags[0] == TETHER_ELASTIC and not flags[2] and shared[3].shape[0] == 0
+    """Whether a batch can be stepped in SIMD lanes: elastic tether, no hull strips, no
+    wave pressure over the wetted hull (the lanes take the calm-water hydrostatics)."""
+    return (flags[0] == TETHER_ELASTIC and not flags[2] and shared[3].shape[0] == 0
+            and flags[1] != HYDRO_NONLINEAR)
 
 
 def _path(flags, shared, n: int, serial: bool) -> int:

@@ -50,8 +50,9 @@ Y_RAD = 8  # first radiation-memory state; n_rad of them follow
 # --- model switches -----------------------------------------------------------------------
 TETHER_RIGID, TETHER_ELASTIC, TETHER_LUMPED = 0, 1, 2
 # hydrostatics: frozen at still water ("nc"), of the heaved and pitched hull (exact), or with
-# the displaced volume and GM from the heave alone (the paper's model, physics.md sec. 4)
-HYDRO_FROZEN, HYDRO_PITCHED, HYDRO_HEAVE = 0, 1, 2
+# the displaced volume and GM from the heave alone (the paper's model, physics.md sec. 4), or
+# pitched plus the pressure over the wetted hull under the incident wave (`wetted`)
+HYDRO_FROZEN, HYDRO_PITCHED, HYDRO_HEAVE, HYDRO_NONLINEAR = 0, 1, 2, 3
 
 # --- recorded channels ----------------------------------------------------------------------
 CHANNELS = ("pitch", "surge", "heave", "tether_angle", "tension")

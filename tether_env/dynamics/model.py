@@ -16,6 +16,7 @@ import numpy as np
 from tether_env.config import geometry
 from tether_env.config.floater import FloaterConfig, Installations
 from tether_env.dynamics import layout as L
+from tether_env.dynamics import wetted
 from tether_env.dynamics.damping import LinearDamping, calibrate
 from tether_env.dynamics.modes import coupled_modes
 from tether_env.errors import ConfigError
@@ -30,7 +31,11 @@ ABLATIONS = {  # name -> (hydrostatics follow the floater, linear mooring)
 TETHERS = {"rigid": L.TETHER_RIGID, "elastic": L.TETHER_ELASTIC, "lumped": L.TETHER_LUMPED}
 RADIATION = ("memory", "constant")
 MIN_DT_FRACTION = 1e-3  # smallest --dt accepted, as a fraction of the model's default step
-HYDROSTATICS = {"pitched": L.HYDRO_PITCHED, "heave": L.HYDRO_HEAVE}  # of the following models
+HYDROSTATICS = {"pitched": L.HYDRO_PITCHED, "heave": L.HYDRO_HEAVE,  # of the following models
+                "nonlinear": L.HYDRO_NONLINEAR}
+FK_SLICES = 32  # wetted-hull slices over the hull's height (nonlinear hydrostatics)
+FK_POINTS = 24  # points of the stretched-depth grid of the wave pressure columns
+FK_MARGIN = 0.5  # the grid reaches this fraction of the draft below the keel
 
 
 @dataclass(frozen=True)
@@ -57,7 +62,12 @@ class FloaterModel:
     damping: LinearDamping
     pitch_frequency: float  # rad/s, coupled linear pitch mode
     pitch_motion_ratio: float  # theta1/theta2 of that mode
-    hydrostatics: str = "pitched"  # of full and lm: the pitched hull, or V and GM from heave
+    hydrostatics: str = "pitched"  # of full and lm: the pitched hull, or V and GM from heave,
+    # or the pitched hull plus the wave pressure over its wetted part ("nonlinear")
+    fk_slices: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((0, 3)))
+    # (n, 3) wetted-hull slices: axis start, end (m above the keel), radius (m); see `wetted`
+    fk_grid: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(4))
+    # stretched-depth grid of the wave columns (z'_0 m, spacing m, points, depth m or 0)
 
     @property
     def follow(self) -> bool:
@@ -79,6 +89,18 @@ class FloaterModel:
     @property
     def n_strips(self) -> int:
         return int(self.strip_heights.shape[0])
+
+    @property
+    def fk_columns(self) -> int:
+        """Wave columns of the nonlinear hydrostatics after the strips' (0 if off)."""
+        if self.hydrostatics_code != L.HYDRO_NONLINEAR:
+            return 0
+        return wetted.N_HEAD + wetted.N_PER_POINT * int(self.fk_grid[2])
+
+    @property
+    def kin_width(self) -> int:
+        """Columns of the kinematics table: strip velocities, then the wave columns."""
+        return 2 * self.n_strips + self.fk_columns
 
     @property
     def n_free_nodes(self) -> int:
@@ -326,7 +348,9 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
     """Numeric model of `cfg`. `db` defaults to the floater's database; `state_space` to
     the fitted radiation realisation (tether_env.hydro.radiation). `hydrostatics` of the
     models whose restoring follows the floater (full, lm): "pitched" (the exact heaved and
-    pitched hull) or "heave" (V and GM from the heave alone, as the paper's model)."""
+    pitched hull), "heave" (V and GM from the heave alone, as the paper's model) or
+    "nonlinear" (pitched, plus the hydrostatic and incident-wave pressure over the wetted
+    hull under the wave less its linearisation: `wetted`)."""
     for value, allowed, what in ((tether, TETHERS, "tether"), (ablation, ABLATIONS, "model"),
                                  (radiation, RADIATION, "radiation"),
                                  (hydrostatics, HYDROSTATICS, "hydrostatics")):
@@ -367,6 +391,10 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
     dt = min(dt, lumped_dt(cfg)) if dt and tether == "lumped" else (dt or auto)
     bounds = geometry.section_bounds(cfg.sections)
     dia = np.array([s.diameter for s in cfg.sections])
+    fk = {}
+    if hydrostatics == "nonlinear":
+        fk = {"fk_slices": wetted.slices_of(bounds, dia, FK_SLICES / cfg.height),
+              "fk_grid": wetted.grid_of(cfg.draft, cfg.water_depth, FK_POINTS, FK_MARGIN)}
     return FloaterModel(
         cfg=cfg, tether=tether, ablation=ablation, radiation=radiation, dt=dt,
         params=_param_row(cfg, mass, damping.matrix, dt),
@@ -378,5 +406,5 @@ def build_model(cfg: FloaterConfig, tether: str = "elastic", ablation: str = "fu
         **dict(zip(("rad_cols", "rad_vals"), _row_pairs(np.asarray(ra, float)),
                    strict=True)), damping=damping,
         pitch_frequency=pitch.omega, pitch_motion_ratio=pitch.motion_ratio,
-        hydrostatics=hydrostatics,
+        hydrostatics=hydrostatics, **fk,
     )

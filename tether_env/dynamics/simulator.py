@@ -49,7 +49,7 @@ class BatchSimulator:
         self.t = np.zeros(n)
         self.params = np.tile(model.params, (n, 1))
         self.tables = np.zeros((n, 4, 3))
-        self.kinematics = np.zeros((n, 4, 2 * model.n_strips))
+        self.kinematics = np.zeros((n, 4, model.kin_width))
         self.cmd = np.zeros((n, 2))
         self.events = np.zeros((n, L.N_EVENTS))
         self._no_rec = np.zeros((n, 0, len(L.CHANNELS)))
@@ -59,8 +59,8 @@ class BatchSimulator:
     def reset(self, idx, state=None, table=None, params=None, kinematics=None) -> None:
         """Put floaters `idx` back to t = 0 with `state` (default rest), force `table`
         ((n_t, 3) or (len(idx), n_t, 3), default still water), parameter rows and, for
-        Morison hull drag, the water velocity at the strips ((n_t, 2 n_strips), same
-        sampling as the table; default still water)."""
+        Morison hull drag and nonlinear hydrostatics, the kinematics table ((n_t,
+        model.kin_width), same sampling as the table; default still water)."""
         idx = np.atleast_1d(idx)
         self.y[idx] = self.model.rest_state() if state is None else state
         self.t[idx] = 0.0
@@ -71,8 +71,8 @@ class BatchSimulator:
         self.events[idx, L.E_FIRST_SLACK] = -1.0
         self.params[idx] = self.model.params if params is None else params
         self.tables = _store(self.tables, idx, table, 3)
-        if self.model.n_strips:
-            self.kinematics = _store(self.kinematics, idx, kinematics, 2 * self.model.n_strips)
+        if self.model.kin_width:
+            self.kinematics = _store(self.kinematics, idx, kinematics, self.model.kin_width)
 
     def command(self, stroke=None, damper=None, idx=None) -> None:
         """Actuator commands in physical units: ram stroke (m, + pays out line) and keel
@@ -101,7 +101,8 @@ class BatchSimulator:
     def _args(self):
         m = self.model
         shared = (m.section_bounds, m.section_areas, m.section_inertias, m.strip_heights,
-                  m.strip_drag, m.rad_cols, m.rad_vals, m.rad_b, m.rad_c)
+                  m.strip_drag, m.rad_cols, m.rad_vals, m.rad_b, m.rad_c, m.fk_slices,
+                  m.fk_grid)
         flags = (m.tether_code, m.hydrostatics_code, m.linear_mooring)
         return (self.params, self.tables, self.kinematics, self.table_dt, self.cmd, shared,
                 flags)
