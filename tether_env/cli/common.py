@@ -139,9 +139,13 @@ def add_model_args(parser) -> None:
                         help="ablation of physics.md section 5 (default full)")
     parser.add_argument("--tether", choices=("rigid", "elastic", "lumped"), default="elastic",
                         help="tether model (default elastic)")
-    parser.add_argument("--hydrostatics", choices=("pitched", "heave"), default="pitched",
-                        help="restoring of full and lm: the heaved and pitched hull (default) "
-                             "or V and GM from the heave alone, as the paper's model")
+    parser.add_argument("--hydrostatics", choices=("pitched", "heave", "nonlinear"),
+                        default="pitched",
+                        help="restoring of full and lm: the heaved and pitched hull (default), "
+                             "V and GM from the heave alone, as the paper's model, or "
+                             "'nonlinear': pitched plus the hydrostatic and incident-wave "
+                             "pressure over the wetted hull under the wave (a fidelity "
+                             "option; docs/hydrostatics.md)")
     parser.add_argument("--radiation", choices=("memory", "constant"), default="memory",
                         help="radiation: state-space memory (default) or constant A, B at the "
                              "pitch natural frequency")

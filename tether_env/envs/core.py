@@ -106,7 +106,7 @@ class FloaterBatch:
         self.components = _Components(self)
         # wave tables in blocks (envs.tables): the force table's first global row, the
         # elevation block (at control steps and RATE_DT earlier) and its first step
-        self._rows = None if self.model.n_strips else tables.table_rows(s.control_dt,
+        self._rows = None if self.model.kin_width else tables.table_rows(s.control_dt,
                                                                          TABLE_DT)
         self._g0 = np.zeros(n, np.int64)
         self._eta = np.zeros((2, n, tables.BLOCK, 1))
@@ -195,7 +195,7 @@ class FloaterBatch:
         for q, i in enumerate(idx):
             self.sea_states[i] = seas[q]
         self.components.forget(idx)
-        if self.model.n_strips:  # Morison strips need the kinematics: one member at a time
+        if self.model.kin_width:  # strips or wave pressure need kinematics: one at a time
             duration = self.horizon * s.control_dt  # the strips' whole-episode tables
             for q, i in enumerate(idx):
                 forcing = wave_forcing(self.model, self.db, self.components[i], duration,

@@ -38,7 +38,7 @@ class EnvSettings:
     control: str = "damper"  # damper | tensioner | damper_tensioner
     tether: str = "elastic"  # rigid | elastic | lumped
     ablation: str = "full"  # full | nc | lm | lmnc (physics.md section 5)
-    hydrostatics: str = "pitched"  # pitched | heave
+    hydrostatics: str = "pitched"  # pitched | heave | nonlinear (dynamics.wetted)
     control_dt: float = 0.05  # s between actions
     episode_duration: float = 300.0  # s before truncation
     ramp: float = 10.0  # s, wave ramp-in at the start of an episode
@@ -107,7 +107,7 @@ def _check(s: EnvSettings) -> None:
     _choice(s, "control", tuple(CONTROLS))
     _choice(s, "tether", ("rigid", "elastic", "lumped"))
     _choice(s, "ablation", ("full", "nc", "lm", "lmnc"))
-    _choice(s, "hydrostatics", ("pitched", "heave"))
+    _choice(s, "hydrostatics", ("pitched", "heave", "nonlinear"))
     _choice(s, "reward", REWARDS)
     _positive(s, "control_dt", 10.0)
     _positive(s, "episode_duration", 1e5)

@@ -32,7 +32,7 @@ from tether_env.analysis.events import event_list
 from tether_env.analysis.linear import CHANNELS, LinearModel, linear_model
 from tether_env.config.floater import FloaterConfig
 from tether_env.dynamics.budget import check_duration, check_run
-from tether_env.dynamics.forcing import drift_force
+from tether_env.dynamics.forcing import drift_force, wave_forcing
 from tether_env.dynamics.model import FloaterModel, build_model
 from tether_env.dynamics.simulator import BatchSimulator, Events
 from tether_env.errors import SimulationError, WaveError
@@ -137,6 +137,12 @@ def _simulate(comps, model, db, duration, ramp, n_total, every, progress, label,
     """(records (n, n_t, 5), Events per sea) of one batch from rest, one sea per comps."""
     sim = BatchSimulator(model, len(comps), table_dt=TABLE_DT)
     for i, c in enumerate(comps):
+        if model.fk_columns:  # the wetted-hull pressure needs its wave columns
+            forcing = wave_forcing(model, db, c, duration, ramp, TABLE_DT, elevation=False,
+                                   drift=drift)
+            sim.reset([i], state=model.rest_state(), table=forcing.excitation,
+                      kinematics=forcing.kinematics)
+            continue
         table = excitation_series(c, db, duration + 4 * TABLE_DT, TABLE_DT, ramp=ramp)
         if drift == "newman":
             table[:, 0] += drift_force(model, db, c, np.arange(len(table)) * TABLE_DT, ramp)

@@ -362,9 +362,10 @@ def orbit_floquet(cfg: FloaterConfig, omegas, amplitudes, model: FloaterModel | 
     for w, a in zip(omegas, amplitudes, strict=True):
         check_regular(a, w, cfg.water_depth, cfg.g)
     model = model or build_model(cfg)
-    if model.n_strips:
-        raise SimulationError("orbit Floquet supports the linear damping model only (Morison "
-                              "drag depends on the water kinematics along the orbit)")
+    if model.kin_width:
+        raise SimulationError("orbit Floquet supports the linear damping model and the "
+                              "calm-water hydrostatics only (Morison drag and the nonlinear "
+                              "hydrostatics depend on the water kinematics along the orbit)")
     if model.tether == "rigid":
         raise SimulationError("orbit Floquet needs a force-based tether (elastic or lumped); "
                               "the rigid link is a constraint")
@@ -394,7 +395,7 @@ def orbit_floquet(cfg: FloaterConfig, omegas, amplitudes, model: FloaterModel | 
                                                            1e-300))
     # steps: the fastest rate of the Jacobian at rest bounds h
     shared, flags = sim._args()[5:7]
-    kin = np.zeros((4, 2 * model.n_strips))
+    kin = np.zeros((4, model.kin_width))
     jac0 = np.empty((keep.size, keep.size))
     y0 = model.rest_state(variant)
     _jacobian(y0.copy(), keep, params, shared, flags, np.zeros((4, 3)), kin, jac0)
