@@ -145,7 +145,7 @@ def add_model_args(parser) -> None:
                              "V and GM from the heave alone, as the paper's model, or "
                              "'nonlinear': pitched plus the hydrostatic and incident-wave "
                              "pressure over the wetted hull under the wave (a fidelity "
-                             "option; docs/hydrostatics.md)")
+                             "option; docs/model.md)")
     parser.add_argument("--radiation", choices=("memory", "constant"), default="memory",
                         help="radiation: state-space memory (default) or constant A, B at the "
                              "pitch natural frequency")

@@ -1,8 +1,8 @@
 """Hydrostatic and incident-wave (Froude-Krylov) pressure over the instantaneous wetted hull.
 
-The "nonlinear" hydrostatics mode (docs/physics-options.md): the hull is cut into slices
-along its axis (discs of the coaxial cylinder sections); each slice, in the floater's
-displaced and pitched position, is wetted below the undisturbed incident elevation at its
+The "nonlinear" hydrostatics mode (docs/model.md, "Nonlinear hydrostatics"): the hull is
+cut into slices along its axis (discs of the coaxial cylinder sections); each slice, in the
+floater's displaced and pitched position, is wetted below the undisturbed incident elevation at its
 axis point. Its wet volume V and centroid come in closed form (a tilted disc cut by a
 horizontal plane is a circular segment; the segment's area and moments integrate exactly
 along the axis), so the hydrostatic part is exact for cylinders at any heel. The pressure
