@@ -391,8 +391,11 @@ class Detuning(Baseline):
     frequency sqrt(m2/m0) to O(w dt)^2); a_hat (m) the peak of the elevation's
     envelope sqrt(eta^2 + (eta' / w_hat)^2), released with time constant tau (a regular
     wave's amplitude as it ramps up; the larger waves of an irregular sea, those that slack
-    the line); T_hat from the tension channel, which is T_line / T - 1: its average is
-    (d - k_T s) / T, d the wave's mean tension drift, so a least-squares fit of
+    the line); T_hat, in a regular wave, from the tension ripple per metre of wave
+    (`ripple_pretension`: f_z / T, read against the table's linear f_z) once that can be
+    read and says the installation is more than RIPPLE_DEADBAND off the nominal, otherwise
+    from the tension channel's mean. The channel is T_line / T - 1: its
+    average is (d - k_T s) / T, d the wave's mean tension drift, so a least-squares fit of
     <tension> = a <eta^2> + b <s> over the episode (the stroke channel gives s) yields
     T_hat = -k_T s_max / b once the stroke has moved (until then, and when the fit is
     ill-conditioned, the nominal T0 or `pretension`; clipped to 0.7-1.3 T0). Steps within
@@ -480,11 +483,11 @@ class Detuning(Baseline):
         e2 = self._average("elevation2", eta ** 2)
         cross = self._average("cross", before[0] * (eta + before[1]))
         square = self._average("square", 2.0 * before[0] ** 2)
-        before[1], before[0] = before[0], eta
         with np.errstate(divide="ignore", invalid="ignore"):
-            cosine = np.clip(cross / square, -1.0, 1.0)
-            return np.where((e2 > 0) & (square > 0), np.arccos(cosine) / self.control_dt,
-                            np.nan)
+            cosine = np.clip(np.nan_to_num(cross / square), -1.0, 1.0)
+        self.sea_irregularity(eta, before, cosine)
+        before[1], before[0] = before[0], eta
+        return np.where((e2 > 0) & (square > 0), np.arccos(cosine) / self.control_dt, np.nan)
 
     def wave_amplitude(self, ch: dict, omega: np.ndarray) -> np.ndarray:
         """a_hat (m) of each member: the envelope sqrt(eta^2 + (eta' / w_hat)^2) (a regular
@@ -497,8 +500,12 @@ class Detuning(Baseline):
         peak[:] = np.maximum(envelope, peak * np.exp(-self.control_dt / np.asarray(self.tau)))
         return peak.copy()
 
-    def pretension_estimate(self, ch: dict) -> np.ndarray:
-        """T_hat (N) of each member (class docstring), updating the fit's sums."""
+    def pretension_estimate(self, ch: dict, omega: np.ndarray,
+                            envelope: np.ndarray) -> np.ndarray:
+        """T_hat (N) of each member (class docstring): the tension ripple's
+        (`ripple_pretension`) where it can be read and differs from the nominal by more
+        than RIPPLE_DEADBAND (its own accuracy), else the fit's, updating both."""
+        ripple = self.ripple_pretension(ch, omega, envelope)
         p = self.plant
         x1 = self._memory["elevation2"]  # <eta^2>, updated by wave_frequency first
         x2 = self._average("stroke_mean", ch["stroke"])
@@ -515,14 +522,85 @@ class Detuning(Baseline):
         last = self._remember("pretension_fit", np.full(x1.size, float(
             self.pretension or p.pretension)))  # the last good fit, else the nominal
         last[:] = np.where(b < 0, -p.k_tension * p.s_max / np.where(b < 0, b, -1.0), last)
-        return np.clip(last, PRETENSION_SPAN[0] * p.pretension,
+        nominal = float(self.pretension or p.pretension)
+        off = np.isfinite(ripple) & (np.abs(ripple / nominal - 1.0) > RIPPLE_DEADBAND)
+        return np.clip(np.where(off, ripple, last), PRETENSION_SPAN[0] * p.pretension,
                        PRETENSION_SPAN[1] * p.pretension)
+
+    def ripple_pretension(self, ch: dict, omega: np.ndarray,
+                          envelope: np.ndarray) -> np.ndarray:
+        """T_hat (N; NaN while it cannot be read) from the tension ripple of a regular wave:
+        the tension channel's component at the wave frequency per metre of elevation,
+        |g| = 2 |<c zeta*>| / <|zeta|^2> with zeta = eta - i eta' / w_hat the elevation's
+        analytic signal, is f_z / T (the line's dynamic tension per metre of wave over the
+        pretension). The table's linear slack amplitude a_s(T_l) = T_l / f_z(T_l) at the line
+        tension T_l = T - k_T s gives f_z, so T = f_z(T_hat - k_T s) / |g| (two fixed-point
+        passes from T0). The averages (time constant RIPPLE_TAU) take the steps where the
+        linear ripple holds: line taut for RIPPLE_GUARD s, sub-harmonic envelope E below
+        RIPPLE_PITCH (its tension at 2 x w / 2 = w would bias |g|); the estimate is read
+        once they hold RIPPLE_WEIGHT of a full average, and only while the sea is regular
+        (`sea_irregularity` below IRREGULAR_LIMIT: in a spectrum f_z varies across the
+        frequencies and |g| is no longer f_z(w_hat) / T); a reading beyond the table's
+        PRETENSION_SPAN by more than RIPPLE_DEADBAND (no ripple, a line that does not
+        follow the linear model) is not used."""
+        p, table = self.plant, self.table
+        with np.errstate(divide="ignore", invalid="ignore"):
+            w = np.where(omega > 0, omega, np.nan)
+            zeta = p.r_wl * (ch["elevation"] - 1j * ch["elevation_rate"] * p.w1 / w)
+        since = self._remember("ripple_since_slack", np.full(w.size, np.inf))  # s
+        since[:] = np.where(ch["tension"] <= SLACK_CHANNEL, 0.0, since + self.control_dt)
+        mean = self._remember("ripple_mean", np.zeros(w.size))  # the channel's recent mean
+        mean += (1.0 - math.exp(-self.control_dt / RIPPLE_GUARD)) * (ch["tension"] - mean)
+        c = ch["tension"] - mean
+        use = np.isfinite(zeta) & (since > 2.0 * RIPPLE_GUARD) & (envelope < RIPPLE_PITCH)
+        sums = self._remember("ripple", np.zeros((4, w.size)))
+        z = np.nan_to_num(zeta)
+        gain = (1.0 - math.exp(-self.control_dt / RIPPLE_TAU)) * use
+        for k, x in enumerate((c * z.real, -c * z.imag,
+                               np.abs(z) ** 2, np.ones_like(gain))):
+            sums[k] += gain * (x - sums[k])
+        rest = math.exp(-self.control_dt / RIPPLE_GUARD)
+        lag = np.exp(-1j * np.nan_to_num(w) * self.control_dt)
+        high_pass = np.abs(rest * (1.0 - lag) / (1.0 - rest * lag))  # the mean's removal at w
+        with np.errstate(divide="ignore", invalid="ignore"):
+            g = 2.0 * np.hypot(sums[0], sums[1]) / (sums[2] * high_pass)
+        grid = np.broadcast_to(np.arange(table.tensions.size), (w.size, table.tensions.size))
+        at = _interpolator(table.omegas, np.nan_to_num(w, nan=table.omegas[0]), grid)
+        force = table.tensions[None, :] / at(table.slack)  # f_z (N/m) at each grid tension
+        stroke = ch["stroke"] * p.s_max
+        t_hat = np.full(w.size, p.pretension)
+        for _ in range(2):
+            line = t_hat - p.k_tension * stroke
+            f = np.array([np.interp(x, table.tensions, row)
+                          for x, row in zip(line, force, strict=True)])
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t_hat = f / g
+        low, high = (PRETENSION_SPAN[0] - RIPPLE_DEADBAND, PRETENSION_SPAN[1] + RIPPLE_DEADBAND)
+        ready = ((sums[3] > RIPPLE_WEIGHT) & (t_hat > low * p.pretension)
+                 & (t_hat < high * p.pretension)
+                 & (self._memory["irregularity"] < IRREGULAR_LIMIT))
+        return np.where(ready, t_hat, np.nan)
+
+    def sea_irregularity(self, eta: np.ndarray, before: np.ndarray,
+                         cosine: np.ndarray) -> np.ndarray:
+        """R = <r^2> / <((2 - 2 cos(w_hat dt)) eta_{k-1})^2>, r = eta_k + eta_{k-2} -
+        2 cos(w_hat dt) eta_{k-1} the residual of a sinusoid's three-term recurrence (memory):
+        0 for a regular wave (also while it ramps up), about the mean of ((w^2 - w_hat^2) /
+        w_hat^2)^2 over a spectrum's components (0.1-0.3 for JONSWAP seas)."""
+        r = eta + before[1] - 2.0 * cosine * before[0]
+        curvature = (2.0 - 2.0 * cosine) * before[0]
+        residual = self._average("residual2", r ** 2)
+        scale = self._average("curvature2", curvature ** 2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = np.where(scale > 0, residual / scale, np.inf)
+        self._remember("irregularity", np.full(eta.size, np.inf))[:] = out
+        return out
 
     def command(self, ch, n):
         w = self.wave_frequency(ch)
         a = self.wave_amplitude(ch, w)
-        t_hat = self.pretension_estimate(ch)
         envelope, v = self.subharmonic_envelope(ch, w)
+        t_hat = self.pretension_estimate(ch, w, envelope)
         held = self._remember("target", np.full(n, np.nan))
         now = self._remember("stroke", np.zeros(n)) * self.plant.s_max  # the last command
         failed = self.failed_offsets(envelope, held, now, v)
@@ -552,6 +630,14 @@ GROWTH = 2.0  # Detuning marks its offset failed once the sub-harmonic envelope 
 DWELL_CROSSED = 4.0  # ... and after a move through the tongue or slack (its ring decays)
 DWELL = 2.0  # sub-harmonic periods on a target before Detuning starts judging its growth
 GROWTH_FLOOR = 0.01  # rad: ... and exceeds this (half the suites' 0.02 rad tongue mark)
+RIPPLE_TAU = 10.0  # s: Detuning's averages of the tension ripple
+RIPPLE_GUARD = 1.0  # s: the ripple's channel mean (high-pass); its averages wait 2x this
+# after a slack instant
+RIPPLE_PITCH = 0.01  # rad: the ripple's averages pause while the sub-harmonic envelope exceeds it
+RIPPLE_DEADBAND = 0.08  # the ripple's pretension replaces the fit's only this far from T0
+# (it reads 1-4 % off in taut regular waves, up to 6 % while the line nearly slacks)
+RIPPLE_WEIGHT = 0.5  # fraction of a full average the ripple needs before T is read from it
+IRREGULAR_LIMIT = 0.01  # sea_irregularity below which the sea counts as regular
 DETUNING_OMEGAS = 31  # wave-frequency grid of the detuning table
 DETUNING_SEARCH = {"levels": 8, "bisections": 6}  # a_c to about 2 %: enough to rank offsets
 OFFSETS = 7  # stroke offsets of Detuning across +-s_max (the tension grid's step is
@@ -675,12 +761,17 @@ def _interpolator(omegas: np.ndarray, omega: np.ndarray, rows: np.ndarray):
     f = np.where(span > 0, (w - omegas[k0]) / np.where(span > 0, span, 1.0), 0.0)[:, None]
 
     def at(values: np.ndarray) -> np.ndarray:
-        v0, v1 = values[rows, k0[:, None]], values[rows, k1[:, None]]
-        with np.errstate(invalid="ignore"):
-            mixed = v0 + f * (v1 - v0)
-        return np.where(f == 0, v0, np.where(f == 1, v1, np.where(np.isinf(v0) | np.isinf(v1),
-                                                                 np.minimum(v0, v1), mixed)))
+        return _mixed(values[rows, k0[:, None]], values[rows, k1[:, None]], f)
     return at
+
+
+def _mixed(v0: np.ndarray, v1: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """v0 + f (v1 - v0), exact at f = 0 and 1; between a stable (infinite) a_c and a finite
+    one, the finite one."""
+    with np.errstate(invalid="ignore"):
+        mixed = v0 + f * (v1 - v0)
+    return np.where(f == 0, v0, np.where(f == 1, v1, np.where(np.isinf(v0) | np.isinf(v1),
+                                                             np.minimum(v0, v1), mixed)))
 
 
 def _nearest(strokes: np.ndarray, s: np.ndarray) -> np.ndarray:

@@ -12,6 +12,7 @@ from agents.baselines import (
     DWELL_CROSSED,
     GROWTH,
     HOLD,
+    IRREGULAR_LIMIT,
     OFFSETS,
     SLACK_TOLERANCE,
     Passive,
@@ -280,3 +281,55 @@ def test_after_a_move_through_the_tongue_the_safeguard_waits_longer():
     for got, dwell in ((plain, DWELL), (crossed, DWELL_CROSSED)):
         t_d = (math.floor(dwell * period / dt) + 1) * dt
         assert 0 < got - 2 * (GROWTH * (1 + t_d / 2) - 1) <= dt + 1e-9
+
+
+def _estimates(floater: str, options: list, stroke: float, duration: float) -> tuple:
+    """Run episodes with the ram held at `stroke` (fraction of s_max, from the first step)
+    and feed the detuning law's estimators the observations: (T_hat (N), irregularity)
+    of each episode at the end."""
+    from tether_env.envs.floater_env import TetheredFloaterVectorEnv
+
+    control = "tensioner"
+    settings = EnvSettings(floater=floater, control=control, episode_duration=duration)
+    n = len(options)
+    venv = TetheredFloaterVectorEnv(n, settings=settings)
+    obs, _ = venv.reset(seed=list(range(n)), options=options)
+    law = load_policy(f"{'TLSPAR' if floater == 'tlspar' else 'SPM'}Tensioner-v1/detuning",
+                      env=settings)
+    law.reset(n)
+    action = np.full((n, 1), stroke, np.float32)
+    for _ in range(settings.max_steps):
+        obs, *_ = venv.step(action)
+        ch = {c: np.asarray(obs, float)[:, CH[c]] for c in law.needs()}
+        w = law.wave_frequency(ch)
+        envelope, _ = law.subharmonic_envelope(ch, w)
+        t_hat = law.ripple_pretension(ch, w, envelope)
+    return t_hat, law._memory["irregularity"]
+
+
+@pytest.mark.parametrize("floater, amplitude", [("spm", 0.015), ("tlspar", 0.03)])
+def test_the_tension_ripple_reads_the_installed_pretension(floater, amplitude):
+    """Regular waves below the tongue's reach at installations 0.8 and 1.2 T0, the ram
+    held at 0 or +0.6 s_max: the installed pretension (the env's, which the law does not
+    see) is read from the tension ripple to 4 % after 40 s; half a tension-grid step is
+    5-5.5 % of T0."""
+    p = plant(floater)
+    options = [{"sea": {"kind": "regular", "omega": ratio * p.w1, "amplitude": amplitude},
+                "pretension_fraction": frac, "initial_pitch": 0.0}
+               for frac in (0.8, 1.2) for ratio in (1.8, 2.2)]
+    truth = np.array([o["pretension_fraction"] for o in options]) * p.pretension
+    for stroke in (0.0, 0.6):
+        t_hat, irregular = _estimates(floater, options, stroke, 40.0)
+        assert np.all(irregular < 1e-3)
+        assert np.abs(t_hat / truth - 1).max() < 0.04
+
+
+def test_an_irregular_sea_is_not_read_as_a_regular_wave():
+    """A JONSWAP sea (gamma 3.3 and 1) at 2 w1: the recurrence residual marks it irregular
+    (above IRREGULAR_LIMIT) and the ripple gives no pretension (the fit's is used)."""
+    p = plant("tlspar")
+    options = [{"sea": {"kind": "jonswap", "hs": 0.06, "tp": math.pi / p.w1, "gamma": g},
+                "pretension_fraction": 1.0} for g in (1.0, 3.3)]
+    t_hat, irregular = _estimates("tlspar", options, 0.0, 40.0)
+    assert np.all(irregular > 10 * IRREGULAR_LIMIT)
+    assert np.all(np.isnan(t_hat))

@@ -201,8 +201,10 @@ def test_detuning_estimates_the_installation_pretension():
             stroke = float(law(obs)[0])
         assert abs(stroke) > 0.3  # it moved to an offset
         ch = {c: np.array([obs[CH[c]]], np.float64) for c in law.needs()}
-        law.wave_frequency(ch)
-        assert law.pretension_estimate(ch)[0] == pytest.approx(t_true, rel=0.05)
+        w = law.wave_frequency(ch)
+        envelope, _ = law.subharmonic_envelope(ch, w)
+        assert np.isnan(law.ripple_pretension(ch, w, envelope)[0])  # no ripple at w here
+        assert law.pretension_estimate(ch, w, envelope)[0] == pytest.approx(t_true, rel=0.05)
 
 
 def test_detuning_keeps_its_last_good_pretension_fit():

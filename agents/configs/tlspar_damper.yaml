@@ -4,8 +4,9 @@
 # tuned damper baselines, with a validation learning curve.
 # Flagship id: best tuned baseline's score on the validation cells (quick's regular tongue
 # cells, seeds 7001-7002; lower is better, passive 1): SPMDamper 0.013 (skyhook),
-# TLSPARDamper 0.038 (skyhook), SPMTensioner 0.023 (detuning), TLSPARTensioner 0.030
-# (detuning; session 9's rules and gains, 0.040 and 0.068 before). The TLSPAR damper leaves
+# TLSPARDamper 0.038 (skyhook), SPMTensioner 0.023 (detuning), TLSPARTensioner 0.027
+# (detuning with the tension-ripple pretension; 0.030 with session 9's rules, 0.068 before
+# them). The TLSPAR damper leaves
 # the most room over the best baseline (a damper's score is mostly its energy: the spar's
 # baselines spend 0.15-5.5 J there).
 env_id: tether_env:TLSPARDamper-v1
