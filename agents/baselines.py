@@ -34,6 +34,8 @@ from tether_env.envs.settings import CONTROLS, OBSERVATIONS
 
 PITCH = OBSERVATIONS.index("pitch")
 PASSIVE = {"damper": -1.0, "tensioner": 0.0}  # action of an actuator left alone
+SKYHOOK_TAU = 5.0  # s: the skyhook's wave-frequency averages
+SUB_SPAN = (0.75, 1.25)  # the skyhook's band centre, fraction of w1 (the metrics' band)
 SUB_Q = 2.0  # quality factor of each of the two resonators isolating the sub-harmonic
 
 
@@ -180,15 +182,20 @@ class Baseline:
         last[:] = np.clip(last + np.clip(target - last, -step, step), -1.0, 1.0)
         return last.copy()
 
-    def _subharmonic(self, pitch: np.ndarray, rate: np.ndarray) -> tuple:
-        """(pitch, pitch rate) channels band-passed around w1 (memory): each through two
-        cascaded resonators (unit gain and zero phase at w1, quality factor SUB_Q) at the
-        control rate, so the sub-harmonic passes and the harmonic at 2 w1 is attenuated
-        about 10x."""
-        w0 = self.plant.w1 * self.control_dt
-        alpha = math.sin(w0) / (2.0 * SUB_Q)
-        b0, a1, a2 = alpha / (1 + alpha), -2 * math.cos(w0) / (1 + alpha), \
-            (1 - alpha) / (1 + alpha)
+    def _subharmonic(self, pitch: np.ndarray, rate: np.ndarray,
+                     centre: np.ndarray | None = None) -> tuple:
+        """(pitch, pitch rate) channels band-passed around w1, or around `centre` (rad/s,
+        one per member) (memory): each through two cascaded resonators (unit gain and zero
+        phase at the centre, quality factor SUB_Q) at the control rate, so the sub-harmonic
+        passes and the harmonic at twice the centre is attenuated about 10x."""
+        if centre is None:
+            w0 = self.plant.w1 * self.control_dt
+            alpha = math.sin(w0) / (2.0 * SUB_Q)
+            cos = math.cos(w0)
+        else:
+            w0 = centre * self.control_dt
+            alpha, cos = np.sin(w0) / (2.0 * SUB_Q), np.cos(w0)
+        b0, a1, a2 = alpha / (1 + alpha), -2 * cos / (1 + alpha), (1 - alpha) / (1 + alpha)
         state = self._remember("subharmonic", np.zeros((2, 2, 4, pitch.size)))
         out = []
         for k, x in enumerate((pitch, rate)):
@@ -199,6 +206,30 @@ class Baseline:
                 x = y
             out.append(x)
         return out[0], out[1]
+
+    def _mean(self, key: str, x: np.ndarray, tau) -> np.ndarray:
+        """Exponential average (time constant tau, s; a scalar or one per member) of x,
+        kept in memory `key`."""
+        mean = self._remember(key, np.zeros_like(x))
+        mean += (1.0 - np.exp(-self.control_dt / np.asarray(tau))) * (x - mean)
+        return mean
+
+    def _wave_frequency(self, eta: np.ndarray, tau) -> tuple:
+        """(w_hat (rad/s, NaN before any wave), cos(w_hat dt), (eta_{k-1}, eta_{k-2})) of each
+        member from the elevation channel eta at the control steps (memory): w_hat =
+        arccos(<eta_{k-1} (eta_k + eta_{k-2})> / <2 eta_{k-1}^2>) / dt, averages of time
+        constant tau (s); exact for a sinusoid at any window (eta_k + eta_{k-2} =
+        2 cos(w dt) eta_{k-1}), the mean frequency sqrt(m2 / m0) to O(w dt)^2 in a sea."""
+        before = self._remember("elevations", np.zeros((2, eta.size)))  # eta_{k-1}, eta_{k-2}
+        e2 = self._mean("elevation2", eta ** 2, tau)
+        cross = self._mean("cross", before[0] * (eta + before[1]), tau)
+        square = self._mean("square", 2.0 * before[0] ** 2, tau)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cosine = np.clip(np.nan_to_num(cross / square), -1.0, 1.0)
+        previous = before.copy()
+        before[1], before[0] = before[0], eta
+        omega = np.where((e2 > 0) & (square > 0), np.arccos(cosine) / self.control_dt, np.nan)
+        return omega, cosine, previous
 
     def _remember(self, key: str, initial: np.ndarray, axis: int = -1) -> np.ndarray:
         """The memory `key` of the current batch (an array with the n members along `axis`;
@@ -265,6 +296,14 @@ class PitchScheduledDamper(Baseline):
 class SkyhookDamper(Baseline):
     """On-off skyhook on the sub-harmonic pitch rate, against the rotation across the damper.
 
+    The sub-harmonic is isolated around half the wave frequency (the principal tongue's
+    response is at exactly w / 2, wherever the installation puts w1): w_hat from the
+    elevation channel (`_wave_frequency`, averages of SKYHOOK_TAU s), the band's centre
+    w_hat / 2 held within SUB_SPAN x w1, w1 until a wave is seen (and always, if the
+    env does not observe the elevation). Centred on the nominal
+    w1 instead, the band's phase lag at 0.8 T0 (pitch frequency about 0.9 w1) switched
+    the damper late enough to leave 13 % of the passive sub-harmonic on TLSPAR.
+
     The damper's moment on the hull is -c (theta2' - theta1'), theta2' the pitch rate,
     theta1' the tether angle's rate. The semi-active damper can only dissipate, so it is on
     (c = level c_max) while v (theta2' - theta1') > 0 and |v| > deadband, v the pitch rate
@@ -279,11 +318,18 @@ class SkyhookDamper(Baseline):
     actuator = "damper"
 
     def needs(self):
-        return ("pitch", "pitch_rate", "tether_angle")
+        wave = ("elevation",) if "elevation" in self.observations else ()
+        return ("pitch", "pitch_rate", "tether_angle") + wave
 
     def command(self, ch, n):
         rate, angle = ch["pitch_rate"], ch["tether_angle"]
-        _, v = self._subharmonic(ch["pitch"], rate)
+        centre = None
+        if "elevation" in ch:
+            w1 = self.plant.w1
+            omega, _, _ = self._wave_frequency(ch["elevation"], SKYHOOK_TAU)
+            centre = np.clip(np.nan_to_num(0.5 * omega, nan=w1), SUB_SPAN[0] * w1,
+                             SUB_SPAN[1] * w1)
+        _, v = self._subharmonic(ch["pitch"], rate, centre)
         last = self._remember("tether_angle", angle)
         angle_rate = (angle - last) / (self.control_dt * self.plant.w1)  # pitch_scale w1
         last[:] = angle
@@ -477,17 +523,11 @@ class Detuning(Baseline):
         return failed > 0
 
     def wave_frequency(self, ch: dict) -> np.ndarray:
-        """w_hat (rad/s, NaN before any wave) of each member, updating the averages."""
-        eta = ch["elevation"]
-        before = self._remember("elevations", np.zeros((2, eta.size)))  # eta_{k-1}, eta_{k-2}
-        e2 = self._average("elevation2", eta ** 2)
-        cross = self._average("cross", before[0] * (eta + before[1]))
-        square = self._average("square", 2.0 * before[0] ** 2)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            cosine = np.clip(np.nan_to_num(cross / square), -1.0, 1.0)
-        self.sea_irregularity(eta, before, cosine)
-        before[1], before[0] = before[0], eta
-        return np.where((e2 > 0) & (square > 0), np.arccos(cosine) / self.control_dt, np.nan)
+        """w_hat (rad/s, NaN before any wave) of each member, updating the averages and the
+        sea's irregularity."""
+        omega, cosine, before = self._wave_frequency(ch["elevation"], self.tau)
+        self.sea_irregularity(ch["elevation"], before, cosine)
+        return omega
 
     def wave_amplitude(self, ch: dict, omega: np.ndarray) -> np.ndarray:
         """a_hat (m) of each member: the envelope sqrt(eta^2 + (eta' / w_hat)^2) (a regular
@@ -569,10 +609,12 @@ class Detuning(Baseline):
         force = table.tensions[None, :] / at(table.slack)  # f_z (N/m) at each grid tension
         stroke = ch["stroke"] * p.s_max
         t_hat = np.full(w.size, p.pretension)
+        members = np.arange(w.size)
         for _ in range(2):
-            line = t_hat - p.k_tension * stroke
-            f = np.array([np.interp(x, table.tensions, row)
-                          for x, row in zip(line, force, strict=True)])
+            x = np.interp(t_hat - p.k_tension * stroke, table.tensions,
+                          np.arange(table.tensions.size, dtype=float))  # fractional row
+            k = np.minimum(np.nan_to_num(x).astype(int), table.tensions.size - 2)
+            f = force[members, k] + (x - k) * (force[members, k + 1] - force[members, k])
             with np.errstate(divide="ignore", invalid="ignore"):
                 t_hat = f / g
         low, high = (PRETENSION_SPAN[0] - RIPPLE_DEADBAND, PRETENSION_SPAN[1] + RIPPLE_DEADBAND)
@@ -614,9 +656,7 @@ class Detuning(Baseline):
 
     def _average(self, key: str, x: np.ndarray) -> np.ndarray:
         """Exponential average (time constant tau, s) of x, kept in memory `key`."""
-        mean = self._remember(key, np.zeros_like(x))
-        mean += (1.0 - np.exp(-self.control_dt / np.asarray(self.tau))) * (x - mean)
-        return mean
+        return self._mean(key, x, self.tau)
 
 
 SLACK_TOLERANCE = 1.1  # Detuning counts an offset as taut up to this many linear a_s

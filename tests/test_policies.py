@@ -1,6 +1,7 @@
 """The policy registry (`agents.load_policy`, `tether-agents policies`) and every baseline."""
 
 import json
+import math
 
 import gymnasium as gym
 import numpy as np
@@ -8,7 +9,7 @@ import pytest
 
 import tether_env  # noqa: F401
 from agents import load_policy
-from agents.baselines import SkyhookDamper, rollout
+from agents.baselines import SUB_SPAN, SkyhookDamper, plant, rollout
 from agents.cli import main
 from agents.policies import policy_list
 from tether_env.envs.registration import ENVS
@@ -92,6 +93,42 @@ def test_a_policy_reads_the_envs_channel_subset():
     assert policy(obs).shape == (1,)
     with pytest.raises(ValueError, match="shape"):
         policy(np.zeros(11, np.float32))
+
+
+@pytest.mark.parametrize("ratio", [1.8, 2.0, 2.2, 3.0])
+def test_the_skyhook_band_follows_half_the_wave_frequency(ratio):
+    """A regular elevation at w = ratio x w1 and a pitch at w / 2: once the wave frequency
+    is read, the skyhook's band is centred at w / 2 (held within SUB_SPAN x w1), where its
+    two resonators pass the pitch rate with unit gain and no phase lag, so v equals the
+    pitch rate channel (here a pure sub-harmonic) to 1 % of its amplitude."""
+    law = load_policy("SPMDamper-v1/skyhook")
+    w1, dt = plant("spm").w1, law.control_dt
+    w = ratio * w1
+    centre = min(max(w / 2, SUB_SPAN[0] * w1), SUB_SPAN[1] * w1)
+    seen = {}
+    band = law._subharmonic
+
+    def spy(pitch, rate, centre=None):  # what the command's band gets and gives
+        seen["centre"], seen["v"] = centre, band(pitch, rate, centre)[1]
+        return None, seen["v"]
+
+    law._subharmonic = spy
+    law.reset(1)
+    errors = []
+    for k in range(1, 1201):
+        t = k * dt
+        ch = {"elevation": np.array([math.sin(w * t)]),
+              "pitch": np.array([math.sin(0.5 * w * t)]),
+              "pitch_rate": np.array([0.5 * w / w1 * math.cos(0.5 * w * t)]),
+              "tether_angle": np.zeros(1)}
+        law.command(ch, 1)
+        if t > 40.0:
+            assert seen["centre"][0] == pytest.approx(centre, rel=1e-3)
+            errors.append(abs(seen["v"][0] - ch["pitch_rate"][0]) / (0.5 * w / w1))
+    if centre == w / 2:
+        assert max(errors) < 0.01
+    else:  # off-centre (3 w1 / 2 against 1.25 w1): the band attenuates it
+        assert max(errors) > 0.1
 
 
 def test_a_missing_channel_is_a_clear_error():
