@@ -37,7 +37,8 @@ P_NODE_MA = 41  # kg, node added mass normal to the line
 P_NODE_W = 42  # N, node weight less buoyancy
 P_NODE_DRAG = 43  # kg/m, 1/2 rho C_dn d l0 (normal Morison drag)
 P_AW = 44  # m^2, still-water waterplane area (frozen hydrostatics' heave restoring)
-N_PARAM = 45
+P_CURRENT = 45  # m/s, steady uniform current along +x the lumped line's drag sees
+N_PARAM = 46
 
 # --- state vector y ------------------------------------------------------------------------
 Y_X, Y_Z, Y_TH = 0, 1, 2  # m, m, rad: CoG surge, heave (from rest), pitch
@@ -82,5 +83,6 @@ LN_L0, LN_K, LN_C, LN_W, LN_DRAG, LN_IM, LN_IMN = range(13, 20)  # segment l0 m,
 # N/m, damping N s/m; node weight N, drag kg/m, 1/mass along and normal to the line 1/kg
 LN_Q0, LN_Q1, LN_Q2 = 20, 21, 22  # floater's generalised force without the tether (N, N m)
 LN_SN, LN_CS, LN_CD, LN_WREL = 23, 24, 25, 26  # sin, cos pitch; damper N m s/rad; rad/s
-N_LANE = 27
+LN_U = 27  # m/s, the current along +x at the line's nodes (P_CURRENT)
+N_LANE = 28
 LUMPED_BLOCK = 32  # floaters stepped together (SIMD lanes) by the lumped line's kernel

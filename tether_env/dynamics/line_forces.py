@@ -33,7 +33,9 @@ from tether_env.dynamics.layout import (
     LN_KZ,
     LN_L0,
     LN_TA,
+    LN_U,
     LN_W,
+    P_CURRENT,
     P_EA,
     P_NODE_DRAG,
     P_NODE_M,
@@ -71,8 +73,9 @@ def _node(ys, seg, lane, i, k, e, fdx, fdz):
     # the line's direction at the node, q = (qx, qz) / |q| (|q| is never formed)
     qx, qz = ux + ux_lo, uz + uz_lo
     inv_q2 = 1.0 / (qx * qx + qz * qz)
-    vt = (vx0 * qx + vz0 * qz) * inv_q2
-    vnx, vnz = vx0 - vt * qx, vz0 - vt * qz
+    rx = vx0 - lane[LN_U, e]  # the node's velocity relative to the current
+    vt = (rx * qx + vz0 * qz) * inv_q2
+    vnx, vnz = rx - vt * qx, vz0 - vt * qz
     drag = lane[LN_DRAG, e] * math.sqrt(vnx * vnx + vnz * vnz)
     fx -= drag * vnx
     fz -= drag * vnz
@@ -93,7 +96,8 @@ def line_block(ys, base, n_free, lane, seg, dys):
     LN_*, layout); receives the line's force on the pin (N) and the anchor tension (N).
     seg (3, n_free + 1, W): scratch for the segments' tensions and directions. Node mass is
     isotropic plus added mass normal to the line (the mean of the adjacent segments'
-    directions); normal Morison drag in still water; weight less buoyancy. The lanes are
+    directions); normal Morison drag on the velocity relative to a uniform current
+    (lane[LN_U], m/s along +x; no tangential drag); weight less buoyancy. The lanes are
     the innermost loops, which LLVM turns into vector instructions.
     """
     w = ys.shape[1]
@@ -148,5 +152,6 @@ def line_parameters(p, lane, e):
     lane[LN_C, e] = p[P_SEG_C]
     lane[LN_W, e] = p[P_NODE_W]
     lane[LN_DRAG, e] = p[P_NODE_DRAG]
+    lane[LN_U, e] = p[P_CURRENT]
     lane[LN_IM, e] = 1.0 / p[P_NODE_M]
     lane[LN_IMN, e] = 1.0 / (p[P_NODE_M] + p[P_NODE_MA])

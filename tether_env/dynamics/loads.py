@@ -7,7 +7,9 @@ relative velocity (the strips' water velocity gains U) when the floater has stri
 is the quasi-steady drag of the wetted hull at rest, 1/2 rho C_D D h U|U| per strip, as a
 constant force and moment about the CoG: the linear damping stands for the viscous loads on
 the motion, so the current adds only its mean load there. Both follow the waves' ramp.
-The massless tethers carry no drag; the lumped line's drag stays relative to still water.
+The massless tethers carry no drag. The lumped line's nodes see the same current, uniform
+over the depth, in their normal Morison drag (the node's velocity relative to U e_x; no
+tangential drag): a parameter of the line (layout.P_CURRENT), at full strength from t = 0.
 
 The wind (mean speed V, m/s along +x, at the floater's `windage` heights) loads the tower
 and superstructure with 1/2 rho_a C_D A V|V| and a rotor, as a thrust disc, with

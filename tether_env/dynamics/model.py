@@ -157,17 +157,21 @@ class FloaterModel:
             y[..., base::4] = frac * l1 * np.sin(np.asarray(th1)[..., None])
             y[..., base + 1::4] = frac * l1 * np.cos(np.asarray(th1)[..., None])
 
-    def params_for(self, cfg: FloaterConfig) -> np.ndarray:
+    def params_for(self, cfg: FloaterConfig, current: float = 0.0) -> np.ndarray:
         """Parameter row for an installation variant of the same hull (e.g. another
-        pretension via FloaterConfig.with_pretension); mass and hydrodynamics are shared."""
-        return _param_row(cfg, self.mass_matrix, self.damping.matrix, self.dt)
+        pretension via FloaterConfig.with_pretension); mass and hydrodynamics are shared.
+        `current` (m/s, +x): the steady current the lumped line's drag sees."""
+        p = _param_row(cfg, self.mass_matrix, self.damping.matrix, self.dt)
+        p[L.P_CURRENT] = current
+        return p
 
-    def params_many(self, inst: Installations) -> np.ndarray:
+    def params_many(self, inst: Installations, current: float = 0.0) -> np.ndarray:
         """`params_for` of m installations of this design (`FloaterConfig.installations`),
         computed together: (m, N_PARAM)."""
         p = np.tile(self.params, (inst.length.size, 1))
         _installation_params(p, self.cfg, self.mass_matrix, inst.length, inst.draft,
                              inst.buoyancy, inst.gm0, inst.waterplane_area)
+        p[:, L.P_CURRENT] = current
         return p
 
 

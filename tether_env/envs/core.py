@@ -185,7 +185,7 @@ class FloaterBatch:
         s = self.settings
         seas, (omega, amplitude, phase, sizes), inst, pitch = self._draw(rngs, opts)
         states = self.model.mode_states(pitch, inst)
-        params = self.model.params_many(inst)
+        params = self.model.params_many(inst, s.current)
         coeffs = np.empty(omega.shape + (3,), complex)
         for depth in {sea.depth for sea in seas}:
             rows = [q for q, sea in enumerate(seas) if sea.depth == depth]

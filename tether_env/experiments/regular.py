@@ -121,7 +121,8 @@ def run_regular(cfg: FloaterConfig, cases, duration: float = 150.0, ramp: float 
         comps = regular_components(case.amplitude, case.omega, db.water_depth, db.g)
         forcing = wave_forcing(model, db, comps, duration, ramp, TABLE_DT, elevation=False,
                                current=current, wind=wind, drift=drift)
-        sim.reset([i], state=model.mode_state(kick, variant), params=model.params_for(variant),
+        sim.reset([i], state=model.mode_state(kick, variant),
+                  params=model.params_for(variant, current),
                   table=forcing.excitation, kinematics=forcing.kinematics)
     every = max(1, int(round(RECORD_DT / model.dt)))
     n_steps = max(1, int(round(duration / model.dt)))
