@@ -16,7 +16,7 @@ import numpy as np
 from tether_env.config.floater import load_floater
 from tether_env.dynamics import layout as L
 from tether_env.dynamics.forcing import wave_forcing
-from tether_env.dynamics.loads import current_drag
+from tether_env.dynamics.loads import Wind, current_drag, wind_loads
 from tether_env.dynamics.model import build_model, dividing_step
 from tether_env.dynamics.simulator import BatchSimulator
 from tether_env.envs import shell, tables
@@ -105,9 +105,10 @@ class FloaterBatch:
         self.sea_states: list = [None] * n
         self.components = _Components(self)
         # wave tables in blocks (envs.tables): the force table's first global row, the
-        # elevation block (at control steps and RATE_DT earlier) and its first step
-        self._rows = None if self.model.kin_width else tables.table_rows(s.control_dt,
-                                                                         TABLE_DT)
+        # elevation block (at control steps and RATE_DT earlier) and its first step; the
+        # strips, the wave pressure and the gusts take whole-episode tables (wave_forcing)
+        whole = bool(self.model.kin_width or (s.wind and s.gust_intensity))
+        self._rows = None if whole else tables.table_rows(s.control_dt, TABLE_DT)
         self._g0 = np.zeros(n, np.int64)
         self._eta = np.zeros((2, n, tables.BLOCK, 1))
         self._k0 = np.zeros(n, np.int64)
@@ -115,6 +116,8 @@ class FloaterBatch:
         self._sea = _SeaArrays(n, 1)
         fx, my = current_drag(self.cfg, s.current) if s.current else (0.0, 0.0)
         self._bias = np.array([fx, 0.0, my])  # the current's steady load (N, N, N m)
+        if s.wind:  # and the steady wind's (the block tables' case: no gusts)
+            self._bias += wind_loads(self.cfg, Wind(s.wind), 1, TABLE_DT)[0]
         self._no_bias = np.zeros(1)  # the elevation tables' (m)
         act = self.cfg.actuators
         self._command_scale = np.array([act.damper_max if a == "damper" else
@@ -184,6 +187,8 @@ class FloaterBatch:
             return
         s = self.settings
         seas, (omega, amplitude, phase, sizes), inst, pitch = self._draw(rngs, opts)
+        fail_steps = self._failure_steps(rngs, opts)
+        winds = self._winds(rngs)
         states = self.model.mode_states(pitch, inst)
         params = self.model.params_many(inst, s.current)
         coeffs = np.empty(omega.shape + (3,), complex)
@@ -195,11 +200,12 @@ class FloaterBatch:
         for q, i in enumerate(idx):
             self.sea_states[i] = seas[q]
         self.components.forget(idx)
-        if self.model.kin_width:  # strips or wave pressure need kinematics: one at a time
-            duration = self.horizon * s.control_dt  # the strips' whole-episode tables
+        if self._rows is None:  # whole-episode tables (strips, wave pressure, gusts)
+            duration = self.horizon * s.control_dt
             for q, i in enumerate(idx):
                 forcing = wave_forcing(self.model, self.db, self.components[i], duration,
-                                       s.ramp, TABLE_DT, elevation=False, current=s.current)
+                                       s.ramp, TABLE_DT, elevation=False, current=s.current,
+                                       wind=winds[q])
                 self.sim.reset([i], state=states[q], params=params[q],
                                table=forcing.excitation, kinematics=forcing.kinematics)
         else:
@@ -214,7 +220,7 @@ class FloaterBatch:
         self._fill_elevations(idx)
         self.steps[idx] = 0
         self.termination[idx] = 0
-        self._fail_step[idx] = self._failure_steps(rngs, opts)
+        self._fail_step[idx] = fail_steps
         self.pretension[idx] = inst.pretension
         self.tracker.start_many(idx, [sea.omega if sea.kind == "regular" else 2 * math.pi
                                       / sea.tp for sea in seas])
@@ -262,6 +268,17 @@ class FloaterBatch:
             if t is not None and t < s.episode_duration:
                 out[q] = max(1, math.ceil(t / s.control_dt - 1e-9))
         return out
+
+    def _winds(self, rngs) -> list:
+        """Each episode's `loads.Wind` (None without wind): with gusts, their seed drawn
+        from the episode's generator after its other draws (so no wind, or a steady one,
+        changes none of them)."""
+        s = self.settings
+        if not s.wind:
+            return [None] * len(rngs)
+        if not s.gust_intensity:
+            return [Wind(s.wind)] * len(rngs)
+        return [Wind(s.wind, s.gust_intensity, int(rng.integers(1 << 63))) for rng in rngs]
 
     # --- stepping -------------------------------------------------------------------------
     def step(self, a: np.ndarray, reuse: bool = False) -> tuple:

@@ -13,7 +13,7 @@ import math
 import numbers
 from dataclasses import dataclass
 
-from tether_env.dynamics.loads import check_current
+from tether_env.dynamics.loads import MAX_WIND, check_current
 from tether_env.errors import ConfigError
 
 CONTROLS = {"damper": ("damper",), "tensioner": ("tensioner",),
@@ -58,7 +58,10 @@ class EnvSettings:
     failure_rate: float = 0.0  # 1/s: each episode's tether fails at an exponential time of
     # this rate, a terminal event without penalty ("tether_failure"); 0: never
     current: float = 0.0  # m/s along +x, steady (dynamics.loads: Morison strips' relative
-    # velocity, else the hull's mean drag), ramped in with the waves
+    # velocity, else the hull's mean drag; the lumped line's drag), ramped in with the waves
+    wind: float = 0.0  # m/s along +x, mean speed on the windage (dynamics.loads), ramped in
+    gust_intensity: float = 0.0  # Kaimal gusts' std over |wind| (0: steady), each episode's
+    # gusts seeded from its generator after its other draws
 
     def __post_init__(self):
         for name in ("pretension_range", "observations"):
@@ -145,6 +148,12 @@ def _check(s: EnvSettings) -> None:
     if isinstance(s.current, bool) or not isinstance(s.current, numbers.Real):
         raise ConfigError(f"current must be a speed in m/s, got {s.current!r}")
     check_current(s.current)
+    for name, low, high in (("wind", -MAX_WIND, MAX_WIND), ("gust_intensity", 0.0, 1.0)):
+        v = getattr(s, name)
+        if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v) \
+                or not low <= v <= high:
+            raise ConfigError(f"{name} must be a number within {low:g}..{high:g}"
+                              f"{' m/s' if name == 'wind' else ''}, got {v!r}")
     v = s.failure_rate
     if isinstance(v, bool) or not isinstance(v, numbers.Real) or not 0 <= v <= 1.0:
         raise ConfigError(f"failure_rate must be a rate within 0..1 per s, got {v!r}")
