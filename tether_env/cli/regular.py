@@ -39,7 +39,8 @@ def register(sub) -> None:
     p.add_argument("--current", type=bounded("--current", MAX_CURRENT, -MAX_CURRENT, "m/s"),
                    default=0.0, metavar="U",
                    help="steady uniform current (m/s, along +x, the waves' direction): Morison "
-                        "drag with `damping.model: morison`, else the hull's mean drag")
+                        "drag with `damping.model: morison`, else the hull's mean drag; the "
+                        "lumped line's drag too")
     p.add_argument("--fail-at", type=positive("--fail-at"), default=None, metavar="T",
                    help="cut the tether T s into the run (elastic tether): the event, the "
                         "tensions before it and the free floater's rise and drift are reported")

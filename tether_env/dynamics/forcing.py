@@ -59,7 +59,7 @@ def wave_forcing(model: FloaterModel, db, components: WaveComponents, duration: 
         kin[:, 2 * model.n_strips:] = cols
         force -= linear_table(cols, model.fk_slices, model.fk_grid, model.cfg.rho * model.cfg.g,
                               model.cfg.draft, model.cfg.cog_height)
-    elif current:
+    if current and not model.n_strips:  # the strips see it in their relative velocity
         fx, my = current_drag(model.cfg, current)
         r = ramp_factor(t, ramp)
         force[:, 0] += fx * r
