@@ -30,13 +30,13 @@ CALM = RegularCase(6.0, 0.001)  # a 1 mm swell off the tongue: the means are the
 
 
 def _line_only(segments: int):
-    """The SPM buoy with no hull drag (the current loads the line alone) and no keel damper
+    """The SPM buoy with no hull drag (the current loads the line alone) and a nil keel damper
     (whose fast mode would set the lumped line's step), its line in `segments`."""
     cfg = load_floater("spm")
     return dataclasses.replace(
         cfg, damping=dataclasses.replace(cfg.damping, hull_drag_coefficient=0.0),
         tether=dataclasses.replace(cfg.tether, segments=segments),
-        actuators=dataclasses.replace(cfg.actuators, damper_max=0.0))
+        actuators=dataclasses.replace(cfg.actuators, damper_max=1e-9))
 
 
 def _line_load(cfg, speed):
@@ -101,3 +101,40 @@ def test_the_cli_runs_the_lumped_line_in_a_current():
     assert ch["pitch"]["mean"] == pytest.approx(pitch, rel=0.10)
     assert ch["surge"]["mean"] == pytest.approx(length * chord + cfg.cog_height * pitch,
                                                 rel=0.10)
+
+
+def test_the_env_line_sees_the_current_as_the_regular_run(tmp_path):
+    """An env of the line-only buoy (a floater YAML as `_line_only(10)`) with the lumped
+    tether and a current, passive at the nominal pretension in the regular run's swell: the
+    same mean surge and tether angle as `run_regular` (within 2 %), and so as the nodes'
+    point loads (within 3 %)."""
+    import gymnasium as gym
+
+    from tether_env.config.floater import BUILTIN_DIR
+
+    text = (BUILTIN_DIR / "spm.yaml").read_text()
+    for old, new in (("hull_drag_coefficient: 1.0", "hull_drag_coefficient: 0.0"),
+                     ("damper_max: 0.01", "damper_max: 1.0e-9")):
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / "spm_line.yaml"
+    path.write_text(text)
+    speed = 0.2
+    options = {"sea": {"kind": "regular", "omega": CALM.omega, "amplitude": CALM.amplitude},
+               "pretension_fraction": 1.0, "initial_pitch": 0.0}
+    env = gym.make("tether_env:SPMDamper-v1", floater=str(path), tether="lumped",
+                   current=speed, episode_duration=30.0, ramp=5.0)
+    env.reset(seed=0, options=options)
+    batch = env.unwrapped._batch
+    rows = []
+    for _ in range(599):
+        env.step(np.zeros(1, np.float32))
+        rows.append(batch._raw[0, [2, 6]].copy())  # the step's surge and tether angle
+    surge, angle = np.array(rows[-300:]).mean(axis=0)
+    cfg = _line_only(10)
+    ch = _run(cfg, speed)
+    assert surge == pytest.approx(ch["surge"]["mean"], rel=0.02)
+    assert angle == pytest.approx(ch["tether_angle"]["mean"], rel=0.02)
+    n, length = cfg.tether.segments, cfg.tether.length
+    nodes = _line_load(cfg, speed) * (length / n) * np.arange(1, n) * length / n
+    assert angle == pytest.approx(nodes.sum() / length / cfg.tether.pretension, rel=0.03)
