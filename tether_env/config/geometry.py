@@ -7,6 +7,7 @@ scalar draft or an array of drafts (used by the simulator for the instantaneous 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -21,33 +22,60 @@ class Section:
 
 def section_bounds(sections: tuple[Section, ...]) -> np.ndarray:
     """Heights above the keel of the section boundaries, shape (n+1,), m."""
-    return np.concatenate([[0.0], np.cumsum([s.height for s in sections])])
+    return _hull(sections)[0].copy()
+
+
+def _hull(sections) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Read-only (bounds (n+1,), their lower and upper ends and heights (n,), areas (n,)) of
+    a hull, m and m^2: computed once per tuple of sections (they are frozen)."""
+    try:
+        return _hull_cached(tuple(sections))
+    except TypeError:  # sections that do not hash
+        return _hull_arrays(sections)
+
+
+@lru_cache(maxsize=64)
+def _hull_cached(sections: tuple[Section, ...]):
+    return _hull_arrays(sections)
+
+
+def _hull_arrays(sections):
+    z = np.concatenate([[0.0], np.cumsum([s.height for s in sections])])
+    out = (z, z[:-1], z[1:], z[1:] - z[:-1], np.array([np.pi * s.diameter**2 / 4.0
+                                                       for s in sections]),
+           np.array([s.diameter for s in sections]))
+    for a in out:
+        a.setflags(write=False)
+    return out
 
 
 def _areas(sections: tuple[Section, ...]) -> np.ndarray:
-    return np.array([np.pi * s.diameter**2 / 4.0 for s in sections])
+    return _hull(sections)[4]
+
+
+def _wet(sections, draft) -> tuple[np.ndarray, np.ndarray]:
+    """(wetted height of each section (..., n) m, the sections' lower ends (n,) m)."""
+    _, low, _, height, _, _ = _hull(sections)
+    d = np.asarray(draft, dtype=float)[..., None]
+    return np.minimum(np.maximum(d - low, 0.0), height), low  # np.clip's operations
 
 
 def submerged_volume(sections, draft):
     """Displaced volume below `draft` (m, from the keel), m^3."""
-    z = section_bounds(sections)
-    d = np.asarray(draft, dtype=float)[..., None]
-    wet = np.clip(d - z[:-1], 0.0, z[1:] - z[:-1])
+    wet, _ = _wet(sections, draft)
     return (wet * _areas(sections)).sum(-1)
 
 
 def buoyancy_centre(sections, draft):
     """Height of the centre of buoyancy above the keel (KB), m."""
-    z = section_bounds(sections)
-    d = np.asarray(draft, dtype=float)[..., None]
-    wet = np.clip(d - z[:-1], 0.0, z[1:] - z[:-1])
+    wet, low = _wet(sections, draft)
     vol = wet * _areas(sections)
-    moment = vol * (z[:-1] + wet / 2.0)
+    moment = vol * (low + wet / 2.0)
     return moment.sum(-1) / vol.sum(-1)
 
 
 def _waterline_section(sections, draft):
-    z = section_bounds(sections)
+    z = _hull(sections)[0]
     idx = np.searchsorted(z, np.asarray(draft, dtype=float), side="right") - 1
     return np.clip(idx, 0, len(sections) - 1)
 
@@ -59,7 +87,7 @@ def waterplane_area(sections, draft):
 
 def waterplane_inertia(sections, draft):
     """Second moment of the waterplane area about a diameter, m^4."""
-    dia = np.array([s.diameter for s in sections])[_waterline_section(sections, draft)]
+    dia = _hull(sections)[5][_waterline_section(sections, draft)]
     return np.pi * dia**4 / 64.0
 
 
@@ -71,4 +99,4 @@ def metacentric_height(sections, draft, cog_height):
 
 def total_height(sections) -> float:
     """Height of the hull from keel to top, m."""
-    return float(section_bounds(sections)[-1])
+    return float(_hull(sections)[0][-1])

@@ -294,8 +294,9 @@ def spectral_bands(batch, tail: float = DEFAULT_TAIL, n_grid: int = 8192,
         inner[:, 1:] = np.cumsum(steps * (y[:, 1:] + y[:, :-1]) / 2.0, axis=1)
         inner += head[-1]
         total = inner[:, -1] + rest[-1]
-        x_lo[rows] = _crossing(0.25 * tail * total, head, inner, rest, x, lo, hi)
-        x_hi[rows] = _crossing((1.0 - 0.75 * tail) * total, head, inner, rest, x, lo, hi)
+        both = _crossing(np.concatenate([0.25 * tail * total, (1.0 - 0.75 * tail) * total]),
+                         head, np.concatenate([inner, inner]), rest, x, lo, hi)
+        x_lo[rows], x_hi[rows] = both[:total.size], both[total.size:]
     return wp * x_lo, wp * x_hi
 
 
@@ -305,8 +306,10 @@ def _crossing(q, head, inner, rest, x, lo: int, hi: int) -> np.ndarray:
     linearly interpolated on the grid x."""
     out = np.empty(q.size)
     in_head, in_rest = q <= head[-1], q > inner[:, -1]
-    out[in_head] = np.interp(q[in_head], head, x[:lo + 1])
-    out[in_rest] = np.interp(q[in_rest] - inner[in_rest, -1], rest, x[hi - 1:])
+    if in_head.any():
+        out[in_head] = np.interp(q[in_head], head, x[:lo + 1])
+    if in_rest.any():
+        out[in_rest] = np.interp(q[in_rest] - inner[in_rest, -1], rest, x[hi - 1:])
     mid = np.flatnonzero(~in_head & ~in_rest)
     if mid.size:
         c, xs = inner[mid], x[lo:hi]
