@@ -169,6 +169,10 @@ class FloaterConfig:
         computed together; a pretension failing any of its checks goes through
         `with_pretension`, which raises its ConfigError."""
         p = np.asarray(pretensions, dtype=float).reshape(-1)
+        if p.size == 1:
+            one = self._installation(float(p[0]))
+            if one is not None:
+                return Installations(*(np.array([v]) for v in one))
         delta = (p - self.tether.pretension) / (self.rho * self.g * self.waterplane_area)
         draft = self.draft + delta
         length = self.tether.length - delta
@@ -186,6 +190,26 @@ class FloaterConfig:
             self.with_pretension(float(p[q]))  # raises the error of this pretension
         return Installations(p, draft, length, buoyancy, gm0,
                              geometry.waterplane_area(self.sections, draft))
+
+    def _installation(self, p: float) -> tuple | None:
+        """`installations` of one pretension p (N) as floats (pretension, draft, length,
+        buoyancy, GM0, waterplane area), the same values; None where a check fails (the
+        array path then raises its error)."""
+        rho_g = self.rho * self.g
+        aw = geometry.installed(self.sections, self.draft, self.cog_height)[2]
+        delta = (p - self.tether.pretension) / (rho_g * aw)
+        draft = self.draft + delta
+        length = self.tether.length - delta
+        if not (math.isfinite(p) and 0 < draft < self.height):
+            return None
+        volume, gm0, area = geometry.installed(self.sections, draft, self.cog_height)
+        buoyancy = rho_g * volume
+        surplus = buoyancy - self.weight
+        ok = (0 < p <= MAX_MAGNITUDE and abs(delta) <= DRAFT_TOLERANCE * self.draft
+              and length > 0 and surplus > 0 and abs(surplus - p) <= 0.02 * p
+              and gm0 > -p * self.cog_height / buoyancy
+              and abs(length + draft - self.water_depth) <= 1e-3 + 1e-3 * self.water_depth)
+        return (p, draft, length, buoyancy, gm0, area) if ok else None
 
     def _pretension_band(self) -> str:
         """The pretensions (N) that keep the draft within DRAFT_TOLERANCE, as text."""

@@ -11,6 +11,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from tether_env.numerics import interval_index, pairwise_sum
+
 
 @dataclass(frozen=True)
 class Section:
@@ -95,6 +97,34 @@ def metacentric_height(sections, draft, cog_height):
     """GM = KB + BM - KG for an upright floater, m."""
     vol = submerged_volume(sections, draft)
     return buoyancy_centre(sections, draft) + waterplane_inertia(sections, draft) / vol - cog_height
+
+
+def installed(sections, draft: float, cog_height: float) -> tuple[float, float, float]:
+    """(submerged_volume m^3, metacentric_height m, waterplane_area m^2) at one draft (m,
+    finite, within the hull) as floats: the array functions' values to the last bit, without
+    their arrays (the scalar reset's path)."""
+    z, low, _, height, areas, dia = _hull_lists(sections)
+    wet = [min(max(draft - lo, 0.0), h) for lo, h in zip(low, height, strict=True)]
+    vol = [w * a for w, a in zip(wet, areas, strict=True)]
+    moment = [v * (lo + w / 2.0) for v, lo, w in zip(vol, low, wet, strict=True)]
+    volume = pairwise_sum(vol)
+    kb = pairwise_sum(moment) / volume
+    i = min(max(interval_index(z, draft), 0), len(areas) - 1)
+    inertia = np.pi * float(np.power(dia[i], 4.0)) / 64.0
+    return volume, kb + inertia / volume - cog_height, areas[i]
+
+
+def _hull_lists(sections) -> tuple[list, ...]:
+    """`_hull` as lists of floats."""
+    try:
+        return _hull_lists_cached(tuple(sections))
+    except TypeError:
+        return tuple(a.tolist() for a in _hull_arrays(sections))
+
+
+@lru_cache(maxsize=64)
+def _hull_lists_cached(sections: tuple[Section, ...]):
+    return tuple(a.tolist() for a in _hull_cached(sections))
 
 
 def total_height(sections) -> float:

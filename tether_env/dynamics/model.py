@@ -20,6 +20,7 @@ from tether_env.dynamics.damping import LinearDamping, calibrate
 from tether_env.dynamics.modes import coupled_modes
 from tether_env.errors import ConfigError
 from tether_env.hydro import database
+from tether_env.numerics import cumulative_sum, pairwise_sum
 
 ABLATIONS = {  # name -> (hydrostatics follow the floater, linear mooring)
     "full": (True, False),
@@ -144,8 +145,13 @@ class FloaterModel:
         """`params_for` of m installations of this design (`FloaterConfig.installations`),
         computed together: (m, N_PARAM)."""
         p = np.tile(self.params, (inst.length.size, 1))
-        _installation_params(p, self.cfg, self.mass_matrix, inst.length, inst.draft,
-                             inst.buoyancy, inst.gm0, inst.waterplane_area)
+        if inst.length.size == 1:  # as floats: the same values without the arrays
+            _installation_params(p[0], self.cfg, self.mass_matrix, float(inst.length[0]),
+                                 float(inst.draft[0]), float(inst.buoyancy[0]),
+                                 float(inst.gm0[0]), float(inst.waterplane_area[0]))
+        else:
+            _installation_params(p, self.cfg, self.mass_matrix, inst.length, inst.draft,
+                                 inst.buoyancy, inst.gm0, inst.waterplane_area)
         return p
 
 
@@ -188,6 +194,8 @@ def _statics(cfg: FloaterConfig, t_eq, length) -> dict:
     tc = cfg.tether
     n = tc.segments
     area = np.pi * tc.diameter**2 / 4
+    if isinstance(t_eq, float) and isinstance(length, float):
+        return _statics_one(cfg, t_eq, length, area)
     t_eq = np.asarray(t_eq, dtype=float)[..., None]
     length = np.asarray(length, dtype=float)[..., None]
     # node weights depend on l0 and l0 on the tensions: two fixed-point passes suffice
@@ -201,6 +209,22 @@ def _statics(cfg: FloaterConfig, t_eq, length) -> dict:
     return {"l0": l0, "node_mass": tc.mass_per_length * l0,
             "node_added_mass": cfg.rho * area * l0, "node_weight": w_node,
             "node_heights": np.cumsum(stretched, axis=-1)[..., :-1], "tensions": tensions}
+
+
+def _statics_one(cfg: FloaterConfig, t_eq: float, length: float, area: float) -> dict:
+    """`_statics` of one keel tension t_eq (N) and length (m) with Python floats: the same
+    operations in the same order (numpy's pairwise sum), so the same values."""
+    tc = cfg.tether
+    n, ea = tc.segments, tc.axial_stiffness
+    l0 = length / n
+    for _ in range(3):
+        w_node = (tc.mass_per_length - cfg.rho * area) * cfg.g * l0
+        tensions = [t_eq - (n - 1 - j) * w_node for j in range(n)]
+        l0 = length / pairwise_sum([1 + t / ea for t in tensions])
+    heights = cumulative_sum([l0 * (1 + t / ea) for t in tensions])
+    return {"l0": l0, "node_mass": tc.mass_per_length * l0,
+            "node_added_mass": cfg.rho * area * l0, "node_weight": w_node,
+            "node_heights": np.array(heights[:-1]), "tensions": np.array(tensions)}
 
 
 def _line_params(p: np.ndarray, cfg: FloaterConfig, st: dict) -> None:
