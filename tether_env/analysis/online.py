@@ -38,6 +38,10 @@ def bandpass_sections_batch(centres: np.ndarray, half_widths: np.ndarray,
     """
     centres = np.asarray(centres, float).reshape(-1)
     half_widths = np.asarray(half_widths, float).reshape(-1)
+    if centres.size == 1 == half_widths.size:
+        one = _sections_one(float(centres[0]), float(half_widths[0]), dt)
+        if one is not None:
+            return one[None]
     lo, hi = centres - half_widths, centres + half_widths
     nyquist = math.pi / dt
     bad = ~((lo > 0) & (lo < hi) & (hi < nyquist))
@@ -48,8 +52,7 @@ def bandpass_sections_batch(centres: np.ndarray, half_widths: np.ndarray,
     w_lo = 4.0 * np.tan(0.5 * np.pi * lo / nyquist)  # prewarped, scipy's fs = 2
     w_hi = 4.0 * np.tan(0.5 * np.pi * hi / nyquist)
     wo, bw = np.sqrt(w_lo * w_hi)[:, None], (w_hi - w_lo)[:, None]
-    proto = -np.exp(1j * np.pi * np.arange(-ORDER + 1, ORDER, 2) / (2 * ORDER))
-    p_lp = proto[None, :] * bw / 2
+    p_lp = _PROTO[None, :] * bw / 2
     root = np.sqrt(p_lp**2 - wo**2)
     p_bp = np.concatenate([p_lp + root, p_lp - root], axis=1)  # (n, 2 ORDER)
     gain = bw[:, 0] ** ORDER
@@ -64,6 +67,61 @@ def bandpass_sections_batch(centres: np.ndarray, half_widths: np.ndarray,
     sos[:, :, 4] = -2.0 * upper.real
     sos[:, :, 5] = np.abs(upper) ** 2
     sos[:, 0, :3] *= gain[:, None]
+    return sos
+
+
+_PROTO = -np.exp(1j * np.pi * np.arange(-ORDER + 1, ORDER, 2) / (2 * ORDER))  # unit poles
+_PROTO_PARTS = [(float(p.real), float(p.imag)) for p in _PROTO]
+
+
+def _divide(ar: float, ai: float, br: float, bi: float) -> tuple[float, float]:
+    """(ar + i ai) / (br + i bi) by numpy's complex128 division (Smith's method with a
+    reciprocal), for a divisor that is not zero."""
+    if abs(br) >= abs(bi):
+        rat = bi / br
+        scl = 1.0 / (br + bi * rat)
+        return (ar + ai * rat) * scl, (ai - ar * rat) * scl
+    rat = br / bi
+    scl = 1.0 / (bi + br * rat)
+    return (ar * rat + ai) * scl, (ai * rat - ar) * scl
+
+
+def _sections_one(centre: float, half_width: float, dt: float) -> np.ndarray | None:
+    """`bandpass_sections_batch` of one band as (ORDER, 6), in Python floats with numpy's
+    complex arithmetic spelt out (the same values, tests/test_reset_fast.py), a few numpy
+    calls instead of some thirty; None for a band that the batch path must judge."""
+    lo, hi = centre - half_width, centre + half_width
+    nyquist = math.pi / dt
+    if not (0 < lo < hi < nyquist):
+        return None
+    w_lo, w_hi = (4.0 * t for t in np.tan([0.5 * np.pi * lo / nyquist,
+                                           0.5 * np.pi * hi / nyquist]).tolist())
+    wo, bw = math.sqrt(w_lo * w_hi), w_hi - w_lo
+    wo2 = wo * wo  # wo**2 of the batch path: numpy squares a float exactly
+    p_lp = [_divide(pr * bw - pi * 0.0, pr * 0.0 + pi * bw, 2.0, 0.0)  # proto bw / 2
+            for pr, pi in _PROTO_PARTS]
+    # numpy squares complex arrays with fused multiply-adds: leave the square to it
+    roots = np.sqrt(np.square(np.array([complex(r, i) for r, i in p_lp])) - wo2).tolist()
+    poles = [(r + q.real, i + q.imag) for (r, i), q in zip(p_lp, roots, strict=True)] + \
+        [(r - q.real, i - q.imag) for (r, i), q in zip(p_lp, roots, strict=True)]
+    gain = float(np.power(bw, float(ORDER)))
+    pr_, pi_ = 1.0, 0.0  # the product of 4 - p over the poles, numpy's sequential reduce
+    upper = []
+    for r, i in poles:
+        dr, di = 4.0 - r, 0.0 - i
+        pr_, pi_ = pr_ * dr - pi_ * di, pr_ * di + pi_ * dr
+        zr, zi = _divide(4.0 + r, 0.0 + i, dr, di)
+        if zi > 0:
+            upper.append(complex(zr, zi))
+    gain = gain * _divide(4.0 ** ORDER, 0.0, pr_, pi_)[0]
+    if len(upper) != ORDER:
+        return None
+    mags = np.abs(np.array(upper)).tolist()  # numpy's complex absolute, not libm's hypot
+    sos = np.zeros((ORDER, 6))
+    sos[:, 0], sos[:, 2], sos[:, 3] = 1.0, -1.0, 1.0
+    for k, (mag, z) in enumerate(sorted(zip(mags, upper, strict=True), key=lambda u: u[0])):
+        sos[k, 4], sos[k, 5] = -2.0 * z.real, mag * mag
+    sos[0, :3] *= gain
     return sos
 
 

@@ -69,6 +69,8 @@ class EpisodeTracker:
     def start_many(self, idx, wave_frequencies) -> None:
         """Members idx start episodes in seas of `wave_frequencies` (rad/s), one each."""
         i = np.asarray(idx, np.int64)
+        if i.size == 1:  # an integer index: cheaper than a fancy one for the scalar env
+            i = int(i[0])
         nyquist = np.pi / self.dt
         centre = np.minimum(np.asarray(wave_frequencies, float), nyquist / (1 + BAND) * 0.999)
         self.sections[i, 1] = bandpass_sections_batch(centre, BAND * centre, self.dt)
