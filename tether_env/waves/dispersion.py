@@ -69,7 +69,10 @@ def wavenumber_each(omega, depth: float | None = None, g: float = GRAVITY) -> np
     """`wavenumber` of every element of the 1-D `omega` (rad/s) as if alone: each element's
     Newton iteration stops at its own convergence, so the values equal one scalar call
     each (`wavenumber` stops when the whole array has converged)."""
-    w = _checked(np.asarray(omega, dtype=float).reshape(-1))
+    w = np.asarray(omega, dtype=float).reshape(-1)
+    if w.size == 1 and not is_deep(depth) and math.isfinite(w[0]) and w[0] >= 0:
+        return np.array([wavenumber_one(float(w[0]), depth, g)])
+    w = _checked(w)
     if is_deep(depth):
         return w**2 / g
     y = w**2 * depth / g
@@ -83,6 +86,25 @@ def wavenumber_each(omega, depth: float | None = None, g: float = GRAVITY) -> np
         x[active] = xa
         active = active[~(np.abs(step) <= 1e-15 * np.maximum(xa, 1.0))]
         if not active.size:
+            break
+    return x / depth
+
+
+def wavenumber_one(w: float, depth: float, g: float = GRAVITY) -> float:
+    """`wavenumber_each` of one finite, non-negative frequency w (rad/s) at a finite depth
+    (m), in floats: the same operations (numpy's tanh, exp and power), the same value."""
+    y = w * w * depth / g
+    x = 0.0
+    if y > 0:
+        den = float(np.power(1.0 - float(np.exp(-float(np.power(y, 1.25)))), 0.4))
+        x = y / den if den != 0 else math.inf
+    if not math.isfinite(x):
+        x = math.sqrt(y)
+    for _ in range(50):
+        t = float(np.tanh(x))
+        step = (x * t - y) / (t + x * (1.0 - t * t) + (x == 0))
+        x = x - step
+        if abs(step) <= 1e-15 * max(x, 1.0):
             break
     return x / depth
 

@@ -72,6 +72,10 @@ def breaking_ratios(regular, height, frequency, depth: float | None = None,
     `frequency` (m,) its omega (rad/s) or Tp (s)."""
     regular = np.asarray(regular, bool)
     frequency = np.asarray(frequency, float)
+    if frequency.size == 1 and math.isfinite(frequency[0]) and frequency[0] > 0:
+        return np.array([float(np.asarray(height, float).reshape(-1)[0])
+                         / _limit_one(bool(regular.reshape(-1)[0]), float(frequency[0]),
+                                      depth, g)])
     if not np.all(np.isfinite(frequency) & (frequency > 0)):
         bad = frequency[~(np.isfinite(frequency) & (frequency > 0))][0]
         raise WaveError(f"wave frequency (rad/s) or Tp (s) must be positive, got {bad}")
@@ -79,6 +83,20 @@ def breaking_ratios(regular, height, frequency, depth: float | None = None,
     h_max = dispersion.breaking_heights(omega, depth, g)
     limit = np.where(regular, 0.5 * h_max, h_max / dispersion.DESIGN_WAVE_FACTOR)
     return np.asarray(height, float) / limit
+
+
+def _limit_one(regular: bool, frequency: float, depth, g: float) -> float:
+    """The breaking limit (m) of `breaking_ratios` for one sea, in floats (the same value):
+    half the Miche height at omega = frequency (regular), or that height over
+    DESIGN_WAVE_FACTOR at Tp = frequency."""
+    omega = frequency if regular else 2.0 * np.pi / frequency
+    if dispersion.is_deep(depth):
+        k, t = omega * omega / g, 1.0
+    else:
+        k = dispersion.wavenumber_one(omega, depth, g)
+        t = float(np.tanh(k * depth))
+    h_max = dispersion.MICHE_COEFFICIENT * 2.0 * np.pi / k * t
+    return 0.5 * h_max if regular else h_max / dispersion.DESIGN_WAVE_FACTOR
 
 
 def _depth_text(depth) -> str:

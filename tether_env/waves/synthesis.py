@@ -284,6 +284,17 @@ def spectral_bands(batch, tail: float = DEFAULT_TAIL, n_grid: int = 8192,
     lo, hi = max(a - 1, 0), min(b + 1, n_grid)  # the points whose increments change
     head, steps, rest = _family_integral(n_grid, lo, hi)
     count = 1 if factors is None else wp.size  # PM: every row is the same
+    if count == 1:  # one row as 1-D arrays and floats: the same operations, fewer calls
+        y = pm[lo:hi].copy()
+        if factors is not None:
+            y[a - lo:b - lo] *= factors[0]
+        inner = np.zeros(y.shape)
+        inner[1:] = np.cumsum(steps * (y[1:] + y[:-1]) / 2.0)
+        inner += head[-1]
+        total = float(inner[-1] + rest[-1])
+        x_lo, x_hi = (np.array([_crossing_one(q, head, inner, rest, x, lo, hi)])
+                      for q in (0.25 * tail * total, (1.0 - 0.75 * tail) * total))
+        return wp * x_lo, wp * x_hi
     x_lo, x_hi = np.empty(count), np.empty(count)
     for start in range(0, count, chunk):
         rows = slice(start, min(start + chunk, count))
@@ -298,6 +309,17 @@ def spectral_bands(batch, tail: float = DEFAULT_TAIL, n_grid: int = 8192,
                          head, np.concatenate([inner, inner]), rest, x, lo, hi)
         x_lo[rows], x_hi[rows] = both[:total.size], both[total.size:]
     return wp * x_lo, wp * x_hi
+
+
+def _crossing_one(q: float, head, inner, rest, x, lo: int, hi: int) -> float:
+    """`_crossing` of one row (inner (hi - lo,), nondecreasing) as a float, the same value."""
+    if q <= head[-1]:
+        return float(np.interp(q, head, x[:lo + 1]))
+    if q > inner[-1]:
+        return float(np.interp(q - inner[-1], rest, x[hi - 1:]))
+    j = min(max(int(np.searchsorted(inner, q, side="right")) - 1, 0), inner.size - 2)
+    xs = x[lo:hi]
+    return float((xs[j + 1] - xs[j]) / (inner[j + 1] - inner[j]) * (q - inner[j]) + xs[j])
 
 
 def _crossing(q, head, inner, rest, x, lo: int, hi: int) -> np.ndarray:
@@ -371,6 +393,13 @@ def synthesise_many(batch, rngs, n_components: int = DEFAULT_COMPONENTS):
     dw = ((hi - lo) / n)[:, None]
     omega = lo[:, None] + (np.arange(n) + offset) * dw
     variance = batch.shape(omega) * dw
+    if lo.size == 1:  # one spectrum: its normalisation in floats, the same values
+        target, total = float(batch.hs[0, 0]) ** 2 / 16.0, float(np.sum(variance[0]))
+        if target > 0 and not total > 0:
+            raise WaveError("the spectrum has no energy in the synthesis band")
+        if total > 0:
+            variance = variance * (target / total)
+        return omega, np.sqrt(2.0 * variance), phase
     target = np.array([h**2 / 16.0 for h in batch.hs[:, 0].tolist()])[:, None]
     total = np.array([float(np.sum(v)) for v in variance])[:, None]
     if np.any((target > 0) & ~(total > 0)):
