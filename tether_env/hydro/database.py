@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -58,11 +59,21 @@ class HydroDatabase:
         """X(omega) for an array of frequencies, (..., 3) complex; zero outside the grid."""
         w = np.asarray(omega, dtype=float)
         out = np.empty(w.shape + (3,), dtype=complex)
+        re, im = self._excitation_parts
         for j in range(3):
-            out[..., j] = (np.interp(w, self.omega, self.excitation[:, j].real, left=0, right=0)
-                           + 1j * np.interp(w, self.omega, self.excitation[:, j].imag,
-                                            left=0, right=0))
+            out[..., j] = (np.interp(w, self.omega, re[j], left=0, right=0)
+                           + 1j * np.interp(w, self.omega, im[j], left=0, right=0))
         return out
+
+    @cached_property
+    def _excitation_parts(self) -> tuple[np.ndarray, np.ndarray]:
+        """`excitation`'s real and imaginary parts, (3, n) each, contiguous and read-only
+        (formed once: every reset interpolates them)."""
+        x = self.excitation
+        parts = (np.ascontiguousarray(x.real.T), np.ascontiguousarray(x.imag.T))
+        for a in parts:
+            a.setflags(write=False)
+        return parts
 
 
 def check_in_band(db: HydroDatabase, omega: float, what: str = "regular wave") -> None:

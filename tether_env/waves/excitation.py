@@ -96,9 +96,9 @@ def excitation_coefficients_many(omega, amplitude, depth, db) -> np.ndarray:
                         f"database is for {db_depth} m: synthesise with depth=db.water_depth")
     omega, amplitude = np.asarray(omega, float), np.asarray(amplitude, float)
     grid = getattr(db, "omega", None)
-    if grid is not None:
+    outside = None if grid is None else (omega < grid[0]) | (omega > grid[-1])
+    if outside is not None and outside.any():  # else nothing is lost and nothing warned
         energy = 0.5 * np.sum(amplitude**2, axis=1)
-        outside = (omega < grid[0]) | (omega > grid[-1])
         lost = 0.5 * np.sum(np.where(outside, amplitude, 0.0) ** 2, axis=1)
         worst = np.max(np.where(energy > 0, lost / np.where(energy > 0, energy, 1.0), 0.0),
                        initial=0.0)
