@@ -62,6 +62,8 @@ class BatchSimulator:
         Morison hull drag, the water velocity at the strips ((n_t, 2 n_strips), same
         sampling as the table; default still water)."""
         idx = np.atleast_1d(idx)
+        if idx.size == 1 and idx.dtype.kind in "iu":  # one floater: a slice, not a gather
+            idx = slice(int(idx[0]), int(idx[0]) + 1)
         self.y[idx] = self.model.rest_state() if state is None else state
         self.t[idx] = 0.0
         self.cmd[idx] = 0.0

@@ -183,15 +183,20 @@ class FloaterBatch:
                 self.reset_many([i], [rng], [o])
             return
         s = self.settings
+        # the members' rows: one member as a slice (basic indexing is cheaper than a gather)
+        sel = slice(int(idx[0]), int(idx[0]) + 1) if idx.size == 1 else idx
         seas, (omega, amplitude, phase, sizes), inst, pitch = self._draw(rngs, opts)
         states = self.model.mode_states(pitch, inst)
         params = self.model.params_many(inst)
-        coeffs = np.empty(omega.shape + (3,), complex)
-        for depth in {sea.depth for sea in seas}:
-            rows = [q for q, sea in enumerate(seas) if sea.depth == depth]
-            coeffs[rows] = excitation_coefficients_many(omega[rows], amplitude[rows], depth,
-                                                        self.db)
-        self._sea.store(idx, omega, phase, amplitude, coeffs, sizes)
+        if len(seas) == 1:
+            coeffs = excitation_coefficients_many(omega, amplitude, seas[0].depth, self.db)
+        else:
+            coeffs = np.empty(omega.shape + (3,), complex)
+            for depth in {sea.depth for sea in seas}:
+                rows = [q for q, sea in enumerate(seas) if sea.depth == depth]
+                coeffs[rows] = excitation_coefficients_many(omega[rows], amplitude[rows],
+                                                            depth, self.db)
+        self._sea.store(sel, omega, phase, amplitude, coeffs, sizes)
         for q, i in enumerate(idx):
             self.sea_states[i] = seas[q]
         self.components.forget(idx)
@@ -206,16 +211,16 @@ class FloaterBatch:
             size = None if self.sim.tables.shape[1] == self._rows else \
                 np.zeros((self._rows, 3))
             self.sim.reset(idx, state=states, params=params, table=size)
-        self._g0[idx] = 0
-        self._k0[idx] = 0
+        self._g0[sel] = 0
+        self._k0[sel] = 0
         zero = np.zeros(idx.size, np.int64)
         if self._rows is not None:
             self._fill_forces(idx, zero)
         self._fill_elevations(idx)
-        self.steps[idx] = 0
-        self.termination[idx] = 0
-        self._fail_step[idx] = self._failure_steps(rngs, opts)
-        self.pretension[idx] = inst.pretension
+        self.steps[sel] = 0
+        self.termination[sel] = 0
+        self._fail_step[sel] = self._failure_steps(rngs, opts)
+        self.pretension[sel] = inst.pretension
         self.tracker.start_many(idx, [sea.omega if sea.kind == "regular" else 2 * math.pi
                                       / sea.tp for sea in seas])
 
