@@ -293,7 +293,7 @@ class SeaStateConfig:
             retry = []
             for q, state, ratio in zip(pending, drawn, ratios, strict=True):
                 if ratio <= 1.0:
-                    states[q] = _with(state, breaking_ratio=ratio)
+                    states[q] = _rated(state, ratio)
                 elif self.on_breaking == "clip":
                     states[q] = self._clip(state, ratio)
                 else:
@@ -361,6 +361,12 @@ def components_many(states, rngs, n_components: int = DEFAULT_COMPONENTS):
             batch, [rngs[q] for q in rows], n_components)
         sizes[rows] = n_components
     return omega, amplitude, phase, sizes
+
+
+def _rated(state: SeaState, ratio: float) -> SeaState:
+    """`_with(state, breaking_ratio=ratio)` without `replace`'s introspection."""
+    return SeaState(state.kind, state.spectrum, state.hs, state.tp, state.gamma,
+                    state.amplitude, state.omega, state.depth, ratio, state.clipped)
 
 
 def _with(state: SeaState, **changes) -> SeaState:

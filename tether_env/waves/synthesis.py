@@ -379,6 +379,8 @@ def synthesise_many(batch, rngs, n_components: int = DEFAULT_COMPONENTS):
         raise WaveError("synthesis needs a numpy.random.Generator (e.g. "
                         "numpy.random.default_rng(seed)), never the global RNG")
     lo, hi = spectral_bands(batch)
+    if lo.size == 1:
+        return _synthesise_one(batch, rngs[0], n_components, float(lo[0]), float(hi[0]))
     bad = ~((0 < lo) & (lo < hi) & np.isfinite(hi))
     if bad.any():
         q = int(np.flatnonzero(bad)[0])
@@ -393,19 +395,31 @@ def synthesise_many(batch, rngs, n_components: int = DEFAULT_COMPONENTS):
     dw = ((hi - lo) / n)[:, None]
     omega = lo[:, None] + (np.arange(n) + offset) * dw
     variance = batch.shape(omega) * dw
-    if lo.size == 1:  # one spectrum: its normalisation in floats, the same values
-        target, total = float(batch.hs[0, 0]) ** 2 / 16.0, float(np.sum(variance[0]))
-        if target > 0 and not total > 0:
-            raise WaveError("the spectrum has no energy in the synthesis band")
-        if total > 0:
-            variance = variance * (target / total)
-        return omega, np.sqrt(2.0 * variance), phase
     target = np.array([h**2 / 16.0 for h in batch.hs[:, 0].tolist()])[:, None]
     total = np.array([float(np.sum(v)) for v in variance])[:, None]
     if np.any((target > 0) & ~(total > 0)):
         raise WaveError("the spectrum has no energy in the synthesis band")
     variance = np.where(total > 0, variance * (target / np.where(total > 0, total, 1.0)),
                         variance)
+    return omega, np.sqrt(2.0 * variance), phase
+
+
+def _synthesise_one(batch, rng, n: int, lo: float, hi: float):
+    """`synthesise_many` of a batch of one spectrum with band (lo, hi) rad/s: the band's
+    check, the draws and the normalisation in floats, the same values."""
+    if not (0 < lo < hi and math.isfinite(hi)):
+        raise WaveError(f"synthesis band must satisfy 0 < low < high (rad/s), got "
+                        f"({lo}, {hi})")
+    offset = rng.uniform(0.0, 1.0, n)
+    phase = rng.uniform(0.0, 2.0 * np.pi, n)[None]
+    dw = (hi - lo) / n
+    omega = (lo + (np.arange(n) + offset) * dw)[None]
+    variance = batch.shape(omega) * dw
+    target, total = float(batch.hs[0, 0]) ** 2 / 16.0, float(np.sum(variance[0]))
+    if target > 0 and not total > 0:
+        raise WaveError("the spectrum has no energy in the synthesis band")
+    if total > 0:
+        variance = variance * (target / total)
     return omega, np.sqrt(2.0 * variance), phase
 
 
