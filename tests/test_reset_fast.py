@@ -225,3 +225,42 @@ def test_vector_autoresets_one_member_at_a_time_equal_batch_autoresets(env_id):
     for x, y in zip(out_big, out_small, strict=True):
         for u, v in zip(x, y, strict=True):
             _same(u, v)
+
+
+@pytest.mark.parametrize("name", ["spm", "tlspar"])
+def test_one_seas_force_coefficients_equal_the_complex_array_path(name):
+    from tether_env.hydro import database
+    from tether_env.waves.excitation import excitation_coefficients_many, excitation_parts_one
+
+    cfg = load_floater(name)
+    db = database.load_for(cfg)
+    rng = np.random.default_rng(7)
+    lo, hi = float(db.omega[0]), float(db.omega[-1])
+    for trial in range(200):
+        w = rng.uniform(0.5 * lo, 1.5 * hi, 60)
+        w[:3] = db.omega[[0, 5, -1]]  # grid points and both ends exactly
+        a = rng.uniform(0, 0.01, 60) * (rng.random(60) < 0.9)  # some padding zeros
+        if trial % 2:  # inside the grid only: nothing to warn about
+            w = np.clip(w, lo, hi)
+        with pytest.warns(UserWarning, match="outside") if trial % 2 == 0 else \
+                _no_warning():
+            ref = excitation_coefficients_many(w[None], a[None], cfg.water_depth, db)[0]
+        re, im = np.empty((3, 60)), np.empty((3, 60))
+        with pytest.warns(UserWarning, match="outside") if trial % 2 == 0 else \
+                _no_warning():
+            excitation_parts_one(w, a, cfg.water_depth, db, re, im)
+        _same(re, ref.real.T)
+        _same(im, ref.imag.T)
+
+
+def _no_warning():
+    import warnings
+    from contextlib import contextmanager
+
+    @contextmanager
+    def none():
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            yield
+
+    return none()

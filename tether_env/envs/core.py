@@ -25,7 +25,7 @@ from tether_env.envs.sensing import OBS_LIMIT, Sensors
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS, REWARDS, EnvSettings
 from tether_env.envs.tasks import EpisodeOptions, SeaSampler, episode_options, sea_sampler
 from tether_env.hydro import database
-from tether_env.waves.excitation import excitation_coefficients_many
+from tether_env.waves.excitation import excitation_coefficients_many, excitation_parts_one
 from tether_env.waves.sampling import Choice, SeaStateConfig, components_many
 from tether_env.waves.synthesis import WaveComponents, make_components
 
@@ -188,15 +188,16 @@ class FloaterBatch:
         seas, (omega, amplitude, phase, sizes), inst, pitch = self._draw(rngs, opts)
         states = self.model.mode_states(pitch, inst)
         params = self.model.params_many(inst)
-        if len(seas) == 1:
-            coeffs = excitation_coefficients_many(omega, amplitude, seas[0].depth, self.db)
+        if len(seas) == 1:  # its coefficients computed in place (the scalar reset)
+            self._sea.store_one(int(idx[0]), omega[0], phase[0], amplitude[0], sizes[0],
+                                seas[0].depth, self.db)
         else:
             coeffs = np.empty(omega.shape + (3,), complex)
             for depth in {sea.depth for sea in seas}:
                 rows = [q for q, sea in enumerate(seas) if sea.depth == depth]
                 coeffs[rows] = excitation_coefficients_many(omega[rows], amplitude[rows],
                                                             depth, self.db)
-        self._sea.store(sel, omega, phase, amplitude, coeffs, sizes)
+            self._sea.store(idx, omega, phase, amplitude, coeffs, sizes)
         for q, i in enumerate(idx):
             self.sea_states[i] = seas[q]
         self.components.forget(idx)
@@ -451,15 +452,31 @@ class _SeaArrays:
         """Members idx get the seas of padded arrays omega, phase, amplitude (m, W), force
         coefficients coeffs (m, W, 3) and component counts sizes (m,)."""
         width = omega.shape[1]
-        if width > self.omega.shape[1]:
-            grown = _SeaArrays(self.omega.shape[0], width)
-            grown.store_rows(np.arange(self.sizes.size), self)
-            self.__dict__.update(grown.__dict__)
+        self._fit(width)
         self.omega[idx, :width], self.phase[idx, :width] = omega, phase
         k = coeffs.transpose(0, 2, 1)
         self.c_re[idx, :, :width], self.c_im[idx, :, :width] = k.real, k.imag
         self.amplitude[idx, 0, :width] = amplitude
         self.sizes[idx] = sizes
+
+    def store_one(self, i: int, omega, phase, amplitude, size: int, depth, db) -> None:
+        """`store` of member i's sea (omega, phase, amplitude (W,), `size` components at
+        depth (m)), its force coefficients from db written in place
+        (`excitation_parts_one`: the values of `excitation_coefficients_many`)."""
+        width = omega.shape[0]
+        self._fit(width)
+        self.omega[i, :width], self.phase[i, :width] = omega, phase
+        excitation_parts_one(omega, amplitude, depth, db, self.c_re[i, :, :width],
+                             self.c_im[i, :, :width])
+        self.amplitude[i, 0, :width] = amplitude
+        self.sizes[i] = size
+
+    def _fit(self, width: int) -> None:
+        """Grow the arrays to `width` components, keeping every member's sea."""
+        if width > self.omega.shape[1]:
+            grown = _SeaArrays(self.omega.shape[0], width)
+            grown.store_rows(np.arange(self.sizes.size), self)
+            self.__dict__.update(grown.__dict__)
 
     def store_rows(self, idx, other) -> None:
         """Copy other's arrays (narrower) into these rows idx."""

@@ -22,6 +22,7 @@ import warnings
 from collections.abc import Sequence
 
 import numpy as np
+from numba import njit
 
 from tether_env.errors import WaveError
 from tether_env.waves.synthesis import (
@@ -107,6 +108,69 @@ def excitation_coefficients_many(omega, amplitude, depth, db) -> np.ndarray:
                           f"database's {grid[0]:g}-{grid[-1]:g} rad/s: no excitation there",
                           stacklevel=3)
     return amplitude[..., None] * np.asarray(db.interp_excitation(omega))
+
+
+def excitation_parts_one(omega, amplitude, depth, db, out_re, out_im) -> None:
+    """`excitation_coefficients_many` of one sea (omega, amplitude (W,) rad/s and m, padding
+    amplitude 0) written as out_re, out_im (3, W) = its coefficients' real and imaginary
+    parts (N, N m): the same values, depth check and warning, the interpolation compiled
+    (the scalar reset's path; `db` a HydroDatabase)."""
+    db_depth = getattr(db, "water_depth", depth)
+    if not _same_depth(depth, db_depth):
+        raise WaveError(f"wave components are for depth {depth} m but the hydro "
+                        f"database is for {db_depth} m: synthesise with depth=db.water_depth")
+    re, im = db._excitation_parts
+    if _coefficients_one(omega, amplitude, db.omega, re, im, out_re, out_im):
+        excitation_coefficients_many(omega[None], amplitude[None], depth, db)  # its warning
+
+
+@njit(cache=True)
+def _interp_zero(x, xp, fp):
+    """np.interp(x, xp, fp, left=0, right=0) of one x (xp increasing, 2 points or more):
+    numpy's binary search and formula, so the same value."""
+    n = xp.shape[0]
+    if np.isnan(x):
+        return x
+    if x < xp[0] or x > xp[n - 1]:
+        return 0.0
+    if x == xp[n - 1]:
+        return fp[n - 1]
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if xp[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    if xp[lo] == x:
+        return fp[lo]
+    slope = (fp[lo + 1] - fp[lo]) / (xp[lo + 1] - xp[lo])
+    r = slope * (x - xp[lo]) + fp[lo]
+    if np.isnan(r):
+        r = slope * (x - xp[lo + 1]) + fp[lo + 1]
+        if np.isnan(r) and fp[lo] == fp[lo + 1]:
+            r = fp[lo]
+    return r
+
+
+@njit(cache=True)
+def _coefficients_one(omega, amplitude, grid, re, im, out_re, out_im):
+    """The loop of `excitation_parts_one`; returns whether a component with energy lies
+    outside the grid (the caller then warns as the array path does). The complex products
+    of the array path (X = re + 1j im, then amplitude X) are spelt out, signed zeros
+    included."""
+    outside = False
+    for i in range(omega.shape[0]):
+        w, a = omega[i], amplitude[i]
+        if (w < grid[0] or w > grid[grid.shape[0] - 1]) and a != 0.0:
+            outside = True
+        for j in range(3):
+            x_im = _interp_zero(w, grid, im[j])
+            x_r = _interp_zero(w, grid, re[j]) + (0.0 * x_im - 1.0 * 0.0)
+            x_i = 0.0 + (0.0 * 0.0 + 1.0 * x_im)
+            out_re[j, i] = a * x_r - 0.0 * x_i
+            out_im[j, i] = a * x_i + 0.0 * x_r
+    return outside
 
 
 def excitation_series(components: WaveComponents, db, duration: float, dt_table: float,
