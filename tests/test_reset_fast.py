@@ -245,12 +245,12 @@ def test_one_seas_force_coefficients_equal_the_complex_array_path(name):
         with pytest.warns(UserWarning, match="outside") if trial % 2 == 0 else \
                 _no_warning():
             ref = excitation_coefficients_many(w[None], a[None], cfg.water_depth, db)[0]
-        re, im = np.empty((3, 60)), np.empty((3, 60))
+        re, im = np.empty((3, 64)), np.empty((3, 64))
         with pytest.warns(UserWarning, match="outside") if trial % 2 == 0 else \
                 _no_warning():
             excitation_parts_one(w, a, cfg.water_depth, db, re, im)
-        _same(re, ref.real.T)
-        _same(im, ref.imag.T)
+        _same(re[:, :60], ref.real.T)
+        _same(im[:, :60], ref.imag.T)
 
 
 def _no_warning():

@@ -466,8 +466,7 @@ class _SeaArrays:
         width = omega.shape[0]
         self._fit(width)
         self.omega[i, :width], self.phase[i, :width] = omega, phase
-        excitation_parts_one(omega, amplitude, depth, db, self.c_re[i, :, :width],
-                             self.c_im[i, :, :width])
+        excitation_parts_one(omega, amplitude, depth, db, self.c_re[i], self.c_im[i])
         self.amplitude[i, 0, :width] = amplitude
         self.sizes[i] = size
 

@@ -112,9 +112,10 @@ def excitation_coefficients_many(omega, amplitude, depth, db) -> np.ndarray:
 
 def excitation_parts_one(omega, amplitude, depth, db, out_re, out_im) -> None:
     """`excitation_coefficients_many` of one sea (omega, amplitude (W,) rad/s and m, padding
-    amplitude 0) written as out_re, out_im (3, W) = its coefficients' real and imaginary
-    parts (N, N m): the same values, depth check and warning, the interpolation compiled
-    (the scalar reset's path; `db` a HydroDatabase)."""
+    amplitude 0) written as out_re[:, :W], out_im[:, :W] (out (3, W' >= W), C-contiguous: one
+    compiled version for every width) = its coefficients' real and imaginary parts (N, N m):
+    the same values, depth check and warning, the interpolation compiled (the scalar reset's
+    path; `db` a HydroDatabase)."""
     db_depth = getattr(db, "water_depth", depth)
     if not _same_depth(depth, db_depth):
         raise WaveError(f"wave components are for depth {depth} m but the hydro "
