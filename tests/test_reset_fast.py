@@ -264,3 +264,41 @@ def _no_warning():
             yield
 
     return none()
+
+
+@pytest.mark.parametrize("depth", [0.4, 3.0, 60.0, 1e4])
+def test_one_frequencys_wavenumber_equals_the_elementwise_batch(depth):
+    rng = np.random.default_rng(8)
+    w = np.concatenate([[0.0, 1e-9], rng.uniform(0, 30, 1000)])
+    k = dispersion.wavenumber_each(np.concatenate([w, [1.0]]), depth)  # the array path
+    for q, x in enumerate(w.tolist()):
+        one = dispersion.wavenumber(x, depth)
+        assert type(one) is np.float64
+        _same(one, k[q])
+        _same(dispersion.wavenumber(np.array([x]), depth), k[q:q + 1])
+
+
+def test_checked_reset_options_are_reused_by_value_only():
+    env = gym.make("SPMDamper-v1")
+    b = env.unwrapped._batch
+    sea = {"kind": "jonswap", "hs": [0.004, 0.02], "tp": 0.6, "gamma": 3.0}
+    first = b.options({"sea": sea, "initial_pitch": 0.01})
+    assert b.options({"initial_pitch": 0.01, "sea": dict(sea)}) is first
+    assert b.options({"sea": sea, "initial_pitch": 0.02}) is not first
+    assert b.options({"sea": {**sea, "hs": (0.004, 0.02)}, "initial_pitch": 0.01}) == first
+    sea["tp"] = 0.7  # the same dict, changed: checked again
+    assert b.options({"sea": sea, "initial_pitch": 0.01}).sea != first.sea
+    with pytest.raises(ValueError, match="unknown reset option"):
+        b.options({"sea": sea, "bogus": 1})
+    with pytest.raises(ValueError):  # a bad value is rejected every time, never cached
+        b.options({"initial_pitch": float("nan")})
+    with pytest.raises(ValueError):
+        b.options({"initial_pitch": float("nan")})
+    # the episode drawn with reused options is that of options checked afresh
+    b._checked.clear()
+    regular = {"sea": {"kind": "regular", "omega_ratio": [1.9, 2.1], "amplitude": 0.004}}
+    a = env.reset(seed=3, options=regular)  # checked now
+    assert len(b._checked) == 1
+    c = env.reset(seed=3, options=regular)  # reused
+    _same(a[0], c[0])
+    assert a[1] == c[1]

@@ -33,6 +33,7 @@ TABLE_DT = 0.005  # s, excitation tables
 RATE_DT = 0.005  # s, backward difference of the elevation rate channel
 BREAKING_FACTOR = 10.0  # default breaking load, times the nominal pretension
 NEVER = 1 << 62  # a control step no episode reaches (no tether failure)
+CHECKED_OPTIONS = 256  # distinct reset options whose checked form a batch keeps
 
 
 def check_actions(actions, shape: tuple[int, ...]) -> np.ndarray:
@@ -132,6 +133,7 @@ class FloaterBatch:
         self._one_shape = (len(self.actuators),)
         self._result = np.zeros(shell.N_RESULT)
         self._fast = None  # step_one's shell.StepArrays, built at its first step
+        self._checked: dict = {}  # reset options by value -> their EpisodeOptions
         self._obs_row = None  # self._obs[0], made with it
         worst = (s.max_pitch / s.pitch_scale) ** 2 + s.action_cost * len(self.actuators)
         self.worst_step = worst  # the largest cost one step can have (pitch reward)
@@ -146,9 +148,18 @@ class FloaterBatch:
         return len(self.actuators)
 
     def options(self, options, where: str = "options") -> EpisodeOptions:
-        """Checked reset options of one member (tasks.episode_options)."""
-        return episode_options(options, self.w1, self.cfg.water_depth, self.band,
-                               self.settings.max_pitch, where)
+        """Checked reset options of one member (tasks.episode_options); the same options
+        again (by value) give the checked options of before, without checking them again."""
+        key = _option_key(options)
+        if key is not None and (key, where) in self._checked:
+            return self._checked[key, where]
+        out = episode_options(options, self.w1, self.cfg.water_depth, self.band,
+                              self.settings.max_pitch, where)
+        if key is not None:
+            if len(self._checked) >= CHECKED_OPTIONS:
+                self._checked.clear()
+            self._checked[key, where] = out
+        return out
 
     def set_horizon(self, max_steps: int | None) -> None:
         """Truncate episodes after the shorter of episode_duration and `max_steps` control
@@ -435,6 +446,20 @@ class FloaterBatch:
         sea = self.sea_states[i]
         return {"sea": None if sea is None else _sea_dict(sea),
                 "pretension": float(self.pretension[i]), "time": self.time_of(i)}
+
+
+def _option_key(value):
+    """A hashable key equal for equal JSON-like reset options (dicts with string keys,
+    lists or tuples, numbers, strings, None); None for anything else (not cached)."""
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return (type(value).__name__, value)
+    if isinstance(value, (list, tuple)):
+        items = [_option_key(v) for v in value]
+        return None if None in items else ("list", tuple(items))
+    if isinstance(value, dict) and all(isinstance(k, str) for k in value):
+        items = [(k, _option_key(v)) for k, v in sorted(value.items())]
+        return None if any(v is None for _, v in items) else ("dict", tuple(items))
+    return None
 
 
 class _SeaArrays:

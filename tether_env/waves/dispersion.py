@@ -51,7 +51,11 @@ def wavenumber(omega, depth: float | None = None, g: float = GRAVITY) -> np.ndar
     Vectorised. Starts from Guo's (2002) explicit approximation (error < 1 %) and refines
     with Newton on x tanh x = w^2 h / g (x = k h) to machine precision. k = 0 at w = 0.
     """
-    w = _checked(np.asarray(omega, dtype=float))
+    w = np.asarray(omega, dtype=float)
+    if w.size == 1 and not is_deep(depth) and math.isfinite(w.flat[0]) and w.flat[0] >= 0:
+        k = wavenumber_one(float(w.flat[0]), depth, g)  # the same value, in floats
+        return np.float64(k) if w.ndim == 0 else np.full(w.shape, k)
+    w = _checked(w)
     if is_deep(depth):
         return w**2 / g
     y = w**2 * depth / g
@@ -91,8 +95,9 @@ def wavenumber_each(omega, depth: float | None = None, g: float = GRAVITY) -> np
 
 
 def wavenumber_one(w: float, depth: float, g: float = GRAVITY) -> float:
-    """`wavenumber_each` of one finite, non-negative frequency w (rad/s) at a finite depth
-    (m), in floats: the same operations (numpy's tanh, exp and power), the same value."""
+    """`wavenumber_each` (and `wavenumber`) of one finite, non-negative frequency w (rad/s)
+    at a finite depth (m), in floats: the same operations (numpy's tanh, exp and power), the
+    same value."""
     y = w * w * depth / g
     x = 0.0
     if y > 0:
