@@ -27,9 +27,10 @@ def section_bounds(sections: tuple[Section, ...]) -> np.ndarray:
     return _hull(sections)[0].copy()
 
 
-def _hull(sections) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Read-only (bounds (n+1,), their lower and upper ends and heights (n,), areas (n,)) of
-    a hull, m and m^2: computed once per tuple of sections (they are frozen)."""
+def _hull(sections) -> tuple[np.ndarray, ...]:
+    """Read-only arrays of a hull: section bounds (n+1,), the sections' lower and upper ends,
+    heights, areas and diameters (n,), in m and m^2; computed once per tuple of sections
+    (they are frozen)."""
     try:
         return _hull_cached(tuple(sections))
     except TypeError:  # sections that do not hash
