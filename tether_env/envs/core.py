@@ -25,7 +25,7 @@ from tether_env.envs.sensing import OBS_LIMIT, Sensors
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS, REWARDS, EnvSettings
 from tether_env.envs.tasks import EpisodeOptions, SeaSampler, episode_options, sea_sampler
 from tether_env.hydro import database
-from tether_env.waves.excitation import excitation_coefficients_many
+from tether_env.waves.excitation import excitation_coefficients_many, excitation_parts_one
 from tether_env.waves.sampling import Choice, SeaStateConfig, components_many
 from tether_env.waves.synthesis import WaveComponents, make_components
 
@@ -33,6 +33,7 @@ TABLE_DT = 0.005  # s, excitation tables
 RATE_DT = 0.005  # s, backward difference of the elevation rate channel
 BREAKING_FACTOR = 10.0  # default breaking load, times the nominal pretension
 NEVER = 1 << 62  # a control step no episode reaches (no tether failure)
+CHECKED_OPTIONS = 256  # distinct reset options whose checked form a batch keeps
 
 
 def check_actions(actions, shape: tuple[int, ...]) -> np.ndarray:
@@ -135,6 +136,7 @@ class FloaterBatch:
         self._one_shape = (len(self.actuators),)
         self._result = np.zeros(shell.N_RESULT)
         self._fast = None  # step_one's shell.StepArrays, built at its first step
+        self._checked: dict = {}  # reset options by value -> their EpisodeOptions
         self._obs_row = None  # self._obs[0], made with it
         worst = (s.max_pitch / s.pitch_scale) ** 2 + s.action_cost * len(self.actuators)
         self.worst_step = worst  # the largest cost one step can have (pitch reward)
@@ -149,9 +151,18 @@ class FloaterBatch:
         return len(self.actuators)
 
     def options(self, options, where: str = "options") -> EpisodeOptions:
-        """Checked reset options of one member (tasks.episode_options)."""
-        return episode_options(options, self.w1, self.cfg.water_depth, self.band,
-                               self.settings.max_pitch, where)
+        """Checked reset options of one member (tasks.episode_options); the same options
+        again (by value) give the checked options of before, without checking them again."""
+        key = _option_key(options)
+        if key is not None and (key, where) in self._checked:
+            return self._checked[key, where]
+        out = episode_options(options, self.w1, self.cfg.water_depth, self.band,
+                              self.settings.max_pitch, where)
+        if key is not None:
+            if len(self._checked) >= CHECKED_OPTIONS:
+                self._checked.clear()
+            self._checked[key, where] = out
+        return out
 
     def set_horizon(self, max_steps: int | None) -> None:
         """Truncate episodes after the shorter of episode_duration and `max_steps` control
@@ -186,17 +197,23 @@ class FloaterBatch:
                 self.reset_many([i], [rng], [o])
             return
         s = self.settings
+        # the members' rows: one member as a slice (basic indexing is cheaper than a gather)
+        sel = slice(int(idx[0]), int(idx[0]) + 1) if idx.size == 1 else idx
         seas, (omega, amplitude, phase, sizes), inst, pitch = self._draw(rngs, opts)
         fail_steps = self._failure_steps(rngs, opts)
         winds = self._winds(rngs)
         states = self.model.mode_states(pitch, inst)
         params = self.model.params_many(inst, s.current)
-        coeffs = np.empty(omega.shape + (3,), complex)
-        for depth in {sea.depth for sea in seas}:
-            rows = [q for q, sea in enumerate(seas) if sea.depth == depth]
-            coeffs[rows] = excitation_coefficients_many(omega[rows], amplitude[rows], depth,
-                                                        self.db)
-        self._sea.store(idx, omega, phase, amplitude, coeffs, sizes)
+        if len(seas) == 1:  # its coefficients computed in place (the scalar reset)
+            self._sea.store_one(int(idx[0]), omega[0], phase[0], amplitude[0], sizes[0],
+                                seas[0].depth, self.db)
+        else:
+            coeffs = np.empty(omega.shape + (3,), complex)
+            for depth in {sea.depth for sea in seas}:
+                rows = [q for q, sea in enumerate(seas) if sea.depth == depth]
+                coeffs[rows] = excitation_coefficients_many(omega[rows], amplitude[rows],
+                                                            depth, self.db)
+            self._sea.store(idx, omega, phase, amplitude, coeffs, sizes)
         for q, i in enumerate(idx):
             self.sea_states[i] = seas[q]
         self.components.forget(idx)
@@ -212,16 +229,16 @@ class FloaterBatch:
             size = None if self.sim.tables.shape[1] == self._rows else \
                 np.zeros((self._rows, 3))
             self.sim.reset(idx, state=states, params=params, table=size)
-        self._g0[idx] = 0
-        self._k0[idx] = 0
+        self._g0[sel] = 0
+        self._k0[sel] = 0
         zero = np.zeros(idx.size, np.int64)
         if self._rows is not None:
             self._fill_forces(idx, zero)
         self._fill_elevations(idx)
-        self.steps[idx] = 0
-        self.termination[idx] = 0
-        self._fail_step[idx] = fail_steps
-        self.pretension[idx] = inst.pretension
+        self.steps[sel] = 0
+        self.termination[sel] = 0
+        self._fail_step[sel] = fail_steps
+        self.pretension[sel] = inst.pretension
         self.tracker.start_many(idx, [sea.omega if sea.kind == "regular" else 2 * math.pi
                                       / sea.tp for sea in seas])
 
@@ -448,6 +465,20 @@ class FloaterBatch:
                 "pretension": float(self.pretension[i]), "time": self.time_of(i)}
 
 
+def _option_key(value):
+    """A hashable key equal for equal JSON-like reset options (dicts with string keys,
+    lists or tuples, numbers, strings, None); None for anything else (not cached)."""
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return (type(value).__name__, value)
+    if isinstance(value, (list, tuple)):
+        items = [_option_key(v) for v in value]
+        return None if None in items else ("list", tuple(items))
+    if isinstance(value, dict) and all(isinstance(k, str) for k in value):
+        items = [(k, _option_key(v)) for k, v in sorted(value.items())]
+        return None if any(v is None for _, v in items) else ("dict", tuple(items))
+    return None
+
+
 class _SeaArrays:
     """Every member's sea as padded arrays for `tables.fill`: frequencies (rad/s) and
     phases (rad) (n, W), force coefficients a X(w) (n, 3, W) real and imaginary (N, N m),
@@ -463,15 +494,30 @@ class _SeaArrays:
         """Members idx get the seas of padded arrays omega, phase, amplitude (m, W), force
         coefficients coeffs (m, W, 3) and component counts sizes (m,)."""
         width = omega.shape[1]
-        if width > self.omega.shape[1]:
-            grown = _SeaArrays(self.omega.shape[0], width)
-            grown.store_rows(np.arange(self.sizes.size), self)
-            self.__dict__.update(grown.__dict__)
+        self._fit(width)
         self.omega[idx, :width], self.phase[idx, :width] = omega, phase
         k = coeffs.transpose(0, 2, 1)
         self.c_re[idx, :, :width], self.c_im[idx, :, :width] = k.real, k.imag
         self.amplitude[idx, 0, :width] = amplitude
         self.sizes[idx] = sizes
+
+    def store_one(self, i: int, omega, phase, amplitude, size: int, depth, db) -> None:
+        """`store` of member i's sea (omega, phase, amplitude (W,), `size` components at
+        depth (m)), its force coefficients from db written in place
+        (`excitation_parts_one`: the values of `excitation_coefficients_many`)."""
+        width = omega.shape[0]
+        self._fit(width)
+        self.omega[i, :width], self.phase[i, :width] = omega, phase
+        excitation_parts_one(omega, amplitude, depth, db, self.c_re[i], self.c_im[i])
+        self.amplitude[i, 0, :width] = amplitude
+        self.sizes[i] = size
+
+    def _fit(self, width: int) -> None:
+        """Grow the arrays to `width` components, keeping every member's sea."""
+        if width > self.omega.shape[1]:
+            grown = _SeaArrays(self.omega.shape[0], width)
+            grown.store_rows(np.arange(self.sizes.size), self)
+            self.__dict__.update(grown.__dict__)
 
     def store_rows(self, idx, other) -> None:
         """Copy other's arrays (narrower) into these rows idx."""

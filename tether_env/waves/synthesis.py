@@ -284,6 +284,17 @@ def spectral_bands(batch, tail: float = DEFAULT_TAIL, n_grid: int = 8192,
     lo, hi = max(a - 1, 0), min(b + 1, n_grid)  # the points whose increments change
     head, steps, rest = _family_integral(n_grid, lo, hi)
     count = 1 if factors is None else wp.size  # PM: every row is the same
+    if count == 1:  # one row as 1-D arrays and floats: the same operations, fewer calls
+        y = pm[lo:hi].copy()
+        if factors is not None:
+            y[a - lo:b - lo] *= factors[0]
+        inner = np.zeros(y.shape)
+        inner[1:] = np.cumsum(steps * (y[1:] + y[:-1]) / 2.0)
+        inner += head[-1]
+        total = float(inner[-1] + rest[-1])
+        x_lo, x_hi = (np.array([_crossing_one(q, head, inner, rest, x, lo, hi)])
+                      for q in (0.25 * tail * total, (1.0 - 0.75 * tail) * total))
+        return wp * x_lo, wp * x_hi
     x_lo, x_hi = np.empty(count), np.empty(count)
     for start in range(0, count, chunk):
         rows = slice(start, min(start + chunk, count))
@@ -294,9 +305,21 @@ def spectral_bands(batch, tail: float = DEFAULT_TAIL, n_grid: int = 8192,
         inner[:, 1:] = np.cumsum(steps * (y[:, 1:] + y[:, :-1]) / 2.0, axis=1)
         inner += head[-1]
         total = inner[:, -1] + rest[-1]
-        x_lo[rows] = _crossing(0.25 * tail * total, head, inner, rest, x, lo, hi)
-        x_hi[rows] = _crossing((1.0 - 0.75 * tail) * total, head, inner, rest, x, lo, hi)
+        both = _crossing(np.concatenate([0.25 * tail * total, (1.0 - 0.75 * tail) * total]),
+                         head, np.concatenate([inner, inner]), rest, x, lo, hi)
+        x_lo[rows], x_hi[rows] = both[:total.size], both[total.size:]
     return wp * x_lo, wp * x_hi
+
+
+def _crossing_one(q: float, head, inner, rest, x, lo: int, hi: int) -> float:
+    """`_crossing` of one row (inner (hi - lo,), nondecreasing) as a float, the same value."""
+    if q <= head[-1]:
+        return float(np.interp(q, head, x[:lo + 1]))
+    if q > inner[-1]:
+        return float(np.interp(q - inner[-1], rest, x[hi - 1:]))
+    j = min(max(int(np.searchsorted(inner, q, side="right")) - 1, 0), inner.size - 2)
+    xs = x[lo:hi]
+    return float((xs[j + 1] - xs[j]) / (inner[j + 1] - inner[j]) * (q - inner[j]) + xs[j])
 
 
 def _crossing(q, head, inner, rest, x, lo: int, hi: int) -> np.ndarray:
@@ -305,8 +328,10 @@ def _crossing(q, head, inner, rest, x, lo: int, hi: int) -> np.ndarray:
     linearly interpolated on the grid x."""
     out = np.empty(q.size)
     in_head, in_rest = q <= head[-1], q > inner[:, -1]
-    out[in_head] = np.interp(q[in_head], head, x[:lo + 1])
-    out[in_rest] = np.interp(q[in_rest] - inner[in_rest, -1], rest, x[hi - 1:])
+    if in_head.any():
+        out[in_head] = np.interp(q[in_head], head, x[:lo + 1])
+    if in_rest.any():
+        out[in_rest] = np.interp(q[in_rest] - inner[in_rest, -1], rest, x[hi - 1:])
     mid = np.flatnonzero(~in_head & ~in_rest)
     if mid.size:
         c, xs = inner[mid], x[lo:hi]
@@ -354,6 +379,8 @@ def synthesise_many(batch, rngs, n_components: int = DEFAULT_COMPONENTS):
         raise WaveError("synthesis needs a numpy.random.Generator (e.g. "
                         "numpy.random.default_rng(seed)), never the global RNG")
     lo, hi = spectral_bands(batch)
+    if lo.size == 1:
+        return _synthesise_one(batch, rngs[0], n_components, float(lo[0]), float(hi[0]))
     bad = ~((0 < lo) & (lo < hi) & np.isfinite(hi))
     if bad.any():
         q = int(np.flatnonzero(bad)[0])
@@ -374,6 +401,25 @@ def synthesise_many(batch, rngs, n_components: int = DEFAULT_COMPONENTS):
         raise WaveError("the spectrum has no energy in the synthesis band")
     variance = np.where(total > 0, variance * (target / np.where(total > 0, total, 1.0)),
                         variance)
+    return omega, np.sqrt(2.0 * variance), phase
+
+
+def _synthesise_one(batch, rng, n: int, lo: float, hi: float):
+    """`synthesise_many` of a batch of one spectrum with band (lo, hi) rad/s: the band's
+    check, the draws and the normalisation in floats, the same values."""
+    if not (0 < lo < hi and math.isfinite(hi)):
+        raise WaveError(f"synthesis band must satisfy 0 < low < high (rad/s), got "
+                        f"({lo}, {hi})")
+    offset = rng.uniform(0.0, 1.0, n)
+    phase = rng.uniform(0.0, 2.0 * np.pi, n)[None]
+    dw = (hi - lo) / n
+    omega = (lo + (np.arange(n) + offset) * dw)[None]
+    variance = batch.shape(omega) * dw
+    target, total = float(batch.hs[0, 0]) ** 2 / 16.0, float(np.sum(variance[0]))
+    if target > 0 and not total > 0:
+        raise WaveError("the spectrum has no energy in the synthesis band")
+    if total > 0:
+        variance = variance * (target / total)
     return omega, np.sqrt(2.0 * variance), phase
 
 
