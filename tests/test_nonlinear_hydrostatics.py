@@ -131,3 +131,19 @@ def test_small_amplitude_limit_and_second_order_growth(spm):
 def test_unknown_mode_is_a_clear_error():
     with pytest.raises(ValueError, match="hydrostatics"):
         build_model(load_floater("spm"), hydrostatics="wheeler")
+
+
+def test_the_wave_modulates_the_pitch_stiffness_as_physics_md_says():
+    """physics.md (section 2): the pressure integral over the tilted SPM hull at 9 rad/s
+    modulates the pitch stiffness in phase with the tether term; the spar's modulation is
+    smaller and of opposite sign. (Its size for SPM, "about 1.5x the tether term", is not
+    asserted: we get 1.13x at 1 cm; see docs/model.md.)"""
+    from tether_env.experiments.fk_modulation import stiffness_modulation
+
+    spm = stiffness_modulation("spm", 9.0, 0.01)
+    spar = stiffness_modulation("tlspar", None, 0.01)
+    assert spm["ratio"] > 0.5
+    assert spar["ratio"] < 0
+    assert abs(spar["ratio"]) < 0.2 * spm["ratio"]
+    half = stiffness_modulation("spm", 9.0, 0.005)  # first order in the amplitude
+    assert half["hydrostatic"] == pytest.approx(0.5 * spm["hydrostatic"], rel=0.05)
