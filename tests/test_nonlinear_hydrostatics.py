@@ -138,7 +138,7 @@ def test_the_wave_modulates_the_pitch_stiffness_as_physics_md_says():
     modulates the pitch stiffness in phase with the tether term; the spar's modulation is
     smaller and of opposite sign. (Its size for SPM, "about 1.5x the tether term", is not
     asserted: we get 1.13x at 1 cm; see docs/model.md.)"""
-    from tether_env.experiments.fk_modulation import stiffness_modulation
+    from tether_env.experiments.nonlinear_fk import stiffness_modulation
 
     spm = stiffness_modulation("spm", 9.0, 0.01)
     spar = stiffness_modulation("tlspar", None, 0.01)

@@ -1,4 +1,5 @@
-"""The pitch stiffness modulation of the nonlinear hydrostatics beside the tether's.
+"""What the nonlinear hydrostatics change: the pitch stiffness modulation beside the
+tether's, and the sub-harmonic over a grid across the principal tongue.
 
 Under a regular wave of amplitude a (m) at omega (rad/s), the hydrostatic and Froude-Krylov
 pitch moment integrated over the wetted hull (`dynamics.wetted`, the `nonlinear` mode) has
@@ -9,9 +10,15 @@ stiffer while F_z pulls the tension up). The tether's own term is (1 - lambda) L
 (physics.md section 2: K1 = a f_z (1 - lambda) L2, lambda the pitch mode's ratio, L2 the
 keel-to-CoG lever, f_z = |X_3| the heave excitation per metre of wave).
 
-    python -m tether_env.experiments.fk_modulation [FLOATER OMEGA AMPLITUDE]
+The tongue grid runs regular waves at w / w1 x a (the passive floater, 120 s from the
+seeded initial pitch of `run_regular`) with `pitched` and with `nonlinear` hydrostatics and
+reports the steady pitch sub-harmonic (rad) of each.
 
-prints one JSON object per floater (default: SPM at 9.0 rad/s and TLSPAR at 2 w1, 1 cm).
+    python -m tether_env.experiments.nonlinear_fk modulation [FLOATER OMEGA AMPLITUDE]
+    python -m tether_env.experiments.nonlinear_fk tongue FLOATER RATIOS AMPLITUDES
+
+(RATIOS, AMPLITUDES comma-separated; amplitudes in m) print JSON lines: modulation defaults
+to SPM at 9.0 rad/s and TLSPAR at 2 w1, 1 cm.
 """
 
 from __future__ import annotations
@@ -27,6 +34,7 @@ from tether_env.dynamics import kernel, wetted
 from tether_env.dynamics import layout as L
 from tether_env.dynamics.forcing import wave_columns
 from tether_env.dynamics.model import build_model
+from tether_env.experiments.regular import RegularCase, run_regular
 from tether_env.hydro import database
 from tether_env.waves.synthesis import regular_components
 
@@ -66,7 +74,31 @@ def stiffness_modulation(floater: str, omega: float | None, amplitude: float) ->
             "tether": tether, "ratio": hydrostatic / tether}
 
 
+def tongue_grid(floater: str, ratios, amplitudes, duration: float = 120.0) -> list[dict]:
+    """[{hydrostatics, ratio (w / w1), amplitude (m), subharmonic, harmonic (rad)}] of the
+    passive floater for both hydrostatics modes, each grid run as one batch."""
+    cfg = load_floater(floater)
+    rows = []
+    for mode in ("pitched", "nonlinear"):
+        model = build_model(cfg, hydrostatics=mode)
+        cells = [(r, a) for r in ratios for a in amplitudes]
+        cases = [RegularCase(r * model.pitch_frequency, a) for r, a in cells]
+        for (r, a), res in zip(cells, run_regular(cfg, cases, duration=duration, model=model),
+                               strict=True):
+            pitch = res.channels["pitch"]
+            rows.append({"hydrostatics": mode, "ratio": r, "amplitude": a,
+                         "subharmonic": pitch["subharmonic"], "harmonic": pitch["harmonic"]})
+    return rows
+
+
 def main(argv: list[str]) -> None:
+    if argv and argv[0] == "tongue":
+        floater, ratios, amplitudes = argv[1], argv[2], argv[3]
+        for row in tongue_grid(floater, [float(x) for x in ratios.split(",")],
+                               [float(x) for x in amplitudes.split(",")]):
+            print(json.dumps(row))
+        return
+    argv = argv[1:] if argv and argv[0] == "modulation" else argv
     cases = [(argv[0], float(argv[1]), float(argv[2]))] if argv else \
         [("spm", 9.0, 0.01), ("tlspar", None, 0.01)]
     for floater, omega, amplitude in cases:
