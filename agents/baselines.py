@@ -551,8 +551,7 @@ class Detuning(Baseline):
         x2 = self._average("stroke_mean", ch["stroke"])
         y = self._average("tension_mean", ch["tension"])
         sums = self._remember("fit", np.zeros((6, x1.size)))
-        since = self._remember("since_slack", np.full(x1.size, np.inf))  # s
-        since[:] = np.where(ch["tension"] <= SLACK_CHANNEL, 0.0, since + self.control_dt)
+        since = self._memory["since_slack"]  # s since a slack instant (ripple_pretension's)
         taut = since > self.tau  # no slack within the averages' memory (about tau)
         sums += taut * np.array([x1 * x1, x1 * x2, x2 * x2, x1 * y, x2 * y, np.ones_like(x1)])
         s11, s12, s22, v1, v2, count = sums
@@ -587,7 +586,7 @@ class Detuning(Baseline):
         with np.errstate(divide="ignore", invalid="ignore"):
             w = np.where(omega > 0, omega, np.nan)
             zeta = p.r_wl * (ch["elevation"] - 1j * ch["elevation_rate"] * p.w1 / w)
-        since = self._remember("ripple_since_slack", np.full(w.size, np.inf))  # s
+        since = self._remember("since_slack", np.full(w.size, np.inf))  # s (the fit's too)
         since[:] = np.where(ch["tension"] <= SLACK_CHANNEL, 0.0, since + self.control_dt)
         mean = self._remember("ripple_mean", np.zeros(w.size))  # the channel's recent mean
         mean += (1.0 - math.exp(-self.control_dt / RIPPLE_GUARD)) * (ch["tension"] - mean)
@@ -801,17 +800,12 @@ def _interpolator(omegas: np.ndarray, omega: np.ndarray, rows: np.ndarray):
     f = np.where(span > 0, (w - omegas[k0]) / np.where(span > 0, span, 1.0), 0.0)[:, None]
 
     def at(values: np.ndarray) -> np.ndarray:
-        return _mixed(values[rows, k0[:, None]], values[rows, k1[:, None]], f)
+        v0, v1 = values[rows, k0[:, None]], values[rows, k1[:, None]]
+        with np.errstate(invalid="ignore"):
+            mixed = v0 + f * (v1 - v0)
+        return np.where(f == 0, v0, np.where(f == 1, v1, np.where(np.isinf(v0) | np.isinf(v1),
+                                                                 np.minimum(v0, v1), mixed)))
     return at
-
-
-def _mixed(v0: np.ndarray, v1: np.ndarray, f: np.ndarray) -> np.ndarray:
-    """v0 + f (v1 - v0), exact at f = 0 and 1; between a stable (infinite) a_c and a finite
-    one, the finite one."""
-    with np.errstate(invalid="ignore"):
-        mixed = v0 + f * (v1 - v0)
-    return np.where(f == 0, v0, np.where(f == 1, v1, np.where(np.isinf(v0) | np.isinf(v1),
-                                                             np.minimum(v0, v1), mixed)))
 
 
 def _nearest(strokes: np.ndarray, s: np.ndarray) -> np.ndarray:
