@@ -9,7 +9,8 @@ control steps (and RATE_DT s earlier) is kept the same way in blocks of BLOCK st
 
 Rows are synthesised as `synthesis.uniform_harmonic_sum` does (rotation from one sample to
 the next, exact phasors every BLOCK samples counted from the episode's start, which blocks
-keep aligned), so every row equals the row of a table of the whole episode; only the clock's
+keep aligned, the same compiled row loop), so every row equals the row of a table of the
+whole episode; only the clock's
 origin moves, which changes its round-off. Memory: about 19 kB of force table and 4 kB of
 elevation per member, whatever the episode's length.
 """
@@ -22,8 +23,7 @@ import numpy as np
 from numba import njit, prange
 
 from tether_env.waves.synthesis import _BLOCK as BLOCK
-
-CHUNK = 32  # rows synthesised at a time: their phasors stay in the L1/L2 caches
+from tether_env.waves.synthesis import rotating_rows
 
 
 def table_rows(control_dt: float, table_dt: float) -> int:
@@ -47,52 +47,36 @@ def _block(omega, phase, c_re, c_im, n, t0, dt, g0, ramp, bias, out):
     """out[k, j] = r(t_g) (Re sum_{i < n} (c_re + i c_im)[j, i] e^{-i (omega_i t_g + phase_i)}
     + bias[j]) for t_g = t0 + g dt, g = g0 + k (a zero bias leaves the sum's value as it is).
 
-    The phasors of up to CHUNK rows at a time are rotated as vectors over the components
-    and stored by component (z[i, q]); the rows' sums then run as vectors over the rows,
-    every output column j in one pass over the components. Each row's sum still runs over
-    the components in order, so the values are those of the row by row evaluation."""
-    zr = np.zeros((n, CHUNK))  # zeros: the columns past a short chunk stay finite
-    zi = np.zeros((n, CHUNK))
+    The rows of each stretch between exact phasors come from `synthesis.rotating_rows` on
+    contiguous copies of the member's coefficients, as the whole-episode table's do, so the
+    rows are those of `uniform_harmonic_sum` on the same grid."""
+    m = out.shape[1]
+    zr = np.empty(n)
+    zi = np.empty(n)
     wr = np.empty(n)
     wi = np.empty(n)
-    cr = np.empty(n)
-    ci = np.empty(n)
+    a_re = np.empty((m, n))
+    a_im = np.empty((m, n))
     for i in range(n):
         wr[i] = math.cos(omega[i] * dt)
         wi[i] = -math.sin(omega[i] * dt)
-    m = out.shape[1]
-    acc = np.empty((m, CHUNK))
-    r = np.empty(CHUNK)
+        for j in range(m):
+            a_re[j, i] = c_re[j, i]
+            a_im[j, i] = c_im[j, i]
+    acc = np.empty((BLOCK, m))
     k = 0
     while k < out.shape[0]:
         g = g0 + k
-        rows = min(BLOCK - g % BLOCK, out.shape[0] - k, CHUNK)  # not past an exact phasor
-        if g % BLOCK == 0 or k == 0:
-            for i in range(n):
-                a = omega[i] * (t0 + g * dt) + phase[i]
-                cr[i] = math.cos(a)
-                ci[i] = -math.sin(a)
-        for q in range(rows):  # after the last row: the next chunk's first phasor
-            for i in range(n):
-                zr[i, q] = cr[i]
-                zi[i, q] = ci[i]
-            for i in range(n):
-                x_r, x_i = cr[i], ci[i]
-                cr[i] = x_r * wr[i] - x_i * wi[i]
-                ci[i] = x_r * wi[i] + x_i * wr[i]
-        for j in range(m):
-            for q in range(CHUNK):
-                acc[j, q] = 0.0
+        rows = min(BLOCK - g % BLOCK, out.shape[0] - k)  # not past an exact phasor
         for i in range(n):
-            for j in range(m):
-                a_re, a_im = c_re[j, i], c_im[j, i]
-                for q in range(CHUNK):
-                    acc[j, q] += a_re * zr[i, q] - a_im * zi[i, q]
+            a = omega[i] * (t0 + g * dt) + phase[i]
+            zr[i] = math.cos(a)
+            zi[i] = -math.sin(a)
+        rotating_rows(zr, zi, wr, wi, a_re, a_im, rows, acc)
         for q in range(rows):
-            r[q] = _ramp(t0 + (g + q) * dt, ramp)
-        for q in range(rows):
+            r = _ramp(t0 + (g + q) * dt, ramp)
             for j in range(m):
-                out[k + q, j] = (acc[j, q] + bias[j]) * r[q]
+                out[k + q, j] = (acc[q, j] + bias[j]) * r
         k += rows
 
 

@@ -547,20 +547,67 @@ def _rotating_sum(omega, phase, c_re, c_im, t0, dt, block, out):
     n = omega.size
     zr = np.empty(n)
     zi = np.empty(n)
-    wr = np.cos(omega * dt)
-    wi = -np.sin(omega * dt)
-    for k in range(out.shape[0]):
-        if k % block == 0:
-            for i in range(n):
-                a = omega[i] * (t0 + k * dt) + phase[i]
-                zr[i] = math.cos(a)
-                zi[i] = -math.sin(a)
-        for j in range(out.shape[1]):
-            acc = 0.0
-            for i in range(n):
-                acc += c_re[j, i] * zr[i] - c_im[j, i] * zi[i]
-            out[k, j] = acc
+    wr = np.empty(n)
+    wi = np.empty(n)
+    for i in range(n):
+        wr[i] = math.cos(omega[i] * dt)
+        wi[i] = -math.sin(omega[i] * dt)
+    acc = np.empty((block, out.shape[1]))
+    for k in range(0, out.shape[0], block):
         for i in range(n):
-            r = zr[i] * wr[i] - zi[i] * wi[i]
-            zi[i] = zr[i] * wi[i] + zi[i] * wr[i]
-            zr[i] = r
+            a = omega[i] * (t0 + k * dt) + phase[i]
+            zr[i] = math.cos(a)
+            zi[i] = -math.sin(a)
+        rows = min(block, out.shape[0] - k)
+        rotating_rows(zr, zi, wr, wi, c_re, c_im, rows, acc)
+        out[k:k + rows] = acc[:rows]
+
+
+@njit(cache=True, fastmath={"reassoc", "nsz"})
+def rotating_rows(zr, zi, wr, wi, c_re, c_im, rows, out):
+    """out[q, j] = sum_i Re((c_re + i c_im)[j, i] (zr + i zi)[i]) for q < rows, the phasors
+    (zr + i zi) rotated by (wr + i wi) after each row (left at the row after the last).
+
+    The sum over components runs in vector lanes (reassociated: its round-off, ~1e-16 of
+    the row's scale, depends on the number of components only); a single component's row is
+    exact. Every caller passes C-contiguous arrays (c_re, c_im (m, n), out (>= rows, m)), so
+    one compiled loop, and so one summation order, serves the whole-episode tables and the
+    environments' blocks alike. The rotation is the plain complex product, unfused."""
+    n = zr.shape[0]
+    m = out.shape[1]
+    if m == 3:  # the force tables: three sums and the rotation in one pass
+        for q in range(rows):
+            s0 = 0.0
+            s1 = 0.0
+            s2 = 0.0
+            for i in range(n):
+                x_r, x_i = zr[i], zi[i]
+                s0 += c_re[0, i] * x_r - c_im[0, i] * x_i
+                s1 += c_re[1, i] * x_r - c_im[1, i] * x_i
+                s2 += c_re[2, i] * x_r - c_im[2, i] * x_i
+                zr[i] = x_r * wr[i] - x_i * wi[i]
+                zi[i] = x_r * wi[i] + x_i * wr[i]
+            out[q, 0] = s0
+            out[q, 1] = s1
+            out[q, 2] = s2
+        return
+    if m == 1:  # elevations
+        for q in range(rows):
+            s0 = 0.0
+            for i in range(n):
+                x_r, x_i = zr[i], zi[i]
+                s0 += c_re[0, i] * x_r - c_im[0, i] * x_i
+                zr[i] = x_r * wr[i] - x_i * wi[i]
+                zi[i] = x_r * wi[i] + x_i * wr[i]
+            out[q, 0] = s0
+        return
+    for q in range(rows):
+        for j in range(m):
+            s = 0.0
+            for i in range(n):
+                s += c_re[j, i] * zr[i] - c_im[j, i] * zi[i]
+            out[q, j] = s
+        for i in range(n):
+            x_r, x_i = zr[i], zi[i]
+            zr[i] = x_r * wr[i] - x_i * wi[i]
+            zi[i] = x_r * wi[i] + x_i * wr[i]
