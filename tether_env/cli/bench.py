@@ -81,9 +81,11 @@ def register(sub) -> None:
     p.add_argument("--num-envs", type=_sizes, default=[1, 256], metavar="N,N,...",
                    help=f"native vector env sizes, 1-{MAX_NUM_ENVS} (default 1,256; the "
                         f"judged case: 4096)")
-    p.add_argument("--episodes", type=_bounded("--episodes", 1, MAX_EPISODES), default=5,
+    p.add_argument("--episodes", type=_bounded("--episodes", 1, MAX_EPISODES), default=20,
                    metavar="K", help="whole episodes in the scalar windows of short episodes "
-                                     "and of Pendulum-v1 (default 5)")
+                                     "and of Pendulum-v1 (default 20: 4,000 steps, about "
+                                     "0.1 s; 5 left the ratio at the mercy of one timer "
+                                     "interrupt)")
     p.add_argument("--short-episode", type=_duration("--short-episode"), default=10.0,
                    metavar="S", help="episode_duration of the scalar short-episode window, s "
                                      "(default 10: 200 steps, as Pendulum-v1's episodes)")

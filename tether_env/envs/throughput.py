@@ -38,7 +38,7 @@ from tether_env.envs.registration import ENVS
 PENDULUM = "Pendulum-v1"
 CARTPOLE = "CartPole-v1"  # its vector entry point is CartPoleVectorEnv
 CARTPOLE_NAME = "CartPoleVectorEnv"
-WARMUP_STEPS = 5
+WARMUP_STEPS = 1000  # at most: the warm-up ends with the first episode's end
 WARMUP_MEMBERS = 2
 MEMORY_SIZES = (4, 32)  # members of the two tracemalloc'd batches
 MEMORY_STEPS = 3
@@ -93,11 +93,17 @@ def _timed_call(fn, *args, **kwargs):
 
 
 def _warm_up(env, seed: int) -> None:
-    """Untimed reset and a few steps (numba compilation, caches, thread pool)."""
+    """Untimed reset, steps up to the first episode's end (at most WARMUP_STEPS) and a
+    reset: numba compilation and the loading of its cached functions, the table refills'
+    and the episode end's code paths, caches, the thread pool. Five steps were too few: a
+    first refill loading its compiled code inside a 1,000-step window doubled its time."""
     env.action_space.seed(seed + 1)
     env.reset(seed=seed + 1)
     for _ in range(WARMUP_STEPS):
-        env.step(env.action_space.sample())
+        _, _, term, trunc, _ = env.step(env.action_space.sample())
+        if np.any(term) or np.any(trunc):
+            break
+    env.reset(seed=seed + 2)
 
 
 def _warm_up_vector(env_id: str, seed: int, **kwargs) -> None:
