@@ -65,6 +65,9 @@ def _episodes(kwargs, episodes=2, seed=0, options=None, actions="float32", past_
             list(a) if actions == "list" else a
         out_f, out_g = fast.step(a), _general_step(general, a)
         _same(out_f, out_g)
+        # the batch's own channels after a fast step are this step's, not the reset's
+        np.testing.assert_array_equal(fast._batch.raw_channels(),
+                                      general._batch.raw_channels())
         steps += 1
         if out_f[2] or out_f[3]:
             ends.append(out_f[4]["episode_metrics"]["termination"])

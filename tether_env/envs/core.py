@@ -14,7 +14,6 @@ import math
 import numpy as np
 
 from tether_env.config.floater import load_floater
-from tether_env.dynamics import layout as L
 from tether_env.dynamics.forcing import wave_forcing
 from tether_env.dynamics.loads import Wind, current_drag, wind_loads
 from tether_env.dynamics.model import build_model, dividing_step
@@ -378,7 +377,7 @@ class FloaterBatch:
             self._rows or 1 << 62,
             self.horizon, s.control_dt, TABLE_DT, float(s.ramp), self._eta, RATE_DT, sim.y,
             sim._args(), self.model.dt, self.substeps, sim.events,
-            np.empty((1, len(L.CHANNELS))), self.termination, s.max_pitch, s.pitch_scale,
+            self._channels, self.termination, s.max_pitch, s.pitch_scale,
             s.action_cost, self.worst_step, self.breaking_load, self._fail_step,
             self.reward_kind, self.energy_unit, t.energy_seen, *self._outputs, t.sections,
             t.state, t.squares, t.sums, t.counts, t.sum_sq, t.max_abs, t.clipped, t.returns,
