@@ -351,6 +351,10 @@ def measure(env_ids, sizes, *, episodes: int, short_duration: float,
     facts = {**machine_facts(), "load_average_at_start": load_average()}  # before any edit
     default = {} if episode_duration is None else {"episode_duration": episode_duration}
     results: dict = {"scalar": {}, "vector": {}, "memory": {}}
+    # Pendulum-v1 just before the scalar windows, so that both run in the same state of the
+    # machine (after the vector cases, numba's threads may still be winding down)
+    pendulum = time_scalar(PENDULUM, episodes, seed)
+    log(f"{PENDULUM}: {pendulum['steps_per_second']:,.0f} steps/s with resets")
     for env_id in env_ids:
         short = time_scalar(env_id, episodes, seed, episode_duration=short_duration)
         log(f"{env_id} scalar, {episodes} episodes of {short_duration:g} s: "
@@ -364,8 +368,6 @@ def measure(env_ids, sizes, *, episodes: int, short_duration: float,
             results["vector"][env_id][str(n)] = row
             log(f"{env_id} vector n={n}: {row['env_steps_per_second']:,.0f} env-steps/s "
                 f"with resets, reset {1e3 * row['reset_seconds_per_member']:.2f} ms/member")
-    pendulum = time_scalar(PENDULUM, episodes, seed)
-    log(f"{PENDULUM}: {pendulum['steps_per_second']:,.0f} steps/s with resets")
     _warm_up_vector(CARTPOLE, seed)
     cartpole = {"name": CARTPOLE_NAME, **vector_window(make_vec(CARTPOLE, cartpole_envs),
                                                        vector_episodes, seed)}
