@@ -11,6 +11,7 @@ is a pickle: loading one runs code, so benchmark only models you trust.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -294,6 +295,27 @@ def cmd_tune(args) -> None:
         raise SystemExit(1)
 
 
+def cmd_search(args) -> None:
+    """Optuna search of the PPO settings (agents.search)."""
+    from agents.search import search
+    from agents.train import TrainingInterrupted
+
+    cfg = _config(args)
+    require("stable_baselines3", "train", "tether-agents search")
+    require("optuna", "search", "tether-agents search")
+    try:
+        summary = search(cfg, args.out, args.trials, args.trial_timesteps, seed=args.seed,
+                         progress=_progress)
+    except TrainingInterrupted as exc:
+        sys.stderr.write(f"{PROG}: search interrupted in a trial ({exc.signum}); finished "
+                         f"trials are kept in {args.out}, rerun the command to go on\n")
+        raise SystemExit(exc.exit_code) from None
+    best = summary["best"]
+    emit(args, summary, "no trial finished" if best is None else
+         f"best trial {best['number']}: score {best['score']:.4f}, "
+         f"{json.dumps(best['params'])}; {Path(args.out) / 'best.yaml'}")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = Parser(prog=PROG, description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
@@ -359,6 +381,17 @@ def build_parser() -> argparse.ArgumentParser:
                    "unless the search reproduces the shipped agents/gains.json")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     p.set_defaults(func=cmd_tune)
+
+    p = sub.add_parser("search", help="Optuna search of the PPO settings: trials trained "
+                       "from scratch, scored on the validation cells; resumable")
+    common(p)
+    p.add_argument("--trials", type=count("--trials"), required=True, metavar="N",
+                   help="finished trials wanted (a rerun continues the study in DIR)")
+    p.add_argument("--timesteps", dest="trial_timesteps", type=count("--timesteps"),
+                   required=True, metavar="T", help="training budget of every trial")
+    p.add_argument("--seed", type=count("--seed", 0), default=0, metavar="S",
+                   help="the sampler's seed (trials train with the config's seed)")
+    p.set_defaults(func=cmd_search)
 
     p = sub.add_parser("run", help="train, benchmark on the config's suite (its id only) and "
                        "report with the learning curve: the main job")

@@ -2,7 +2,8 @@
 
 The extras are those of pyproject.toml: `[train]` (stable-baselines3, torch), `[bem]`
 (Capytaine), `[moordyn]` (MoorDyn), `[dev]` (pytest, hypothesis, ruff), `[video]`
-(MoviePy and pygame: MP4 clips, RecordVideo and render_mode="human"). Everything else the
+(MoviePy and pygame: MP4 clips, RecordVideo and render_mode="human"), `[search]` (Optuna:
+`tether-agents search`). Everything else the
 code imports is a core dependency.
 """
 
@@ -12,11 +13,12 @@ import importlib
 
 from tether_env.errors import TetherEnvError
 
-EXTRAS = ("train", "bem", "moordyn", "dev", "video")
+EXTRAS = ("train", "bem", "moordyn", "dev", "video", "search")
 
 # import name -> the package's name as its users know it
 NAMES = {"stable_baselines3": "stable-baselines3", "torch": "PyTorch",
-         "capytaine": "Capytaine", "moordyn": "MoorDyn", "moviepy": "MoviePy"}
+         "capytaine": "Capytaine", "moordyn": "MoorDyn", "moviepy": "MoviePy",
+         "optuna": "Optuna"}
 
 
 class MissingExtraError(TetherEnvError, ImportError):
