@@ -9,6 +9,8 @@ end. No pruning: every trial runs its whole budget, so the scores compare like f
 DIR holds
 - `study.log`: Optuna's journal. Rerunning the command continues the study: finished trials
   count towards N, a trial cut short by a crash or a signal is marked failed and not redone.
+  One call runs at most the trials still missing; one that fails (a non-finite score) is
+  not retried until the next call.
 - `trials/NNNN/`: each trial's training run (model, log, validation curve).
 - `trials.json`: every trial (number, state, the settings tried, validation score and
   sub-harmonic reduction at the end, the curve, wall time), rewritten after each trial.
@@ -135,38 +137,32 @@ def search(config: AgentConfig, out_dir: str | Path, trials: int, timesteps: int
     space = dict(SPACE)
     if config.residual.baseline:
         space.update({f"residual.{k}": v for k, v in RESIDUAL_SPACE.items()})
-    done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
-    if done:
-        say(f"search: continuing {out / JOURNAL}: {len(done)} of {trials} trials done")
+    complete = optuna.trial.TrialState.COMPLETE
+    missing = trials - sum(t.state == complete for t in study.trials)
+    if missing < trials:
+        say(f"search: continuing {out / JOURNAL}: {trials - missing} of {trials} trials done")
     t0 = time.perf_counter()
-    ran = 0
-    while len(done) < trials:
+    for ran in range(1, missing + 1):  # a failed trial is not retried in this call
         trial = study.ask()
         params = {name: _suggest(trial, name, spec) for name, spec in space.items()}
-        cfg = trial_config(config, params, timesteps)
-        run_dir = _trial_dir(out, trial.number)
         start = time.perf_counter()
-        try:
-            result = train(cfg, run_dir)
-        except ValueError as exc:  # settings SB3 refuses: the trial fails, the search goes on
-            study.tell(trial, state=optuna.trial.TrialState.FAIL)
-            say(f"search: trial {trial.number} failed: {exc}")
-            continue
+        # an error ends the search; the trial, left running, is marked failed by a rerun
+        result = train(trial_config(config, params, timesteps), _trial_dir(out, trial.number))
         last = result.validation[-1]
         trial.set_user_attr("reduction", last["reduction"])
         trial.set_user_attr("wall_time", time.perf_counter() - start)
         trial.set_user_attr("curve", [{"timesteps": r["timesteps"], "score": r["score"]}
                                       for r in result.validation])
         score = float(last["score"])
-        study.tell(trial, score if math.isfinite(score) else None,
-                   state=None if math.isfinite(score) else optuna.trial.TrialState.FAIL)
-        done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
-        ran += 1
-        summary = _write(out, study, config, timesteps, seed, trials)
-        per = (time.perf_counter() - t0) / ran
-        say(f"search: trial {trial.number} ({len(done)}/{trials}): score {score:.4f}, best "
-            f"{summary['best']['score']:.4f} (trial {summary['best']['number']}), "
-            f"{time.perf_counter() - start:.0f} s, ETA {per * (trials - len(done)):.0f} s")
+        if math.isfinite(score):
+            study.tell(trial, score)
+        else:
+            study.tell(trial, state=optuna.trial.TrialState.FAIL)
+        best = _write(out, study, config, timesteps, seed, trials)["best"]
+        eta = (time.perf_counter() - t0) / ran * (missing - ran)
+        say(f"search: trial {trial.number} ({ran}/{missing} of this run): score {score:.4f}, "
+            + (f"best {best['score']:.4f} (trial {best['number']}), " if best else "")
+            + f"{time.perf_counter() - start:.0f} s, ETA {eta:.0f} s")
     return _write(out, study, config, timesteps, seed, trials)
 
 
