@@ -29,13 +29,14 @@ from functools import lru_cache
 
 import numpy as np
 
+from tether_env.envs.metrics import BAND as METRICS_BAND
 from tether_env.envs.registration import ENVS
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS
 
 PITCH = OBSERVATIONS.index("pitch")
 PASSIVE = {"damper": -1.0, "tensioner": 0.0}  # action of an actuator left alone
 SKYHOOK_TAU = 5.0  # s: the skyhook's wave-frequency averages
-SUB_SPAN = (0.75, 1.25)  # the skyhook's band centre, fraction of w1 (the metrics' band)
+SUB_SPAN = (1.0 - METRICS_BAND, 1.0 + METRICS_BAND)  # the skyhook's band centre, fraction of w1
 SUB_Q = 2.0  # quality factor of each of the two resonators isolating the sub-harmonic
 
 
@@ -558,10 +559,9 @@ class Detuning(Baseline):
         det = s11 * s22 - s12 * s12
         ok = (s22 > FIT_STROKE ** 2 * count) & (det > 1e-6 * s11 * s22)
         b = np.where(ok, (s11 * v2 - s12 * v1) / np.where(ok, det, 1.0), 0.0)
-        last = self._remember("pretension_fit", np.full(x1.size, float(
-            self.pretension or p.pretension)))  # the last good fit, else the nominal
-        last[:] = np.where(b < 0, -p.k_tension * p.s_max / np.where(b < 0, b, -1.0), last)
         nominal = float(self.pretension or p.pretension)
+        last = self._remember("pretension_fit", np.full(x1.size, nominal))  # else the nominal
+        last[:] = np.where(b < 0, -p.k_tension * p.s_max / np.where(b < 0, b, -1.0), last)
         off = np.isfinite(ripple) & (np.abs(ripple / nominal - 1.0) > RIPPLE_DEADBAND)
         return np.clip(np.where(off, ripple, last), PRETENSION_SPAN[0] * p.pretension,
                        PRETENSION_SPAN[1] * p.pretension)

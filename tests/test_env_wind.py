@@ -56,13 +56,13 @@ def test_a_steady_wind_offsets_the_env_as_the_regular_run(floater, speed, vector
     np.testing.assert_allclose(means[:, 1], ch["pitch"]["mean"], rtol=0.02)
 
 
-@pytest.mark.parametrize("extra", [dict(wind=0.0), dict(wind=0.0, gust_intensity=0.2)])
-def test_no_wind_changes_nothing(extra):
-    """A zero wind (with or without an intensity) gives the very same episodes: random seas,
-    pretensions, pitches and failure times drawn as before, bit for bit."""
+def test_no_wind_changes_nothing():
+    """A zero wind with a gust intensity gives the very same episodes as no wind: random
+    seas, pretensions, pitches and failure times drawn as before, bit for bit (wind=0 alone
+    is the default, so it is not a second case)."""
     base = dict(episode_duration=20.0, failure_rate=0.02)
     runs = []
-    for kw in (base, {**base, **extra}):
+    for kw in (base, {**base, "wind": 0.0, "gust_intensity": 0.2}):
         env = gym.make("tether_env:SPMDamper-v1", **kw)
         obs = [env.reset(seed=7)[0]]
         for k in range(80):

@@ -147,3 +147,15 @@ def test_the_wave_modulates_the_pitch_stiffness_as_physics_md_says():
     assert abs(spar["ratio"]) < 0.2 * spm["ratio"]
     half = stiffness_modulation("spm", 9.0, 0.005)  # first order in the amplitude
     assert half["hydrostatic"] == pytest.approx(0.5 * spm["hydrostatic"], rel=0.05)
+
+
+def test_the_growth_rate_runs_refuse_the_nonlinear_hydrostatics():
+    """run_growth gives its floaters wave forces only; without the wave kinematics the
+    nonlinear mode would silently run as the pitched one, so it is an error instead."""
+    from tether_env.errors import SimulationError
+    from tether_env.experiments.onset import run_growth
+
+    cfg = load_floater("spm")
+    with pytest.raises(SimulationError, match="nonlinear hydrostatics"):
+        run_growth(cfg, [9.6], [0.01], duration=10.0,
+                   model=build_model(cfg, hydrostatics="nonlinear"))

@@ -121,6 +121,10 @@ def run_growth(cfg: FloaterConfig, omegas, amplitudes, duration: float = DURATIO
     for w, a in zip(omegas, amplitudes, strict=True):
         check_regular(a, w, cfg.water_depth, cfg.g)
     model = model or build_model(cfg)
+    if model.fk_columns:  # (Morison strips run here in still water, as they always did)
+        raise SimulationError("the growth-rate runs take wave forces only: the nonlinear "
+                              "hydrostatics need the wave kinematics (use tether-env "
+                              "regular --hydrostatics nonlinear)")
     variant = cfg if pretension is None else cfg.with_pretension(pretension)
     db = database.load_for(cfg)
     sim = BatchSimulator(model, len(omegas), table_dt=TABLE_DT)

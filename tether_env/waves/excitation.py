@@ -73,10 +73,7 @@ def excitation_coefficients(components: WaveComponents, db) -> np.ndarray:
     more than 1 % of the sea's m0 lies there. Components synthesised for another depth
     than the database's are a WaveError.
     """
-    depth = getattr(db, "water_depth", components.depth)
-    if not _same_depth(components.depth, depth):
-        raise WaveError(f"wave components are for depth {components.depth} m but the hydro "
-                        f"database is for {depth} m: synthesise with depth=db.water_depth")
+    _check_depth(components.depth, db)
     grid = getattr(db, "omega", None)
     if grid is not None and components.m0 > 0:
         lost = fraction_outside(components, grid)
@@ -87,14 +84,19 @@ def excitation_coefficients(components: WaveComponents, db) -> np.ndarray:
     return components.amplitude[:, None] * np.asarray(db.interp_excitation(components.omega))
 
 
-def excitation_coefficients_many(omega, amplitude, depth, db) -> np.ndarray:
-    """`excitation_coefficients` of m seas at one depth (m) given as padded arrays omega
-    (rad/s) and amplitude (m), (m, W) (padding: amplitude 0): (m, W, 3) complex, N and N m,
-    equal to one call each, with the same depth check and warning."""
+def _check_depth(depth: float, db) -> None:
+    """WaveError unless components synthesised for `depth` (m) suit the database's depth."""
     db_depth = getattr(db, "water_depth", depth)
     if not _same_depth(depth, db_depth):
         raise WaveError(f"wave components are for depth {depth} m but the hydro "
                         f"database is for {db_depth} m: synthesise with depth=db.water_depth")
+
+
+def excitation_coefficients_many(omega, amplitude, depth, db) -> np.ndarray:
+    """`excitation_coefficients` of m seas at one depth (m) given as padded arrays omega
+    (rad/s) and amplitude (m), (m, W) (padding: amplitude 0): (m, W, 3) complex, N and N m,
+    equal to one call each, with the same depth check and warning."""
+    _check_depth(depth, db)
     omega, amplitude = np.asarray(omega, float), np.asarray(amplitude, float)
     grid = getattr(db, "omega", None)
     outside = None if grid is None else (omega < grid[0]) | (omega > grid[-1])
@@ -116,10 +118,7 @@ def excitation_parts_one(omega, amplitude, depth, db, out_re, out_im) -> None:
     compiled version for every width) = its coefficients' real and imaginary parts (N, N m):
     the same values, depth check and warning, the interpolation compiled (the scalar reset's
     path; `db` a HydroDatabase)."""
-    db_depth = getattr(db, "water_depth", depth)
-    if not _same_depth(depth, db_depth):
-        raise WaveError(f"wave components are for depth {depth} m but the hydro "
-                        f"database is for {db_depth} m: synthesise with depth=db.water_depth")
+    _check_depth(depth, db)
     re, im = db._excitation_parts
     if _coefficients_one(omega, amplitude, db.omega, re, im, out_re, out_im):
         excitation_coefficients_many(omega[None], amplitude[None], depth, db)  # its warning

@@ -365,8 +365,9 @@ def components_many(states, rngs, n_components: int = DEFAULT_COMPONENTS):
 
 def _rated(state: SeaState, ratio: float) -> SeaState:
     """`_with(state, breaking_ratio=ratio)` without `replace`'s introspection."""
-    return SeaState(state.kind, state.spectrum, state.hs, state.tp, state.gamma,
-                    state.amplitude, state.omega, state.depth, ratio, state.clipped)
+    return SeaState(kind=state.kind, spectrum=state.spectrum, hs=state.hs, tp=state.tp,
+                    gamma=state.gamma, amplitude=state.amplitude, omega=state.omega,
+                    depth=state.depth, breaking_ratio=ratio, clipped=state.clipped)
 
 
 def _with(state: SeaState, **changes) -> SeaState:
