@@ -64,26 +64,46 @@ def benchmark(config, out: Path, model_path: Path, progress: Callable[[str], Non
     return {"payload": payload, "report": write_suite_report(out)}
 
 
-def plot_curve(rows: list[dict], baseline: tuple[str, dict] | None, path: Path) -> Path:
-    """Validation score against timesteps, with the best baseline's and passive's scores."""
+def plot_curve(rows: list[dict], baselines: dict[str, dict], path: Path) -> Path:
+    """Validation score against timesteps, every tuned baseline's score on the same cells
+    as a horizontal line (the best one solid red), on a log axis fitted to the curve and
+    the baselines near it; passive's 1 is drawn only when it falls in that range."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FuncFormatter
 
-    fig, ax = plt.subplots(figsize=(7.5, 4.6))
-    ax.plot([r["timesteps"] for r in rows], [r["score"] for r in rows], "o-", color="C0",
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    steps = [r["timesteps"] for r in rows]
+    scores = [r["score"] for r in rows]
+    ax.plot(steps, scores, "o-", color="C0", lw=2, zorder=3,
             label="PPO (deterministic, validation cells)")
-    ax.axhline(1.0, color="0.4", ls=":", label="passive (1)")
-    if baseline is not None:
-        ax.axhline(baseline[1]["score"], color="C3", ls="--",
-                   label=f"best tuned baseline: {baseline[0].split('/')[-1]} "
-                         f"({baseline[1]['score']:.3f})")
+    ranked = sorted(baselines.items(), key=lambda item: item[1]["score"])
+    shown = [s for s in scores if s > 0] + ([ranked[0][1]["score"]] if ranked else [])
+    lo, hi = min(shown) / 1.5, max(shown) * 3.5
+    hidden = []
+    for k, (name, b) in enumerate(ranked):
+        label = f"{name.split('/')[-1]} ({b['score']:.4f})"
+        if not lo <= b["score"] <= hi:
+            hidden.append(label)
+            continue
+        ax.axhline(b["score"], color="C3" if k == 0 else f"C{k + 1}",
+                   ls="-" if k == 0 else "--", lw=1.6 if k == 0 else 1.0,
+                   label=("best tuned baseline: " if k == 0 else "") + label)
+    if lo <= 1.0 <= hi:
+        ax.axhline(1.0, color="0.4", ls=":", label="passive (1)")
+    else:
+        hidden.append("passive (1)")
+    ax.set_ylim(lo, hi)
     ax.set_xlabel("training timesteps (control steps, all envs)")
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:,.0f}"))
     ax.set_ylabel("mean validation score (lower is better, log)")
-    ax.set_yscale("log")  # scores span passive's 1 to a few hundredths
+    ax.set_yscale("log")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3)
+    if hidden:
+        ax.set_title("off the top of the axis: " + ", ".join(hidden), fontsize=8)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -116,8 +136,7 @@ def append_curve(out: Path, trained) -> str | None:
     if not trained.validation:
         return None
     baselines = trained.validation_baselines or {}
-    best = min(baselines.items(), key=lambda item: item[1]["score"]) if baselines else None
-    path = plot_curve(trained.validation, best, make_dir(out / "figures") / FIGURE)
+    path = plot_curve(trained.validation, baselines, make_dir(out / "figures") / FIGURE)
     from agents.train import VALIDATION_INFO
     from tether_env.files import read_json
 

@@ -1,8 +1,15 @@
-# Residual PPO on the SPM buoy's semi-active keel damper: the shipped policy SPMDamper-v1/ppo
-# (agents/shipped/SPMDamper-v1/, trained by `tether-agents train agents/configs/spm_damper_residual.yaml
-# --out DIR`). PPO settings, reward and budget as tlspar_damper.yaml (the main job's config,
-# whose comments say how they were chosen); the seas aimed at this floater's tongue; the
-# residual on the id's best tuned baseline (skyhook).
+# The main job (`tether-agents run spm_damper_residual --out DIR`) and the shipped policy
+# SPMDamper-v1/ppo (agents/shipped/SPMDamper-v1/, trained by `tether-agents train
+# agents/configs/spm_damper_residual.yaml --out DIR`): residual PPO on the SPM buoy's
+# semi-active keel damper, on top of the id's best tuned baseline (skyhook), benchmarked on
+# the `quick` suite's SPM cells beside the tuned damper baselines, with a validation
+# learning curve.
+# Flagship id: the shipped policies on the `full` suite (README "Shipped policies") leave
+# PPO's largest margin over the best tuned baseline here (mean tongue score 0.0140 against
+# the skyhook's 0.0164; the TLSPAR damper's PPO loses, 0.0274 against 0.0265, and so do the
+# tensioner ids' against detuning). PPO settings, reward and budget as tlspar_damper.yaml
+# (the main job's config until session 12, whose comments say how they were chosen); the
+# seas aimed at this floater's tongue.
 env_id: tether_env:SPMDamper-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 60.0   # s, as the quick suite: 1200 control steps of 0.05 s

@@ -1,14 +1,15 @@
-# The main job (`tether-agents run tlspar_damper --out DIR`): residual PPO on the TLSPAR
-# spar's semi-active keel damper (a correction learned from scratch on top of the tuned
-# skyhook, `residual` below), benchmarked on the `quick` suite's TLSPAR cells beside the
-# tuned damper baselines, with a validation learning curve.
-# Flagship id: best tuned baseline's score on the validation cells (quick's regular tongue
-# cells, seeds 7001-7002; lower is better, passive 1): SPMDamper 0.013 (skyhook),
-# TLSPARDamper 0.038 (skyhook), SPMTensioner 0.023 (detuning), TLSPARTensioner 0.027
-# (detuning with the tension-ripple pretension; 0.030 with session 9's rules, 0.068 before
-# them). The TLSPAR damper leaves
-# the most room over the best baseline (a damper's score is mostly its energy: the spar's
-# baselines spend 0.15-5.5 J there).
+# The shipped policy TLSPARDamper-v1/ppo (and the main job until session 12; now
+# spm_damper_residual.yaml): residual PPO on the TLSPAR spar's semi-active keel damper (a
+# correction learned from scratch on top of the tuned skyhook, `residual` below),
+# benchmarked on the `quick` suite's TLSPAR cells beside the tuned damper baselines, with a
+# validation learning curve.
+# Chosen as the flagship in session 9 by the best tuned baseline's score on the validation
+# cells (quick's regular tongue cells, seeds 7001-7002; lower is better, passive 1):
+# SPMDamper 0.013 (skyhook), TLSPARDamper 0.038 (skyhook), SPMTensioner 0.023 (detuning),
+# TLSPARTensioner 0.027 (detuning with the tension-ripple pretension; 0.030 with session 9's
+# rules, 0.068 before them). The TLSPAR damper seemed to leave the most room over the best
+# baseline (a damper's score is mostly its energy: the spar's baselines spend 0.15-5.5 J
+# there); the shipped policies on the `full` suite then showed PPO losing here.
 env_id: tether_env:TLSPARDamper-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 60.0   # s, as the quick suite: 1200 control steps of 0.05 s

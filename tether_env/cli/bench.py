@@ -105,8 +105,9 @@ def register(sub) -> None:
                    default=16_384, metavar="N",
                    help="SB3 PPO timesteps on the main job's config and on Pendulum-v1, "
                         "rounded up to whole rollouts; 0: no PPO (default 16384)")
-    p.add_argument("--ppo-config", default="tlspar_damper", metavar="CONFIG",
-                   help="agents config of the PPO case (default tlspar_damper, the main job)")
+    p.add_argument("--ppo-config", default="spm_damper_residual", metavar="CONFIG",
+                   help="agents config of the PPO case (default spm_damper_residual, the "
+                        "main job)")
     p.add_argument("--seed", type=count("--seed", least=0), default=0)
     add_json_flag(p)
     p.set_defaults(func=run)

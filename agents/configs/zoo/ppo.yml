@@ -29,8 +29,8 @@ default: &ppo
     log_std_init: -1.0
 
 SPMDamper-v1: *ppo
-TLSPARDamper-v1:             # the main job's config (agents/configs/tlspar_damper.yaml), but
-                             # plain PPO: rl-zoo3 does not run the main job's residual
+TLSPARDamper-v1:             # the TLSPAR residual config (agents/configs/tlspar_damper.yaml), but
+                             # plain PPO: rl-zoo3 does not run the residual
                              # wrapper (agents/residual.py), so it trains from zero action
   <<: *ppo
   n_timesteps: !!float 5e5
