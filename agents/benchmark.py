@@ -71,7 +71,8 @@ def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: 
     and the policy's actuator use) and, for episode index `keep` (-1: the episode with the
     most sub-harmonic pitch), its time series at the control rate (time s, pitch rad,
     damper command and state N m s/rad, elevation m, stroke m, tension N: the observations
-    scaled back as `tether_env.envs.sensing` scales them, and its index). `band` is fixed
+    scaled back as `tether_env.envs.sensing` scales them, every channel's noise-free when
+    the policy senses fewer, and its index). `band` is fixed
     by the env's metrics (+-25 % of w1); it is kept in the fingerprint of the cells."""
     venv = TetheredFloaterVectorEnv(len(seeds), settings=settings)
     cfg = load_floater(settings.floater)
@@ -81,6 +82,7 @@ def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: 
     damper_dims = [k for k, name in enumerate(CONTROLS[settings.control]) if name == "damper"]
     if options is not None and len(options) != len(seeds):
         raise ValueError(f"{len(options)} option dicts for {len(seeds)} seeds")
+    sensed_all = tuple(settings.channels) == OBSERVATIONS  # else the series read every channel
     obs, _ = venv.reset(seed=list(seeds), options=None if options is None else list(options))
     if hasattr(policy, "reset"):
         policy.reset(len(seeds))
@@ -100,10 +102,11 @@ def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: 
         a = np.clip(a, -1, 1)
         obs, _, terminated, truncated, _ = venv.step(a)
         actions[alive, k] = a[alive]
-        pitch[alive, k] = obs[alive, PITCH] * settings.pitch_scale
-        damper[alive, k] = obs[alive, DAMPER] * c_max
+        seen = obs if sensed_all else venv.measure_all()
+        pitch[alive, k] = seen[alive, PITCH] * settings.pitch_scale
+        damper[alive, k] = seen[alive, DAMPER] * c_max
         for key, values in channels.items():
-            values[alive, k] = obs[alive, SERIES[key]]
+            values[alive, k] = seen[alive, SERIES[key]]
         length[alive] += 1
         for i in np.flatnonzero(alive & (terminated | truncated)):
             final[i] = venv.member_metrics(i)

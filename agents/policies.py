@@ -27,6 +27,7 @@ from pathlib import Path
 from agents import baselines as B
 from tether_env.envs.registration import ENVS
 from tether_env.envs.settings import CONTROLS
+from tether_env.errors import TetherEnvError
 
 DAMPER = {  # name -> (class, fixed parameters, description); tuned gains from gains.json
     "constant": (B.ConstantDamper, {"fraction": 1.0}, "damper held at c_max"),
@@ -206,11 +207,26 @@ def trained_policy(path: str | Path, metadata: dict | None = None):
     return TrainedPolicy(PPOPolicy.from_path(path), metadata)
 
 
+def _trained_channels(info: dict | None, model_path) -> tuple[str, ...] | None:
+    """The observation channels of a sidecar's training env settings (None: all)."""
+    config = (info or {}).get("training_config")
+    env = config.get("env") if isinstance(config, dict) else None
+    channels = env.get("observations") if isinstance(env, dict) else None
+    if channels is None:
+        return None
+    if not isinstance(channels, list) or not all(isinstance(c, str) for c in channels):
+        raise TetherEnvError(f"{model_path}: the sidecar's training_config.env.observations "
+                             f"must be a list of channel names, got {channels!r}")
+    return tuple(channels)
+
+
 class TrainedPolicy:
     """A PPO model with the policy protocol: `env_id` from its sidecar (None if it has
-    none), `reset(n)` (a residual model's baseline; a plain model has no memory), and the
-    model's deterministic actions. `metadata`: a shipped policy's shipped.json (command,
-    revision, timesteps, results), None for a model loaded by path."""
+    none), `observations` (the channels it was trained to see, from its sidecar's training
+    env settings; None: all), `reset(n)` (a residual model's baseline; a plain model has no
+    memory), and the model's deterministic actions. `metadata`: a shipped policy's
+    shipped.json (command, revision, timesteps, results), None for a model loaded by
+    path."""
 
     def __init__(self, model, metadata: dict | None = None):
         from agents import checkpoint
@@ -221,6 +237,7 @@ class TrainedPolicy:
         env_id = info["env_id"] if info else None
         self.env_id = env_id.split(":", 1)[1] if env_id and env_id.startswith("tether_env:") \
             else env_id
+        self.observations = _trained_channels(info, model.model_path)
 
     def reset(self, n: int = 1) -> None:
         self.model.reset(n)

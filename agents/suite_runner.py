@@ -1,7 +1,8 @@
 """`tether-agents benchmark SUITE`: every policy on every case and seed of a suite.
 
 Each policy runs on the cases of its floater; the passive baseline of its env id always runs
-too and is the reference of its rows (same case, same seed). A policy's (case, seed)
+too and is the reference of its rows (same case, same seed). A trained policy senses the
+channels it was trained on (its sidecar's training settings), the baselines every channel. A policy's (case, seed)
 episodes that share constructor settings (floater, control, tether, duration) form one
 batch: one vector env, one reset option dict per episode (`agents.benchmark.run_episodes`).
 Batches are the unit of work, distributed by `agents.distribute` (in-process, process pool
@@ -58,6 +59,7 @@ class PolicySpec:
     base: str
     params: tuple = ()  # ((param, value),) overrides of a swept baseline
     sweep: dict | None = None  # {"of", "param", "value"}
+    observations: tuple | None = None  # a trained policy's sensed channels (None: all)
 
     def build(self, settings: EnvSettings):
         from agents.policies import load_policy
@@ -84,10 +86,11 @@ def _specs(suite: Suite, names: list[str] | None, say) -> list[PolicySpec]:
     floaters = {c.floater for c in suite.cases}
     specs = []
     for name in names if names is not None else default_policies(policy_list()):
-        env_id = _env_id(name)
-        specs.append(PolicySpec(name=name, env_id=env_id, base=name))
+        env_id, observations = _identity(name)
+        specs.append(PolicySpec(name=name, env_id=env_id, base=name,
+                                observations=observations))
     for sweep in suite.sweeps:
-        env_id = _env_id(sweep.policy)
+        env_id, _ = _identity(sweep.policy)
         fields = {f.name for f in dataclasses.fields(load_policy(sweep.policy))}
         if sweep.param not in fields:
             say(f"benchmark: sweep of {sweep.policy}: no parameter {sweep.param!r} (has "
@@ -119,23 +122,28 @@ def default_policies(listed: list[dict]) -> list[str]:
     return [p["name"] for p in listed if p["kind"] == "baseline" and kept(p)]
 
 
-def _env_id(name: str) -> str:
-    """The env id of a registry name or a saved model (from its sidecar)."""
+def _identity(name: str) -> tuple[str, tuple | None]:
+    """The env id of a registry name or a trained policy (from its sidecar), and the
+    observation channels the policy sees (a trained policy's from its training settings;
+    None: all, as every baseline)."""
     from agents.policies import load_policy, registry
 
     key = name.split(":", 1)[1] if name.startswith("tether_env:") else name
     if key in registry():
-        return registry()[key][0]
-    env_id = load_policy(name).env_id
-    if env_id not in ENVS:
+        return registry()[key][0], None
+    policy = load_policy(name)
+    if policy.env_id not in ENVS:
         raise TetherEnvError(f"policy {name}: cannot tell its env id (no sidecar naming one)")
-    return env_id
+    return policy.env_id, policy.observations
 
 
 def settings_of(spec: PolicySpec, tether: str, suite: Suite) -> EnvSettings:
+    """The env settings of a spec's episodes: the suite's duration and the cell's tether,
+    with the channels the policy senses."""
     floater, control = ENVS[spec.env_id]
     return EnvSettings(floater=floater, control=control, tether=tether,
-                       episode_duration=suite.episode_duration)
+                       episode_duration=suite.episode_duration,
+                       observations=spec.observations)
 
 
 def run_task(task: dict) -> dict:

@@ -9,7 +9,8 @@ floater runs once on every (case, seed): cells where it stays out of the tongue
 reference. A policy is scored on all kept cells in one vector env
 (`agents.benchmark.run_episodes`, one reset option dict per episode), exactly as the suite
 runner scores its rows: the mean score (lower is better, passive = 1), mean reduction of
-the sub-harmonic and mean actuator energy (J).
+the sub-harmonic and mean actuator energy (J). A policy trained on fewer observation channels
+is scored on those; passive and the tuned baselines drawn beside it sense every channel.
 """
 
 from __future__ import annotations
@@ -61,14 +62,17 @@ class ValidationSet:
             raise TetherEnvError(f"validation.seeds {clash} are seeds of the suite "
                                  f"{suite.name}: validation seeds must differ from them")
         chosen = _cases(suite, floater, cases)
-        extra = {} if observations is None else {"observations": tuple(observations)}
-        self.settings = EnvSettings(floater=floater, control=control, tether="elastic",
-                                    episode_duration=suite.episode_duration, **extra)
+        # the trained policy's channels; the baselines and passive sense every channel
+        self.full_settings = EnvSettings(floater=floater, control=control, tether="elastic",
+                                         episode_duration=suite.episode_duration)
+        self.settings = self.full_settings if observations is None else \
+            self.full_settings.replace(observations=tuple(observations))
         p = plant(floater)
         self.reference = S.energy_reference(p.c_max, p.w1, suite.episode_duration)
         candidates = [(c, s) for c in chosen for s in seeds]
-        passive = load_policy(f"{key}/passive", self.settings)
-        rows = self._episodes(passive, [(c.name, s, c.options(s)) for c, s in candidates])
+        passive = load_policy(f"{key}/passive", self.full_settings)
+        rows = self._episodes(passive, [(c.name, s, c.options(s)) for c, s in candidates],
+                              self.full_settings)
         self.cells = [Cell(c.name, s, c.options(s), c.wave_ratio, r["subharmonic_pitch"])
                       for (c, s), r in zip(candidates, rows, strict=True)
                       if S.in_tongue(r["subharmonic_pitch"], c.wave_ratio)]
@@ -76,14 +80,17 @@ class ValidationSet:
             raise TetherEnvError(f"validation: no tongue cell for {key} among "
                                  f"{len(candidates)} cells of the suite {suite.name}")
 
-    def _episodes(self, policy, cells) -> list[dict]:
+    @staticmethod
+    def _episodes(policy, cells, settings: EnvSettings) -> list[dict]:
         seeds = [s for _, s, _ in cells]
-        return run_episodes(policy, self.settings, seeds, BAND,
+        return run_episodes(policy, settings, seeds, BAND,
                             options=[o for _, _, o in cells])[0]
 
-    def evaluate(self, policy) -> dict:
-        """{"score", "reduction", "energy"}: means over the kept cells (see COLUMNS)."""
-        rows = self._episodes(policy, [(c.case, c.seed, c.options) for c in self.cells])
+    def evaluate(self, policy, settings: EnvSettings | None = None) -> dict:
+        """{"score", "reduction", "energy"}: means over the kept cells (see COLUMNS) of
+        `policy` on `settings` (default: the trained policy's, `self.settings`)."""
+        rows = self._episodes(policy, [(c.case, c.seed, c.options) for c in self.cells],
+                              settings or self.settings)
         scores, reductions = [], []
         for cell, row in zip(self.cells, rows, strict=True):
             sub = row["subharmonic_pitch"]
@@ -101,7 +108,8 @@ class ValidationSet:
 
         names = [n for n, (e, _, _) in registry().items()
                  if e == self.env_id and not n.endswith("/passive")]
-        return {n: self.evaluate(load_policy(n, self.settings)) for n in names}
+        return {n: self.evaluate(load_policy(n, self.full_settings), self.full_settings)
+                for n in names}
 
     def describe(self) -> dict:
         return {"env_id": self.env_id, "cells": [dataclasses.asdict(c) for c in self.cells],

@@ -178,3 +178,35 @@ def test_resume_keeps_the_curve_up_to_the_resumed_step(paths, tmp_path):
     assert again.validation[:3] == first.validation
     with open(tmp_path / "validation.csv") as f:
         assert [int(r["timesteps"]) for r in csv.DictReader(f)] == steps
+
+
+def test_a_reduced_sensing_policy_is_benchmarked_on_the_channels_it_was_trained_on(
+        paths, tmp_path):
+    """A model trained on pitch, pitch rate and tension alone (the environments issue's
+    reduced-sensing variant) is run by the suite benchmark on those three channels: the
+    sensed channels come from its sidecar; the baselines keep every channel."""
+    pytest.importorskip("stable_baselines3")
+    import contextlib
+    import io
+
+    from agents.cli import main
+    from agents.policies import load_policy
+
+    channels = ["pitch", "pitch_rate", "tension"]
+    config = _config(paths[0])
+    config["env"]["observations"] = channels
+    config["total_timesteps"] = 1024
+    cfg = tmp_path / "reduced.yaml"
+    cfg.write_text(yaml.safe_dump(config))
+    out = tmp_path / "run"
+    stdout = io.StringIO()
+    with contextlib.redirect_stdout(stdout), contextlib.redirect_stderr(io.StringIO()):
+        code = main(["run", str(cfg), "--out", str(out), "--json"])
+    assert code == 0
+    model = str(out / "model.zip")
+    assert load_policy(model).observations == tuple(channels)
+    rows = [r for r in json.loads(stdout.getvalue())["results"] if r["policy"] == model]
+    assert len(rows) == len(SUITE["cases"]) and all(np.isfinite(r["score"]) for r in rows)
+    skyhook = [r for r in json.loads(stdout.getvalue())["results"]
+               if r["policy"] == "TLSPARDamper-v1/skyhook"]
+    assert len(skyhook) == len(SUITE["cases"])  # the baselines beside it, on every channel

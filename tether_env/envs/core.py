@@ -96,6 +96,7 @@ class FloaterBatch:
         self.horizon = s.max_steps  # control steps; the shells may shorten it
         self.actuators = CONTROLS[s.control]
         self.sensors = Sensors(s, self.cfg, self.w1, n)
+        self._all_sensors = None  # measure_all's, built at its first call
         self.tracker = EpisodeTracker(n, self.w1, s.control_dt, self.horizon)
         self.breaking_load = s.breaking_load or BREAKING_FACTOR * self.cfg.tether.pretension
         self.steps = np.zeros(n, dtype=np.int64)
@@ -443,6 +444,14 @@ class FloaterBatch:
     def observe(self, rng) -> np.ndarray:
         """What every member's sensors measure now, (n, k) float32, before latency."""
         return self.sensors.measure(self.raw_channels(), self.pretension, rng)
+
+    def measure_all(self) -> np.ndarray:
+        """(n, 11) float32: every channel of OBSERVATIONS as the default sensors scale it
+        now, without noise or latency (whatever channels the agent senses)."""
+        if self._all_sensors is None:
+            every = self.settings.replace(observations=None, obs_noise=None, obs_latency=0)
+            self._all_sensors = Sensors(every, self.cfg, self.w1, self.n)
+        return self._all_sensors.measure(self.raw_channels(), self.pretension, None)
 
     def metrics(self, idx) -> dict:
         """episode_metrics of members idx, dict of arrays."""

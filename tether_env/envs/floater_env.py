@@ -287,6 +287,12 @@ class TetheredFloaterVectorEnv(VectorEnv):
         """Member i's episode_metrics now (plain Python values)."""
         return self._batch.member_metrics(i)
 
+    def measure_all(self) -> np.ndarray:
+        """(num_envs, 11) float32: every observation channel (OBSERVATIONS, scaled as the
+        default observation) of every member now, without noise or latency, whatever
+        channels the env's `observations` select."""
+        return self._batch.measure_all()
+
     def step(self, actions):
         b = self._batch
         a = check_actions(actions, self._shape)
