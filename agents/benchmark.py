@@ -14,7 +14,9 @@ computed in one batch per policy; episodes are independent of the batch they run
 fingerprint holds the git revision, not uncommitted changes: benchmark a dirty tree into a
 fresh folder. Metrics: the env's episode_metrics (see `agents.metrics`); the pitch and
 damper series of the report are read from the (float32) observations, scaled back to rad
-and N m s/rad.
+and N m s/rad (every channel's, noise-free, when the policy senses fewer:
+`run_episodes`). A config whose env senses fewer channels is refused here: its baselines
+need every channel (the suite benchmark runs such a model).
 """
 
 from __future__ import annotations
@@ -153,11 +155,17 @@ def run_benchmark(config: AgentConfig, out_dir: str | Path, model_path: str | Pa
     their fingerprint matches, recomputed (and said so) when it does not; the file is only
     rewritten, atomically, once a policy has finished, and keeps the earlier cells not (yet)
     part of this run under `kept_cells`."""
+    settings = env_settings(config)
+    if tuple(settings.channels) != OBSERVATIONS:
+        raise TetherEnvError(
+            f"{config.source or 'config'}: its env senses {', '.join(settings.channels)} "
+            f"only, and this benchmark runs the baselines on the config's channels; run the "
+            f"suite benchmark instead (`tether-agents benchmark quick --policies MODEL`), "
+            f"which runs a model on its channels and the baselines on every channel")
     out = make_dir(out_dir)
     say = progress or (lambda message: None)
     if policies is None:
         policies = default_policies(model_path)
-    settings = env_settings(config)
     seeds = config.eval_seeds
     _set_torch_threads(config.torch_threads)
     probe = TetheredFloaterVectorEnv(1, settings=settings)

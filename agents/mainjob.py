@@ -5,8 +5,9 @@ the config's suite (`benchmark.suite`, default `quick`) restricted to the traine
 floater: the trained model, the id's shipped trained policy (`<env_id>/ppo`, if shipped),
 every tuned baseline of that id and its sweeps (`agents.suite_runner`); writes the suite
 report (`agents.suite_report`) and appends a learning-curve section:
-DIR/figures/learning_curve.png, the validation score against the timesteps with the best
-tuned baseline's score on the same cells and passive (1).
+DIR/figures/learning_curve.png, the validation score against the timesteps with the tuned
+baselines' scores on the same cells (the best one marked; those off the fitted axis, and
+passive's 1, named in the title).
 """
 
 from __future__ import annotations
@@ -67,7 +68,7 @@ def benchmark(config, out: Path, model_path: Path, progress: Callable[[str], Non
 def plot_curve(rows: list[dict], baselines: dict[str, dict], path: Path) -> Path:
     """Validation score against timesteps, every tuned baseline's score on the same cells
     as a horizontal line (the best one solid red), on a log axis fitted to the curve and
-    the baselines near it; passive's 1 is drawn only when it falls in that range."""
+    the best baseline; baselines and passive's 1 outside it are named in the title."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -80,17 +81,19 @@ def plot_curve(rows: list[dict], baselines: dict[str, dict], path: Path) -> Path
     ax.plot(steps, scores, "o-", color="C0", lw=2, zorder=3,
             label="PPO (deterministic, validation cells)")
     ranked = sorted(baselines.items(), key=lambda item: item[1]["score"])
-    shown = [s for s in scores if s > 0] + ([ranked[0][1]["score"]] if ranked else [])
+    shown = [s for s in scores + [b["score"] for _, b in ranked[:1]] if s > 0] or [1.0]
     lo, hi = min(shown) / 1.5, max(shown) * 3.5
+    others = iter(("C2", "C1", "C4", "C5", "C6", "C8", "C9"))  # not the curve's or the best's
     hidden = []
     for k, (name, b) in enumerate(ranked):
         label = f"{name.split('/')[-1]} ({b['score']:.4f})"
         if not lo <= b["score"] <= hi:
             hidden.append(label)
             continue
-        ax.axhline(b["score"], color="C3" if k == 0 else f"C{k + 1}",
-                   ls="-" if k == 0 else "--", lw=1.6 if k == 0 else 1.0,
-                   label=("best tuned baseline: " if k == 0 else "") + label)
+        best = k == 0
+        ax.axhline(b["score"], color="C3" if best else next(others, "0.6"),
+                   ls="-" if best else "--", lw=1.6 if best else 1.0,
+                   label=("best tuned baseline: " if best else "") + label)
     if lo <= 1.0 <= hi:
         ax.axhline(1.0, color="0.4", ls=":", label="passive (1)")
     else:
@@ -102,7 +105,7 @@ def plot_curve(rows: list[dict], baselines: dict[str, dict], path: Path) -> Path
     ax.set_yscale("log")
     ax.grid(alpha=0.3, which="both")
     if hidden:
-        ax.set_title("off the top of the axis: " + ", ".join(hidden), fontsize=8)
+        ax.set_title("off the axis: " + ", ".join(hidden), fontsize=8)
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

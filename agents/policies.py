@@ -26,7 +26,7 @@ from pathlib import Path
 
 from agents import baselines as B
 from tether_env.envs.registration import ENVS
-from tether_env.envs.settings import CONTROLS
+from tether_env.envs.settings import CONTROLS, OBSERVATIONS
 from tether_env.errors import TetherEnvError
 
 DAMPER = {  # name -> (class, fixed parameters, description); tuned gains from gains.json
@@ -217,7 +217,7 @@ def _trained_channels(info: dict | None, model_path) -> tuple[str, ...] | None:
     if not isinstance(channels, list) or not all(isinstance(c, str) for c in channels):
         raise TetherEnvError(f"{model_path}: the sidecar's training_config.env.observations "
                              f"must be a list of channel names, got {channels!r}")
-    return tuple(channels)
+    return None if tuple(channels) == OBSERVATIONS else tuple(channels)
 
 
 class TrainedPolicy:

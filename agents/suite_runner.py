@@ -2,9 +2,10 @@
 
 Each policy runs on the cases of its floater; the passive baseline of its env id always runs
 too and is the reference of its rows (same case, same seed). A trained policy senses the
-channels it was trained on (its sidecar's training settings), the baselines every channel. A policy's (case, seed)
-episodes that share constructor settings (floater, control, tether, duration) form one
-batch: one vector env, one reset option dict per episode (`agents.benchmark.run_episodes`).
+channels it was trained on (its sidecar's training settings; not its noise, latency or
+pitch_scale), the baselines every channel. A policy's (case, seed) episodes that share
+constructor settings (floater, control, tether, duration, channels) form one batch: one
+vector env, one reset option dict per episode (`agents.benchmark.run_episodes`).
 Batches are the unit of work, distributed by `agents.distribute` (in-process, process pool
 or Ray: the physics is deterministic per episode, so the rows are the same either way).
 

@@ -230,6 +230,27 @@ def test_sensing_subset_noise_and_latency():
                                                         plain_o[:, 1:])
 
 
+def test_measure_all_reads_every_channel_as_the_full_observation_does():
+    """measure_all: every channel as a full, noise-free sensor set reads it, whatever the
+    env's channels, noise and latency (the benchmark's time series of a reduced-sensing
+    policy come from it)."""
+    base = dict(floater="spm", control="damper", episode_duration=2.0)
+    full = TetheredFloaterVectorEnv(2, **base)
+    few = TetheredFloaterVectorEnv(2, **base, observations=["tension", "pitch", "pitch_rate"],
+                                   obs_noise={"pitch": 0.01}, obs_latency=2)
+    options = {"sea": REGULAR}
+    obs, _ = full.reset(seed=[3, 4], options=options)
+    few_obs, _ = few.reset(seed=[3, 4], options=options)
+    rng = np.random.default_rng(2)
+    for _ in range(12):
+        np.testing.assert_array_equal(full.measure_all(), obs)
+        np.testing.assert_array_equal(few.measure_all(), obs)
+        assert few_obs.shape == (2, 3)
+        a = rng.uniform(-1, 1, (2, 1)).astype(np.float32)
+        obs = full.step(a)[0]
+        few_obs = few.step(a)[0]
+
+
 @pytest.mark.parametrize("control", ["damper", "tensioner", "damper_tensioner"])
 def test_no_channel_saturates_in_the_default_seas(control):
     vec = TetheredFloaterVectorEnv(8, floater="spm", control=control, episode_duration=120.0)

@@ -207,6 +207,18 @@ def test_a_reduced_sensing_policy_is_benchmarked_on_the_channels_it_was_trained_
     assert load_policy(model).observations == tuple(channels)
     rows = [r for r in json.loads(stdout.getvalue())["results"] if r["policy"] == model]
     assert len(rows) == len(SUITE["cases"]) and all(np.isfinite(r["score"]) for r in rows)
-    skyhook = [r for r in json.loads(stdout.getvalue())["results"]
-               if r["policy"] == "TLSPARDamper-v1/skyhook"]
-    assert len(skyhook) == len(SUITE["cases"])  # the baselines beside it, on every channel
+    # the validation's baselines ran (on every channel: the skyhook needs the tether angle)
+    info = json.loads((out / "validation.json").read_text())
+    assert "TLSPARDamper-v1/skyhook" in info["baselines"]
+    # its time series read every channel: the wave elevation it does not sense is there
+    mine = [s for s in json.loads((out / "series.json").read_text())["series"]
+            if s["policy"] == model]
+    assert len(mine) == 1
+    for key in ("pitch", "elevation", "tension"):
+        values = np.asarray(mine[0][key], float)
+        assert np.isfinite(values).all() and np.ptp(values) > 0, key
+    # the config benchmark would run its baselines on three channels: refused, exit 2
+    with contextlib.redirect_stderr(io.StringIO()) as err:
+        code = main(["benchmark", str(cfg), "--out", str(tmp_path / "b"), "--episodes", "1"])
+    assert code == 2 and "pitch, pitch_rate, tension only" in err.getvalue()
+    assert not (tmp_path / "b" / "benchmark.json").exists()

@@ -1,6 +1,6 @@
 # Residual PPO on the SPM buoy's tether tensioner: the shipped policy SPMTensioner-v1/ppo
 # (agents/shipped/SPMTensioner-v1/, trained by `tether-agents train agents/configs/spm_tensioner.yaml
-# --out DIR`). PPO settings, reward and budget as tlspar_damper.yaml (the main job's config,
+# --out DIR`). PPO settings, reward and budget as tlspar_damper.yaml (the main job's until session 12,
 # whose comments say how they were chosen); the seas aimed at this floater's tongue; the
 # residual on the id's best tuned baseline (detuning).
 env_id: tether_env:SPMTensioner-v1

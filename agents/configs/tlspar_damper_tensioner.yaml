@@ -1,6 +1,6 @@
 # Residual PPO on the TLSPAR spar's damper and tensioner together: the shipped policy TLSPARDamperTensioner-v1/ppo
 # (agents/shipped/TLSPARDamperTensioner-v1/, trained by `tether-agents train agents/configs/tlspar_damper_tensioner.yaml
-# --out DIR`). PPO settings, reward and budget as tlspar_damper.yaml (the main job's config,
+# --out DIR`). PPO settings, reward and budget as tlspar_damper.yaml (the main job's until session 12,
 # whose comments say how they were chosen); the seas aimed at this floater's tongue; the
 # residual on the id's best tuned baseline (skyhook_detuning).
 env_id: tether_env:TLSPARDamperTensioner-v1
