@@ -24,7 +24,6 @@ DIR holds
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import time
 from collections.abc import Callable
@@ -35,6 +34,7 @@ import yaml
 from agents.config import AgentConfig
 from tether_env.errors import TetherEnvError
 from tether_env.files import make_dir, write_json, write_text
+from tether_env.jsonable import to_jsonable
 from tether_env.provenance import provenance
 
 STUDY = "ppo"
@@ -141,7 +141,7 @@ def search(config: AgentConfig, out_dir: str | Path, trials: int, timesteps: int
     missing = trials - sum(t.state == complete for t in study.trials)
     if missing < trials:
         say(f"search: continuing {out / JOURNAL}: {trials - missing} of {trials} trials done")
-    t0 = time.perf_counter()
+    t0, summary = time.perf_counter(), None
     for ran in range(1, missing + 1):  # a failed trial is not retried in this call
         trial = study.ask()
         params = {name: _suggest(trial, name, spec) for name, spec in space.items()}
@@ -158,12 +158,13 @@ def search(config: AgentConfig, out_dir: str | Path, trials: int, timesteps: int
             study.tell(trial, score)
         else:
             study.tell(trial, state=optuna.trial.TrialState.FAIL)
-        best = _write(out, study, config, timesteps, seed, trials)["best"]
+        summary = _write(out, study, config, timesteps, seed, trials)
+        best = summary["best"]
         eta = (time.perf_counter() - t0) / ran * (missing - ran)
         say(f"search: trial {trial.number} ({ran}/{missing} of this run): score {score:.4f}, "
             + (f"best {best['score']:.4f} (trial {best['number']}), " if best else "")
             + f"{time.perf_counter() - start:.0f} s, ETA {eta:.0f} s")
-    return _write(out, study, config, timesteps, seed, trials)
+    return summary or _write(out, study, config, timesteps, seed, trials)
 
 
 def _write(out: Path, study, config: AgentConfig, timesteps: int, seed: int,
@@ -183,7 +184,7 @@ def _write(out: Path, study, config: AgentConfig, timesteps: int, seed: int,
     write_json(out / TRIALS, summary)
     if best is not None:
         cfg = trial_config(config, best["params"], config.total_timesteps)
-        data = json.loads(json.dumps(cfg.to_dict()))
+        data = to_jsonable(cfg.to_dict())
         data.pop("source", None)
         write_text(out / BEST, f"# The best trial ({best['number']}, validation score "
                                f"{best['score']:.4f} after {timesteps} steps) of the search in "
@@ -199,7 +200,7 @@ def zoo_hyperparams(config: AgentConfig) -> dict:
     policy = {"net_arch": list(ppo.pop("net_arch")), "log_std_init": ppo.pop("log_std_init")}
     return {"n_envs": config.n_envs, "n_timesteps": config.total_timesteps,
             "policy": "MlpPolicy", **ppo, "policy_kwargs": policy,
-            "env_kwargs": json.loads(json.dumps(config.env))}
+            "env_kwargs": to_jsonable(config.env)}
 
 
 def zoo_text(config: AgentConfig) -> str:
