@@ -38,7 +38,9 @@ def _ramp(t, ramp):
     """synthesis.ramp_factor at one time t (s)."""
     if ramp == 0.0:
         return 1.0 if t >= 0.0 else 0.0
-    x = min(max(t / ramp, 0.0), 1.0)
+    if t >= ramp:
+        return 1.0  # 0.5 (1 - cos pi), exactly: no call to libm for every row after the ramp
+    x = max(t / ramp, 0.0)
     return 0.5 * (1.0 - math.cos(math.pi * x))
 
 
