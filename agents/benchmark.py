@@ -84,7 +84,7 @@ def run_episodes(policy: Policy, settings: EnvSettings, seeds: list[int], band: 
     damper_dims = [k for k, name in enumerate(CONTROLS[settings.control]) if name == "damper"]
     if options is not None and len(options) != len(seeds):
         raise ValueError(f"{len(options)} option dicts for {len(seeds)} seeds")
-    sensed_all = tuple(settings.channels) == OBSERVATIONS  # else the series read every channel
+    sensed_all = settings.senses_all  # else the series read every channel (measure_all)
     obs, _ = venv.reset(seed=list(seeds), options=None if options is None else list(options))
     if hasattr(policy, "reset"):
         policy.reset(len(seeds))
@@ -156,7 +156,7 @@ def run_benchmark(config: AgentConfig, out_dir: str | Path, model_path: str | Pa
     rewritten, atomically, once a policy has finished, and keeps the earlier cells not (yet)
     part of this run under `kept_cells`."""
     settings = env_settings(config)
-    if tuple(settings.channels) != OBSERVATIONS:
+    if not settings.senses_all:
         raise TetherEnvError(
             f"{config.source or 'config'}: its env senses {', '.join(settings.channels)} "
             f"only, and this benchmark runs the baselines on the config's channels; run the "

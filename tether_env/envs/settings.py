@@ -82,6 +82,11 @@ class EnvSettings:
         return OBSERVATIONS if self.observations is None else self.observations
 
     @property
+    def senses_all(self) -> bool:
+        """Whether the agent observes every channel of OBSERVATIONS, in their order."""
+        return tuple(self.channels) == OBSERVATIONS
+
+    @property
     def max_steps(self) -> int:
         """Control steps of an episode of `episode_duration`."""
         return int(round(self.episode_duration / self.control_dt))
