@@ -96,6 +96,7 @@ class ResidualSettings:
     baseline: str = ""  # a baseline of the env id (e.g. "skyhook"), "": no residual
     scale: float = 0.5  # env action units per unit PPO action, in (0, 2]
     observe_baseline: bool = False  # PPO also sees b (appended to the observation)
+    twin_reward: bool = False  # reward less that of a baseline-driven twin (agents.twin)
 
 
 @dataclass(frozen=True)
@@ -126,6 +127,8 @@ class AgentConfig:
         out = dataclasses.asdict(self)
         if not self.residual.baseline:
             out.pop("residual")
+        elif not self.residual.twin_reward:
+            out["residual"].pop("twin_reward")  # configs before the twin keep their hashes
         return out
 
     def with_timesteps(self, total_timesteps: int) -> AgentConfig:
@@ -284,9 +287,12 @@ def validate(cfg: AgentConfig) -> None:
 
 
 def _check_residual(cfg: AgentConfig) -> None:
-    """The residual's baseline is one of the env id's (not passive); its scale in (0, 2]."""
+    """The residual's baseline is one of the env id's (not passive); its scale in (0, 2];
+    a twin reward needs that baseline (it steers the twin)."""
     r, s = cfg.residual, cfg.source or "config"
     if not r.baseline:
+        _require(not r.twin_reward, s, "residual.twin_reward",
+                 "needs residual.baseline: the baseline steers the twin")
         return
     from agents.policies import registry
 

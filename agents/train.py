@@ -133,8 +133,14 @@ def make_training_env(config: AgentConfig, stats: Path | None = None):
 
     from tether_env.envs.sb3 import SB3VecEnv
 
-    venv = SB3VecEnv(config.n_envs, settings=env_settings(config))
     spec = residual_spec(config)
+    if spec is not None and config.residual.twin_reward:
+        from agents.twin import TwinRewardVecEnv
+
+        venv = TwinRewardVecEnv(config.n_envs, spec.build_baseline(),
+                                settings=env_settings(config))
+    else:
+        venv = SB3VecEnv(config.n_envs, settings=env_settings(config))
     if spec is not None:
         from agents.residual import ResidualVecEnv
 

@@ -1,0 +1,104 @@
+"""Twin-relative reward: every training floater sails beside a twin in the same sea.
+
+Member i of the agent and its twin n + i share one batched env of 2n floaters and start
+every episode from the same seed (the same sea, pretension and seed pitch). The twin is
+steered by a baseline on its own observations; the agent's reward is its own reward less
+the twin's, r_i - r_{n+i}. Both floaters feel the same waves, so the difference is what
+the agent's commands changed: the sea-to-sea spread of the reward cancels, and its
+episode sum is the agent's return less the baseline's in the same episode. At the baseline's own actions the two floaters move identically and the reward
+is exactly zero.
+
+A pair ends together: when either member's episode ends both start the next one, with a
+seed from the env's pair generator (seeded by `seed()` / the first `reset()`). A twin that
+fails first cuts the agent's episode as a time limit, and its failure penalty counts in the
+agent's favour.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from stable_baselines3.common.vec_env.base_vec_env import VecEnv
+
+from tether_env.envs.core import EnvSettings, check_actions
+from tether_env.envs.floater_env import TetheredFloaterVectorEnv
+from tether_env.envs.sb3 import SB3VecEnv
+
+SEED_SPAN = 2**31  # pair seeds are drawn in [0, SEED_SPAN)
+
+
+class TwinRewardVecEnv(SB3VecEnv):
+    """`num_envs` agent floaters, each with a baseline-driven twin (module docstring).
+
+    `baseline`: a batch policy (agents.baselines) with reset(n) / reset_members(idx) /
+    __call__(obs (n, d)) -> actions (n, k); this env keeps it for the twins. Infos carry
+    `TimeLimit.truncated`, and at an episode's end the agent member's `episode_metrics`
+    and `twin_metrics` (the twin's). Attribute access acts on the shared vector env, as
+    SB3VecEnv's does."""
+
+    def __init__(self, num_envs: int, baseline, settings: EnvSettings | None = None,
+                 **overrides):
+        self.venv = TetheredFloaterVectorEnv(2 * num_envs, settings=settings, **overrides)
+        VecEnv.__init__(self, num_envs, self.venv.single_observation_space,
+                        self.venv.single_action_space)
+        self.baseline = baseline
+        self._pairs = np.random.default_rng()
+        self._twin_obs: np.ndarray | None = None
+        self._actions: np.ndarray | None = None
+
+    def _start(self, i: int, seed: int) -> np.ndarray:
+        """Pair i's next episode from `seed`; returns the agent's first observation."""
+        n = self.num_envs
+        obs, self.reset_infos[i] = self.venv.reset_member(i, seed)
+        self._twin_obs[i] = self.venv.reset_member(n + i, seed)[0]
+        return obs
+
+    def reset(self) -> np.ndarray:
+        n = self.num_envs
+        first = self._seeds[0] if self._seeds and self._seeds[0] is not None else None
+        self._pairs = np.random.default_rng(first)
+        self._twin_obs = np.empty((n, *self.observation_space.shape), np.float32)
+        obs = np.empty_like(self._twin_obs)
+        for i in range(n):
+            seed = self._seeds[i] if self._seeds[i] is not None else \
+                int(self._pairs.integers(SEED_SPAN))
+            obs[i] = self._start(i, seed)
+        self.baseline.reset(n)
+        self._reset_seeds()
+        self._reset_options()
+        return obs
+
+    def step_async(self, actions: np.ndarray) -> None:
+        if self._twin_obs is None:
+            raise RuntimeError("TwinRewardVecEnv: step_async() before reset()")
+        a = check_actions(actions, (self.num_envs, *self.action_space.shape))
+        self._actions = np.clip(a, -2.0, 2.0).astype(np.float32)
+
+    def step_wait(self):
+        if self._actions is None:
+            raise RuntimeError("step_wait() called without step_async()")
+        n = self.num_envs
+        twin = np.asarray(self.baseline(self._twin_obs), np.float32).reshape(n, -1)
+        obs, rewards, terminated, truncated, _ = self.venv.step(
+            np.concatenate([self._actions, twin]))
+        self._actions = None
+        obs = np.array(obs, np.float32)
+        self._twin_obs = obs[n:].copy()
+        agent = obs[:n].copy()
+        gain = (rewards[:n] - rewards[n:]).astype(np.float32)
+        ended = terminated | truncated
+        done = ended[:n] | ended[n:]
+        # a pair cut short by its twin is a time limit for the agent, not a failure
+        cut = truncated[:n] | (ended[n:] & ~terminated[:n])
+        infos: list[dict[str, Any]] = [{"TimeLimit.truncated": bool(cut[i] and done[i])}
+                                       for i in range(n)]
+        finished = np.flatnonzero(done)
+        for i in finished:
+            infos[i]["episode_metrics"] = self.venv.member_metrics(i)
+            infos[i]["twin_metrics"] = self.venv.member_metrics(n + i)
+            infos[i]["terminal_observation"] = agent[i].copy()
+            agent[i] = self._start(i, int(self._pairs.integers(SEED_SPAN)))
+        if finished.size:
+            self.baseline.reset_members(finished)
+        return agent, gain, done.astype(bool), infos
