@@ -3,10 +3,10 @@
 Member i of the agent and its twin n + i share one batched env of 2n floaters and start
 every episode from the same seed (the same sea, pretension and seed pitch). The twin is
 steered by a baseline on its own observations; the agent's reward is its own reward less
-the twin's, r_i - r_{n+i}. Both floaters feel the same waves, so the difference is what
-the agent's commands changed: the sea-to-sea spread of the reward cancels, and its
-episode sum is the agent's return less the baseline's in the same episode. At the baseline's own actions the two floaters move identically and the reward
-is exactly zero.
+the twin's, r_i - r_{n+i}. Both floaters feel the same waves, so the difference is what the
+agent's commands changed: the sea-to-sea spread of the reward cancels, and its episode sum
+is the agent's return less the baseline's in the same episode. At the baseline's own
+actions the two floaters move identically and the reward is exactly zero.
 
 A pair ends together: when either member's episode ends both start the next one, with a
 seed from the env's pair generator (seeded by `seed()` / the first `reset()`). A twin that
