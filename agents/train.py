@@ -133,14 +133,13 @@ def make_training_env(config: AgentConfig, stats: Path | None = None):
 
     from tether_env.envs.sb3 import SB3VecEnv
 
-    spec = residual_spec(config)
+    spec, settings = residual_spec(config), env_settings(config)
     if spec is not None and config.residual.twin_reward:
         from agents.twin import TwinRewardVecEnv
 
-        venv = TwinRewardVecEnv(config.n_envs, spec.build_baseline(),
-                                settings=env_settings(config))
+        venv = TwinRewardVecEnv(config.n_envs, spec.build_baseline(), settings=settings)
     else:
-        venv = SB3VecEnv(config.n_envs, settings=env_settings(config))
+        venv = SB3VecEnv(config.n_envs, settings=settings)
     if spec is not None:
         from agents.residual import ResidualVecEnv
 

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
-from tether_env.envs.core import EnvSettings, check_actions
+from tether_env.envs.core import EnvSettings
 from tether_env.envs.floater_env import TetheredFloaterVectorEnv
 from tether_env.envs.sb3 import SB3VecEnv
 
@@ -34,8 +34,8 @@ class TwinRewardVecEnv(SB3VecEnv):
     `baseline`: a batch policy (agents.baselines) with reset(n) / reset_members(idx) /
     __call__(obs (n, d)) -> actions (n, k); this env keeps it for the twins. Infos carry
     `TimeLimit.truncated`, and at an episode's end the agent member's `episode_metrics`
-    and `twin_metrics` (the twin's). Attribute access acts on the shared vector env, as
-    SB3VecEnv's does."""
+    and `twin_metrics` (the twin's). Actions are checked and attributes reached as in
+    SB3VecEnv."""
 
     def __init__(self, num_envs: int, baseline, settings: EnvSettings | None = None,
                  **overrides):
@@ -43,7 +43,7 @@ class TwinRewardVecEnv(SB3VecEnv):
         VecEnv.__init__(self, num_envs, self.venv.single_observation_space,
                         self.venv.single_action_space)
         self.baseline = baseline
-        self._pairs = np.random.default_rng()
+        self._pairs: np.random.Generator | None = None  # pair seeds, from reset() on
         self._twin_obs: np.ndarray | None = None
         self._actions: np.ndarray | None = None
 
@@ -69,30 +69,24 @@ class TwinRewardVecEnv(SB3VecEnv):
         self._reset_options()
         return obs
 
-    def step_async(self, actions: np.ndarray) -> None:
-        if self._twin_obs is None:
-            raise RuntimeError("TwinRewardVecEnv: step_async() before reset()")
-        a = check_actions(actions, (self.num_envs, *self.action_space.shape))
-        self._actions = np.clip(a, -2.0, 2.0).astype(np.float32)
-
     def step_wait(self):
         if self._actions is None:
             raise RuntimeError("step_wait() called without step_async()")
+        if self._twin_obs is None:
+            raise RuntimeError("TwinRewardVecEnv: step before reset()")
         n = self.num_envs
         twin = np.asarray(self.baseline(self._twin_obs), np.float32).reshape(n, -1)
         obs, rewards, terminated, truncated, _ = self.venv.step(
             np.concatenate([self._actions, twin]))
         self._actions = None
-        obs = np.array(obs, np.float32)
-        self._twin_obs = obs[n:].copy()
-        agent = obs[:n].copy()
+        obs = np.array(obs, np.float32)  # a new array, its twin half kept here only
+        self._twin_obs, agent = obs[n:], obs[:n].copy()
         gain = (rewards[:n] - rewards[n:]).astype(np.float32)
         ended = terminated | truncated
         done = ended[:n] | ended[n:]
         # a pair cut short by its twin is a time limit for the agent, not a failure
         cut = truncated[:n] | (ended[n:] & ~terminated[:n])
-        infos: list[dict[str, Any]] = [{"TimeLimit.truncated": bool(cut[i] and done[i])}
-                                       for i in range(n)]
+        infos: list[dict[str, Any]] = [{"TimeLimit.truncated": bool(cut[i])} for i in range(n)]
         finished = np.flatnonzero(done)
         for i in finished:
             infos[i]["episode_metrics"] = self.venv.member_metrics(i)

@@ -58,7 +58,7 @@ class SB3VecEnv(VecEnv):
         return obs
 
     def step_async(self, actions: np.ndarray) -> None:
-        a = check_actions(actions, self.venv.action_space.shape)
+        a = check_actions(actions, (self.num_envs, *self.action_space.shape))
         # rounded to the space's float32 as before; clipping at +-2 first keeps huge finite
         # values finite and still out of range (so they are clipped and counted downstream)
         self._actions = np.clip(a, -2.0, 2.0).astype(np.float32)
