@@ -208,6 +208,15 @@ class Baseline:
             out.append(x)
         return out[0], out[1]
 
+    def subharmonic_estimate(self) -> tuple | None:
+        """(y, v) of every member after the last call: the pitch (pitch_scale units) and
+        pitch rate (pitch_scale w1) band-passed around the sub-harmonic (`_subharmonic`);
+        None for a law that keeps no such estimate."""
+        state = (self._memory or {}).get("subharmonic")
+        if state is None:
+            return None
+        return state[0, -1, 2].copy(), state[1, -1, 2].copy()
+
     def _mean(self, key: str, x: np.ndarray, tau) -> np.ndarray:
         """Exponential average (time constant tau, s; a scalar or one per member) of x,
         kept in memory `key`."""
@@ -892,6 +901,11 @@ class Combined(Baseline):
     def reset(self, n: int = 1) -> None:
         self.damper.reset(n)
         self.tensioner.reset(n)
+
+    def subharmonic_estimate(self) -> tuple | None:
+        """The damper law's estimate, else the tensioner law's (Baseline's)."""
+        own = self.damper.subharmonic_estimate()
+        return own if own is not None else self.tensioner.subharmonic_estimate()
 
     def reset_members(self, members) -> None:
         self.damper.reset_members(members)

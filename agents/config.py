@@ -97,6 +97,7 @@ class ResidualSettings:
     scale: float = 0.5  # env action units per unit PPO action, in (0, 2]
     observe_baseline: bool = False  # PPO also sees b (appended to the observation)
     twin_reward: bool = False  # reward less that of a baseline-driven twin (agents.twin)
+    observe_subharmonic: bool = False  # PPO also sees the baseline's sub-harmonic estimate
 
 
 @dataclass(frozen=True)
@@ -127,8 +128,10 @@ class AgentConfig:
         out = dataclasses.asdict(self)
         if not self.residual.baseline:
             out.pop("residual")
-        elif not self.residual.twin_reward:
-            out["residual"].pop("twin_reward")  # configs before the twin keep their hashes
+        else:  # configs from before these options keep their hashes
+            for key in ("twin_reward", "observe_subharmonic"):
+                if not out["residual"][key]:
+                    out["residual"].pop(key)
         return out
 
     def with_timesteps(self, total_timesteps: int) -> AgentConfig:
@@ -288,11 +291,14 @@ def validate(cfg: AgentConfig) -> None:
 
 def _check_residual(cfg: AgentConfig) -> None:
     """The residual's baseline is one of the env id's (not passive); its scale in (0, 2];
-    a twin reward needs that baseline (it steers the twin)."""
+    a twin reward needs that baseline (it steers the twin), as does observing its
+    sub-harmonic estimate."""
     r, s = cfg.residual, cfg.source or "config"
     if not r.baseline:
         _require(not r.twin_reward, s, "residual.twin_reward",
                  "needs residual.baseline: the baseline steers the twin")
+        _require(not r.observe_subharmonic, s, "residual.observe_subharmonic",
+                 "needs residual.baseline: the estimate is the baseline's")
         return
     from agents.policies import registry
 

@@ -80,8 +80,8 @@ class PPOPolicy:
     def check_spaces(self, obs_dim: int, action_dim: int) -> None:
         """TetherEnvError unless the model fits an env of these dimensions."""
         act = getattr(self.model.action_space, "shape", None)
-        extra = action_dim if self.residual is not None and self.residual.observe_baseline \
-            else 0  # a residual model that observes the baseline's actions
+        # a residual model that observes the baseline's actions or sub-harmonic estimate
+        extra = 0 if self.residual is None else self.residual.extra_observations(action_dim)
         if self.obs_dim != obs_dim + extra or act != (action_dim,):
             raise TetherEnvError(f"{self.model_path}: the model takes {self.obs_dim - extra} "
                                  f"observations and gives actions of shape {act}; the "

@@ -4,7 +4,12 @@ The env receives a = clip(b + scale * clip(u, -1, 1), -1, 1): b the baseline's a
 raw observation, u PPO's action, both in the env's action units ([-1, 1]; damper -1 -> c = 0,
 +1 -> c_max), so u = 0 leaves the baseline's own command and PPO starts from the baseline.
 With `observe_baseline`, PPO's observation is the env's with b appended (one value per action
-dimension, in [-1, 1]).
+dimension, in [-1, 1]). With `observe_subharmonic` it also carries the baseline's own
+sub-harmonic estimate (its pitch and pitch rate band-passed around w1, `Baseline.
+subharmonic_estimate`) as three values: the phase (y / A, v / A) and log10 A, A = hypot(y, v)
+in pitch_scale units (clipped to [-6, 1]). The env's observations are instantaneous, and an
+MLP cannot tell from them a sub-harmonic of 0.1 mrad under a wave-frequency pitch of 70 mrad;
+the baseline's filters can, so this hands PPO what the baseline knows.
 
 `ResidualSpec` is what a trained model needs to be run again without the config: the
 baseline's registry name, its parameters (tuned gains and the env's observation channels,
@@ -29,6 +34,18 @@ from tether_env.errors import TetherEnvError
 
 ENV_KEYWORDS = ("observations", "control_dt", "pitch_scale")  # taken from the env settings
 PARTS = ("damper", "tensioner")  # a two-law baseline's laws (agents.baselines.Combined)
+SUBHARMONIC_FEATURES = 3  # observe_subharmonic's values: y / A, v / A, log10 A
+LOG_AMPLITUDE = (-6.0, 1.0)  # the range log10 A is clipped to (A in pitch_scale units)
+
+
+def subharmonic_features(y: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """(n, 3) float32: the phase (y / A, v / A; 0 at A = 0) and log10 A (clipped to
+    LOG_AMPLITUDE) of a sub-harmonic estimate, y the band-passed pitch (pitch_scale), v its
+    rate (pitch_scale w1), A = hypot(y, v)."""
+    amp = np.hypot(y, v)
+    safe = np.where(amp > 0, amp, 1.0)
+    log = np.clip(np.log10(np.maximum(amp, 10.0 ** LOG_AMPLITUDE[0])), *LOG_AMPLITUDE)
+    return np.stack([y / safe, v / safe, log], axis=1).astype(np.float32)
 
 
 @dataclass(frozen=True)
@@ -39,6 +56,7 @@ class ResidualSpec:
     params: dict  # the baseline's parameters (JSON values; observations as a list)
     scale: float  # env action units per unit PPO action
     observe_baseline: bool
+    observe_subharmonic: bool = False
 
     @classmethod
     def for_config(cls, config) -> ResidualSpec | None:
@@ -52,8 +70,16 @@ class ResidualSpec:
             return None
         name = f"{config.env_id.split(':', 1)[-1]}/{r.baseline}"
         base = load_policy(name, env_settings(config))
-        return cls(name, _plain_params(base, r.baseline), float(r.scale),
-                   bool(r.observe_baseline))
+        spec = cls(name, _plain_params(base, r.baseline), float(r.scale),
+                   bool(r.observe_baseline), bool(r.observe_subharmonic))
+        if spec.observe_subharmonic:
+            base.reset(1)
+            base(np.zeros((1, len(base.observations)), np.float32))
+            if base.subharmonic_estimate() is None:
+                raise TetherEnvError(f"{config.source or 'config'}: residual."
+                                     f"observe_subharmonic needs a baseline that estimates "
+                                     f"the sub-harmonic; {name} keeps no such estimate")
+        return spec
 
     @classmethod
     def from_dict(cls, data, where: str) -> ResidualSpec:
@@ -62,18 +88,46 @@ class ResidualSpec:
             isinstance(data.get("params"), dict) and \
             isinstance(data.get("scale"), (int, float)) and \
             not isinstance(data.get("scale"), bool) and \
-            isinstance(data.get("observe_baseline"), bool)
+            isinstance(data.get("observe_baseline"), bool) and \
+            isinstance(data.get("observe_subharmonic", False), bool)
         if not ok:
             raise TetherEnvError(f"{where}: 'residual' must be an object with baseline (str), "
-                                 f"params (object), scale (number), observe_baseline (bool)")
+                                 f"params (object), scale (number), observe_baseline (bool) "
+                                 f"and optionally observe_subharmonic (bool)")
         if not 0 < data["scale"] <= 2:
             raise TetherEnvError(f"{where}: residual scale must lie in (0, 2], got "
                                  f"{data['scale']!r}")
         return cls(data["baseline"], dict(data["params"]), float(data["scale"]),
-                   data["observe_baseline"])
+                   data["observe_baseline"], data.get("observe_subharmonic", False))
 
     def to_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        """The fields; `observe_subharmonic` only when set (earlier models keep their
+        identities)."""
+        out = dataclasses.asdict(self)
+        if not self.observe_subharmonic:
+            out.pop("observe_subharmonic")
+        return out
+
+    def extra_observations(self, action_dim: int) -> int:
+        """How many values PPO's observation has beyond the env's."""
+        return action_dim * self.observe_baseline + SUBHARMONIC_FEATURES * \
+            self.observe_subharmonic
+
+    def observation_space(self, space: spaces.Box, action_dim: int) -> spaces.Box:
+        """PPO's observation space around the env's `space`."""
+        low, high = [space.low], [space.high]
+        if self.observe_baseline:
+            low.append(-np.ones(action_dim, np.float32))
+            high.append(np.ones(action_dim, np.float32))
+        if self.observe_subharmonic:
+            low.append(np.array([-1.0, -1.0, LOG_AMPLITUDE[0]], np.float32))
+            high.append(np.array([1.0, 1.0, LOG_AMPLITUDE[1]], np.float32))
+        return spaces.Box(np.concatenate(low), np.concatenate(high), dtype=np.float32)
+
+    def observe(self, baseline, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(b, PPO's observation) of env observations (n, d): `baseline` steps once."""
+        base = baseline(obs)
+        return base, self.observed(obs, base, baseline)
 
     def build_baseline(self):
         """A fresh baseline with the saved parameters (a two-law baseline: each law with
@@ -98,12 +152,18 @@ class ResidualSpec:
         except (ValueError, KeyError, TypeError) as exc:
             raise TetherEnvError(f"residual baseline {self.baseline}: {exc}") from None
 
-    def observed(self, obs: np.ndarray, base: np.ndarray) -> np.ndarray:
-        """PPO's observation (n, d [+ k]) of env observations (n, d) with the baseline's
-        actions (n, k)."""
-        if not self.observe_baseline:
+    def observed(self, obs: np.ndarray, base: np.ndarray, baseline=None) -> np.ndarray:
+        """PPO's observation (n, d [+ k] [+ 3]) of env observations (n, d) with the
+        baseline's actions (n, k) and the sub-harmonic estimate `baseline` holds after
+        giving them."""
+        parts = [obs]
+        if self.observe_baseline:
+            parts.append(base)
+        if self.observe_subharmonic:
+            parts.append(subharmonic_features(*baseline.subharmonic_estimate()))
+        if len(parts) == 1:
             return obs
-        return np.concatenate([obs, base], axis=1).astype(np.float32)
+        return np.concatenate(parts, axis=1).astype(np.float32)
 
     def compose(self, base: np.ndarray, correction: np.ndarray) -> np.ndarray:
         """The env's action: clip(b + scale * clip(u, -1, 1), -1, 1), float32."""
@@ -140,25 +200,21 @@ class ResidualVecEnv(VecEnvWrapper):
     """The SB3 VecEnv `venv` seen through the residual: actions are PPO's corrections; the
     baseline runs on the raw observations, reset for all members at `reset()` and for each
     member whose episode ends (the wrapped env resets it in the same step). With
-    `observe_baseline` the observations, terminal ones included, carry b."""
+    `observe_baseline` or `observe_subharmonic` the observations, terminal ones included,
+    carry b or the estimate."""
 
     def __init__(self, venv, spec: ResidualSpec):
         # not `spec`: SB3 VecEnvs have a gymnasium `spec` attribute
         self.residual, self.baseline = spec, spec.build_baseline()
-        space = venv.observation_space
-        if spec.observe_baseline:
-            k = venv.action_space.shape[0]
-            space = spaces.Box(np.concatenate([space.low, -np.ones(k, np.float32)]),
-                               np.concatenate([space.high, np.ones(k, np.float32)]),
-                               dtype=np.float32)
+        space = spec.observation_space(venv.observation_space, venv.action_space.shape[0])
         super().__init__(venv, observation_space=space)
         self._base: np.ndarray | None = None
 
     def reset(self) -> np.ndarray:
         obs = self.venv.reset()
         self.baseline.reset(self.num_envs)
-        self._base = self.baseline(obs)
-        return self.residual.observed(obs, self._base)
+        self._base, seen = self.residual.observe(self.baseline, obs)
+        return seen
 
     def step_async(self, actions: np.ndarray) -> None:
         if self._base is None:
@@ -168,19 +224,19 @@ class ResidualVecEnv(VecEnvWrapper):
     def step_wait(self):
         obs, rewards, dones, infos = self.venv.step_wait()
         done = np.flatnonzero(dones)
-        if done.size and self.residual.observe_baseline:
-            # b at the terminal observations, from a copy that continues the old episodes
+        if done.size and self.residual.extra_observations(self.action_space.shape[0]):
+            # the terminal observations as PPO sees them, from a copy of the baseline that
+            # continues the old episodes
             ending = np.array(obs)
             for i in done:
                 ending[i] = infos[i]["terminal_observation"]
-            last = copy.deepcopy(self.baseline)(ending)
+            _, seen = self.residual.observe(copy.deepcopy(self.baseline), ending)
             for i in done:
-                infos[i]["terminal_observation"] = self.residual.observed(
-                    ending[i:i + 1], last[i:i + 1])[0]
+                infos[i]["terminal_observation"] = seen[i]
         if done.size:
             self.baseline.reset_members(done)
-        self._base = self.baseline(obs)
-        return self.residual.observed(obs, self._base), rewards, dones, infos
+        self._base, seen = self.residual.observe(self.baseline, obs)
+        return seen, rewards, dones, infos
 
 
 class ResidualPolicy:
@@ -196,6 +252,6 @@ class ResidualPolicy:
 
     def __call__(self, obs) -> np.ndarray:
         x = np.asarray(obs, np.float32).reshape(-1, np.shape(obs)[-1])
-        base = self.baseline(x)
-        action = self.spec.compose(base, self.correction(self.spec.observed(x, base)))
+        base, seen = self.spec.observe(self.baseline, x)
+        action = self.spec.compose(base, self.correction(seen))
         return action if np.ndim(obs) == 2 else action[0]

@@ -273,3 +273,113 @@ def test_two_law_baseline_round_trips_and_zero_correction_is_the_combination(tmp
     combination = load_policy("TLSPARDamperTensioner-v1/skyhook_detuning", settings)
     assert spec.build_baseline() == combination
     assert _zero_correction_ends(spec, settings, combination, 2, 8, 30) == 1
+
+
+def test_subharmonic_estimate_of_a_sinusoid_at_w1_is_its_amplitude_and_phase():
+    """Pitch a sin(w1 t) (pitch_scale units) and its rate: once the resonators have rung
+    in, the skyhook's estimate is the input itself (unit gain, zero phase at the centre),
+    so the features are (sin w1 t, cos w1 t, log10 a)."""
+    from agents.residual import subharmonic_features
+
+    sky = load_policy("TLSPARDamper-v1/skyhook", observations=("pitch", "pitch_rate",
+                                                               "tether_angle"))
+    sky.reset(2)
+    w1, dt = sky.plant.w1, sky.control_dt
+    amps = np.array([0.3, 0.002])
+    for k in range(4000):
+        phase = w1 * k * dt
+        obs = np.stack([amps * np.sin(phase), amps * np.cos(phase), np.zeros(2)], axis=1)
+        sky(obs.astype(np.float32))
+    got = subharmonic_features(*sky.subharmonic_estimate())
+    np.testing.assert_allclose(got[:, 0], np.sin(phase), atol=0.01)
+    np.testing.assert_allclose(got[:, 1], np.cos(phase), atol=0.01)
+    np.testing.assert_allclose(got[:, 2], np.log10(amps), atol=0.005)
+
+
+def test_subharmonic_features_bounds():
+    from agents.residual import LOG_AMPLITUDE, subharmonic_features
+
+    got = subharmonic_features(np.array([0.0, 1e-9, 30.0]), np.array([0.0, 0.0, 40.0]))
+    np.testing.assert_array_equal(got[0], [0.0, 0.0, LOG_AMPLITUDE[0]])
+    np.testing.assert_array_equal(got[1], [1.0, 0.0, LOG_AMPLITUDE[0]])
+    np.testing.assert_allclose(got[2], [0.6, 0.8, LOG_AMPLITUDE[1]], rtol=1e-6)
+
+
+def test_observed_subharmonic_follows_each_members_own_baseline(tmp_path):
+    """With observe_subharmonic, the three appended values are the features of a baseline
+    run on that member alone (member 1 ends at step 12 and restarts its baseline; its
+    terminal observation carries the old episode's estimate)."""
+    from agents.residual import ResidualSpec, ResidualVecEnv, subharmonic_features
+
+    spec = ResidualSpec.for_config(_config(tmp_path, {**_residual_settings(),
+                                                      "observe_subharmonic": True}))
+    assert spec.extra_observations(1) == 3
+    obs = _observations(40, 3, seed=4)
+    fake = Scripted(obs, ends_member=1, ends_at=12).env
+    wrapped = ResidualVecEnv(fake, spec)
+    assert wrapped.observation_space.shape == (len(OBSERVATIONS) + 3,)
+    seen, infos = [wrapped.reset()], []
+    for _ in range(len(obs) - 1):
+        step = wrapped.step(np.zeros((3, 1), np.float32))
+        seen.append(step[0])
+        infos.append(step[3])
+    seen = np.array(seen)
+    ending = load_policy("TLSPARDamper-v1/skyhook")  # member 1's old episode, continued
+    ending.reset(1)
+    for k in range(13):
+        ending(obs[k, 1:2])
+    terminal = infos[11][1]["terminal_observation"]
+    np.testing.assert_array_equal(terminal[:-3], obs[12, 1])
+    np.testing.assert_array_equal(terminal[-3:],
+                                  subharmonic_features(*ending.subharmonic_estimate())[0])
+    for i in range(3):
+        alone = load_policy("TLSPARDamper-v1/skyhook")
+        alone.reset(1)
+        start = 12 if i == 1 else 0
+        for k in range(start, len(obs) - 1):
+            alone(obs[k, i:i + 1])
+            ref = subharmonic_features(*alone.subharmonic_estimate())[0]
+            np.testing.assert_array_equal(seen[k, i, -3:], ref)
+            np.testing.assert_array_equal(seen[k, i, :-3], obs[k, i])
+
+
+def test_observe_subharmonic_option(tmp_path):
+    """Off: the config and the spec keep the fields they had before it (hashes and model
+    identities unchanged); on: it needs a baseline that keeps an estimate; a saved spec
+    without it reads as off."""
+    from agents.residual import ResidualSpec
+    from tether_env.errors import TetherEnvError
+
+    cfg = _config(tmp_path, _residual_settings())
+    assert "observe_subharmonic" not in cfg.to_dict()["residual"]
+    saved = ResidualSpec.for_config(cfg).to_dict()
+    assert "observe_subharmonic" not in saved
+    assert ResidualSpec.from_dict(saved, "sidecar").extra_observations(1) == 0
+    with pytest.raises(ConfigError, match="residual.observe_subharmonic"):
+        _config(tmp_path, {"observe_subharmonic": True})
+    with pytest.raises(TetherEnvError, match="keeps no such estimate"):
+        ResidualSpec.for_config(_config(tmp_path, {"baseline": "constant", "scale": 0.5,
+                                                   "observe_subharmonic": True}))
+    with pytest.raises(TetherEnvError, match="observe_subharmonic"):
+        ResidualSpec.from_dict({**saved, "observe_subharmonic": 1}, "sidecar")
+
+
+def test_composite_policy_hands_the_correction_the_estimate(tmp_path):
+    """At evaluation (ResidualPolicy) the correction sees the env's observation with the
+    baseline's features appended, as in training, and its output lands scaled on b."""
+    from agents.residual import ResidualPolicy, ResidualSpec, subharmonic_features
+
+    spec = ResidualSpec.for_config(_config(tmp_path, {**_residual_settings(),
+                                                      "observe_subharmonic": True}))
+    got = []
+    policy = ResidualPolicy(spec, lambda x: got.append(np.array(x)) or
+                            np.full((len(x), 1), 0.5, np.float32))
+    alone = load_policy("TLSPARDamper-v1/skyhook")
+    policy.reset(2)
+    alone.reset(2)
+    for x in _observations(30, 2, seed=8):
+        b = alone(x)
+        action = policy(x)
+        np.testing.assert_array_equal(got[-1][:, -3:],
+                                      subharmonic_features(*alone.subharmonic_estimate()))
+        np.testing.assert_array_equal(action, np.clip(b + 0.25, -1, 1))
