@@ -98,6 +98,7 @@ class ResidualSettings:
     observe_baseline: bool = False  # PPO also sees b (appended to the observation)
     twin_reward: bool = False  # reward less that of a baseline-driven twin (agents.twin)
     observe_subharmonic: bool = False  # PPO also sees the baseline's sub-harmonic estimate
+    twin_log_tau: float = 0.0  # s; > 0: the twin reward's pitch part as a log ratio
 
 
 @dataclass(frozen=True)
@@ -129,7 +130,7 @@ class AgentConfig:
         if not self.residual.baseline:
             out.pop("residual")
         else:  # configs from before these options keep their hashes
-            for key in ("twin_reward", "observe_subharmonic"):
+            for key in ("twin_reward", "observe_subharmonic", "twin_log_tau"):
                 if not out["residual"][key]:
                     out["residual"].pop(key)
         return out
@@ -299,6 +300,11 @@ def _check_residual(cfg: AgentConfig) -> None:
                  "needs residual.baseline: the baseline steers the twin")
         _require(not r.observe_subharmonic, s, "residual.observe_subharmonic",
                  "needs residual.baseline: the estimate is the baseline's")
+    _require(r.twin_log_tau == 0 or r.twin_reward, s, "residual.twin_log_tau",
+             "needs residual.twin_reward: it is a form of the twin's reward")
+    _require(r.twin_log_tau >= 0, s, "residual.twin_log_tau", f"must be >= 0 s, got "
+             f"{r.twin_log_tau!r}")
+    if not r.baseline:
         return
     from agents.policies import registry
 

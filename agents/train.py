@@ -137,7 +137,8 @@ def make_training_env(config: AgentConfig, stats: Path | None = None):
     if spec is not None and config.residual.twin_reward:
         from agents.twin import TwinRewardVecEnv
 
-        venv = TwinRewardVecEnv(config.n_envs, spec.build_baseline(), settings=settings)
+        venv = TwinRewardVecEnv(config.n_envs, spec.build_baseline(), settings=settings,
+                                log_tau=config.residual.twin_log_tau)
     else:
         venv = SB3VecEnv(config.n_envs, settings=settings)
     if spec is not None:

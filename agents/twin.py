@@ -8,6 +8,13 @@ agent's commands changed: the sea-to-sea spread of the reward cancels, and its e
 is the agent's return less the baseline's in the same episode. At the baseline's own
 actions the two floaters move identically and the reward is exactly zero.
 
+With `log_tau` > 0 the pitch part of the reward is a log ratio instead:
+ln(m_twin + EPS) - ln(m_agent + EPS), m each floater's mean square of the reward's pitch term
+(the band-passed pitch over pitch_scale, squared, with reward="subharmonic") averaged over
+`log_tau` s; the effort and terminal parts stay differences. The benchmark's score is the
+fraction of the sub-harmonic left, so halving it is worth as much at 0.1 mrad as at 10 mrad;
+the plain difference of squares sees almost nothing once the baseline has removed 99 %.
+
 A pair ends together: when either member's episode ends both start the next one, with a
 seed from the env's pair generator (seeded by `seed()` / the first `reset()`). A twin that
 fails first cuts the agent's episode as a time limit, and its failure penalty counts in the
@@ -26,6 +33,7 @@ from tether_env.envs.floater_env import TetheredFloaterVectorEnv
 from tether_env.envs.sb3 import SB3VecEnv
 
 SEED_SPAN = 2**31  # pair seeds are drawn in [0, SEED_SPAN)
+EPS = 1e-8  # floor of the log ratio's mean squares: (1e-4 pitch_scale)^2, 0.01 mrad at 0.1 rad
 
 
 class TwinRewardVecEnv(SB3VecEnv):
@@ -35,11 +43,15 @@ class TwinRewardVecEnv(SB3VecEnv):
     __call__(obs (n, d)) -> actions (n, k); this env keeps it for the twins. Infos carry
     `TimeLimit.truncated`, and at an episode's end the agent member's `episode_metrics`
     and `twin_metrics` (the twin's). Actions are checked and attributes reached as in
-    SB3VecEnv."""
+    SB3VecEnv. `log_tau` (s): 0 for the plain difference, > 0 for the log ratio."""
 
     def __init__(self, num_envs: int, baseline, settings: EnvSettings | None = None,
-                 **overrides):
+                 log_tau: float = 0.0, **overrides):
         self.venv = TetheredFloaterVectorEnv(2 * num_envs, settings=settings, **overrides)
+        if log_tau < 0:
+            raise ValueError(f"log_tau must be >= 0 s, got {log_tau}")
+        self._blend = 1.0 - np.exp(-self.venv.settings.control_dt / log_tau) if log_tau else 0.0
+        self._mean_square = np.zeros(2 * num_envs)
         VecEnv.__init__(self, num_envs, self.venv.single_observation_space,
                         self.venv.single_action_space)
         self.baseline = baseline
@@ -52,6 +64,7 @@ class TwinRewardVecEnv(SB3VecEnv):
         n = self.num_envs
         obs, self.reset_infos[i] = self.venv.reset_member(i, seed)
         self._twin_obs[i] = self.venv.reset_member(n + i, seed)[0]
+        self._mean_square[[i, n + i]] = 0.0
         return obs
 
     def reset(self) -> np.ndarray:
@@ -76,12 +89,12 @@ class TwinRewardVecEnv(SB3VecEnv):
             raise RuntimeError("TwinRewardVecEnv: step before reset()")
         n = self.num_envs
         twin = np.asarray(self.baseline(self._twin_obs), np.float32).reshape(n, -1)
-        obs, rewards, terminated, truncated, _ = self.venv.step(
+        obs, rewards, terminated, truncated, info = self.venv.step(
             np.concatenate([self._actions, twin]))
         self._actions = None
         obs = np.array(obs, np.float32)  # a new array, its twin half kept here only
         self._twin_obs, agent = obs[n:], obs[:n].copy()
-        gain = (rewards[:n] - rewards[n:]).astype(np.float32)
+        gain = self._gain(rewards, info["reward_terms"]).astype(np.float32)
         ended = terminated | truncated
         done = ended[:n] | ended[n:]
         # a pair cut short by its twin is a time limit for the agent, not a failure
@@ -96,3 +109,13 @@ class TwinRewardVecEnv(SB3VecEnv):
         if finished.size:
             self.baseline.reset_members(finished)
         return agent, gain, done.astype(bool), infos
+
+    def _gain(self, rewards: np.ndarray, terms: dict) -> np.ndarray:
+        """The agents' rewards (n,) from all 2n floaters' rewards and reward terms."""
+        n = self.num_envs
+        if not self._blend:
+            return rewards[:n] - rewards[n:]
+        self._mean_square += self._blend * (-terms["pitch"] - self._mean_square)
+        log = np.log(self._mean_square + EPS)
+        rest = rewards - terms["pitch"]
+        return log[n:] - log[:n] + rest[:n] - rest[n:]

@@ -32,14 +32,17 @@ def _twin_env(cfg):
     from agents.twin import TwinRewardVecEnv
 
     spec = ResidualSpec.for_config(cfg)
-    twin = TwinRewardVecEnv(cfg.n_envs, spec.build_baseline(), settings=env_settings(cfg))
+    twin = TwinRewardVecEnv(cfg.n_envs, spec.build_baseline(), settings=env_settings(cfg),
+                            log_tau=cfg.residual.twin_log_tau)
     return twin, ResidualVecEnv(twin, spec)
 
 
-def test_at_the_baseline_the_pairs_move_alike_and_the_reward_is_zero(tmp_path):
+@pytest.mark.parametrize("log_tau", [0.0, 0.5])
+def test_at_the_baseline_the_pairs_move_alike_and_the_reward_is_zero(tmp_path, log_tau):
     """Zero corrections make the agent the baseline: over two autoresets (20-step
-    episodes) every reward is exactly 0 and each pair sails the same sea."""
-    cfg = _config(tmp_path, RESIDUAL)
+    episodes) every reward is exactly 0 (also as a log ratio) and each pair sails the same
+    sea."""
+    cfg = _config(tmp_path, {**RESIDUAL, "twin_log_tau": log_tau})
     twin, env = _twin_env(cfg)
     env.seed(11)
     env.reset()
@@ -93,13 +96,78 @@ def test_reward_is_the_agent_less_a_baseline_run_alone(tmp_path):
     assert np.all(np.abs(total) > 0)  # the corrections changed every member's return
 
 
+def _terms_of_a_run(env, corrections: np.ndarray) -> list[dict]:
+    """Every step's reward terms of the residual-wrapped plain env `env` (reset) under
+    fixed corrections, until the first episode end."""
+    inner, seen = env.venv.venv, []
+    step = inner.step
+
+    def recording(actions):
+        out = step(actions)
+        seen.append({k: np.array(v) for k, v in out[4]["reward_terms"].items()
+                     if not k.startswith("_")})
+        return out
+
+    inner.step = recording
+    while not env.step(corrections)[2].any():
+        pass
+    return seen
+
+
+def test_log_ratio_reward_from_runs_alone(tmp_path):
+    """twin_log_tau: every step's reward is ln(m_twin + EPS) - ln(m_agent + EPS) plus the
+    agent's effort and terminal terms less the twin's, m the exponential average (over tau)
+    of -pitch term, both computed here from the agent and the baseline each run alone on a
+    plain env from the same seed."""
+    from agents.residual import ResidualSpec, ResidualVecEnv
+    from agents.twin import EPS
+    from tether_env.envs.sb3 import SB3VecEnv
+
+    tau = 0.3
+    cfg = _config(tmp_path, {**RESIDUAL, "twin_log_tau": tau})
+    settings = env_settings(cfg)
+    n = cfg.n_envs
+    corrections = np.array([[-1.0], [0.4], [1.0]], np.float32)
+    _, env = _twin_env(cfg)
+    env.seed(8)
+    env.reset()
+    got = []
+    while True:
+        _, rewards, dones, _ = env.step(corrections)
+        got.append(rewards)
+        if dones.any():
+            break
+    runs = []
+    for u in (corrections, np.zeros_like(corrections)):
+        alone = ResidualVecEnv(SB3VecEnv(n, settings=settings), ResidualSpec.for_config(cfg))
+        alone.seed(8)
+        alone.reset()
+        runs.append(_terms_of_a_run(alone, u))
+    blend = 1.0 - np.exp(-settings.control_dt / tau)
+    mean = np.zeros((2, n))
+    expected = []
+    for agent, base in zip(*runs, strict=True):
+        for k, terms in enumerate((agent, base)):
+            mean[k] += blend * (-terms["pitch"] - mean[k])
+        log = np.log(mean + EPS)
+        expected.append(log[1] - log[0] + agent["effort"] - base["effort"] +
+                        agent["terminal"] - base["terminal"])
+    np.testing.assert_allclose(np.array(got), np.array(expected), rtol=1e-4, atol=1e-6)
+    assert np.all(np.abs(np.array(got)[-1]) > 1e-3)  # the corrections show in the reward
+
+
 def test_twin_reward_needs_a_baseline_and_keeps_old_hashes(tmp_path):
     """twin_reward without residual.baseline is refused; a residual config without the
     twin serialises as before the option existed."""
     with pytest.raises(ConfigError, match="twin_reward"):
         _config(tmp_path, {"twin_reward": True})
+    with pytest.raises(ConfigError, match="twin_log_tau"):
+        _config(tmp_path, {**RESIDUAL, "twin_reward": False, "twin_log_tau": 1.0})
+    with pytest.raises(ConfigError, match="twin_log_tau"):
+        _config(tmp_path, {**RESIDUAL, "twin_log_tau": -1.0})
     plain = _config(tmp_path, {**RESIDUAL, "twin_reward": False})
     assert "twin_reward" not in plain.to_dict()["residual"]
+    assert "twin_log_tau" not in _config(tmp_path, RESIDUAL).to_dict()["residual"]
     assert _config(tmp_path, RESIDUAL).to_dict()["residual"]["twin_reward"] is True
 
 
