@@ -295,16 +295,15 @@ def _check_residual(cfg: AgentConfig) -> None:
     a twin reward needs that baseline (it steers the twin), as does observing its
     sub-harmonic estimate."""
     r, s = cfg.residual, cfg.source or "config"
-    if not r.baseline:
-        _require(not r.twin_reward, s, "residual.twin_reward",
-                 "needs residual.baseline: the baseline steers the twin")
-        _require(not r.observe_subharmonic, s, "residual.observe_subharmonic",
-                 "needs residual.baseline: the estimate is the baseline's")
     _require(r.twin_log_tau == 0 or r.twin_reward, s, "residual.twin_log_tau",
              "needs residual.twin_reward: it is a form of the twin's reward")
     _require(r.twin_log_tau >= 0, s, "residual.twin_log_tau", f"must be >= 0 s, got "
              f"{r.twin_log_tau!r}")
     if not r.baseline:
+        _require(not r.twin_reward, s, "residual.twin_reward",
+                 "needs residual.baseline: the baseline steers the twin")
+        _require(not r.observe_subharmonic, s, "residual.observe_subharmonic",
+                 "needs residual.baseline: the estimate is the baseline's")
         return
     from agents.policies import registry
 

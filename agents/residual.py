@@ -125,9 +125,18 @@ class ResidualSpec:
         return spaces.Box(np.concatenate(low), np.concatenate(high), dtype=np.float32)
 
     def observe(self, baseline, obs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(b, PPO's observation) of env observations (n, d): `baseline` steps once."""
+        """(b, PPO's observation) of env observations (n, d): `baseline` steps once, and
+        PPO sees (n, d [+ k] [+ 3]): obs, then b (n, k), then the sub-harmonic estimate
+        `baseline` holds after giving b, as each option asks."""
         base = baseline(obs)
-        return base, self.observed(obs, base, baseline)
+        parts = [obs]
+        if self.observe_baseline:
+            parts.append(base)
+        if self.observe_subharmonic:
+            parts.append(subharmonic_features(*baseline.subharmonic_estimate()))
+        if len(parts) == 1:
+            return base, obs
+        return base, np.concatenate(parts, axis=1).astype(np.float32)
 
     def build_baseline(self):
         """A fresh baseline with the saved parameters (a two-law baseline: each law with
@@ -151,19 +160,6 @@ class ResidualSpec:
             return B.Combined(env_id=env_id, **laws, **own)
         except (ValueError, KeyError, TypeError) as exc:
             raise TetherEnvError(f"residual baseline {self.baseline}: {exc}") from None
-
-    def observed(self, obs: np.ndarray, base: np.ndarray, baseline=None) -> np.ndarray:
-        """PPO's observation (n, d [+ k] [+ 3]) of env observations (n, d) with the
-        baseline's actions (n, k) and the sub-harmonic estimate `baseline` holds after
-        giving them."""
-        parts = [obs]
-        if self.observe_baseline:
-            parts.append(base)
-        if self.observe_subharmonic:
-            parts.append(subharmonic_features(*baseline.subharmonic_estimate()))
-        if len(parts) == 1:
-            return obs
-        return np.concatenate(parts, axis=1).astype(np.float32)
 
     def compose(self, base: np.ndarray, correction: np.ndarray) -> np.ndarray:
         """The env's action: clip(b + scale * clip(u, -1, 1), -1, 1), float32."""
