@@ -47,7 +47,8 @@ def test_metadata_names_the_command_revision_and_config(env_id):
     assert (folder / info["config"]).is_file()
     sidecar = json.loads((folder / "model.json").read_text())
     assert sidecar["env_id"].split(":")[-1] == env_id
-    assert sidecar["residual"]["baseline"] == info["residual_baseline"]
+    # a residual policy names its baseline in both files; a plain one in neither
+    assert (sidecar.get("residual") or {}).get("baseline") == info.get("residual_baseline")
     curve = info["validation"]["curve"]
     assert curve[0]["timesteps"] == 0 and curve[-1]["timesteps"] == info["timesteps"]
     for name in ("model.zip", "vecnormalize.pkl"):  # a 64x64 MLP: small files

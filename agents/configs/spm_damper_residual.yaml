@@ -1,10 +1,10 @@
-# The main job (`tether-agents run spm_damper_residual --out DIR`) and the shipped policy
+# The main job of sessions 12-15 (now spm_tensioner.yaml) and the shipped policy
 # SPMDamper-v1/ppo (agents/shipped/SPMDamper-v1/, trained by `tether-agents train
 # agents/configs/spm_damper_residual.yaml --out DIR`): residual PPO on the SPM buoy's
 # semi-active keel damper, on top of the id's best tuned baseline (skyhook), benchmarked on
 # the `quick` suite's SPM cells beside the tuned damper baselines, with a validation
 # learning curve.
-# Flagship id: the shipped policies on the `full` suite (README "Shipped policies") leave
+# Flagship id until session 16: the shipped policies on the `full` suite (README "Shipped policies") leave
 # PPO's largest margin over the best tuned baseline here (mean tongue score 0.0140 against
 # the skyhook's 0.0164; the TLSPAR damper's PPO loses, 0.0274 against 0.0265, and so do the
 # tensioner ids' against detuning). PPO settings, reward and budget as tlspar_damper.yaml

@@ -103,11 +103,11 @@ def register(sub) -> None:
                    help="the two batch sizes of the tracemalloc memory case (default 4,32)")
     p.add_argument("--ppo-steps", type=_bounded("--ppo-steps", 0, MAX_PPO_STEPS),
                    default=16_384, metavar="N",
-                   help="SB3 PPO timesteps on the main job's config and on Pendulum-v1, "
+                   help="SB3 PPO timesteps on --ppo-config and on Pendulum-v1, "
                         "rounded up to whole rollouts; 0: no PPO (default 16384)")
     p.add_argument("--ppo-config", default="spm_damper_residual", metavar="CONFIG",
                    help="agents config of the PPO case (default spm_damper_residual, the "
-                        "main job)")
+                        "SPM damper's residual PPO, as in the recorded speed runs)")
     p.add_argument("--seed", type=count("--seed", least=0), default=0)
     add_json_flag(p)
     p.set_defaults(func=run)

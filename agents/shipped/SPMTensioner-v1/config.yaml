@@ -1,41 +1,42 @@
-# Shipped model: trained for 200704 timesteps (`tether-agents train agents/configs/spm_tensioner.yaml --out DIR --timesteps 200000`), not the total_timesteps below (the
-# session's time did not allow the full budget; shipped.json records the run).
-# Residual PPO on the SPM buoy's tether tensioner: the shipped policy SPMTensioner-v1/ppo
+# Plain PPO on the SPM buoy's tether tensioner: the shipped policy SPMTensioner-v1/ppo
 # (agents/shipped/SPMTensioner-v1/, trained by `tether-agents train agents/configs/spm_tensioner.yaml
-# --out DIR`). PPO settings, reward and budget as tlspar_damper.yaml (the main job's config,
-# whose comments say how they were chosen); the seas aimed at this floater's tongue; the
-# residual on the id's best tuned baseline (detuning).
+# --out DIR`) and the main job (`tether-agents run spm_tensioner --out DIR`).
+# Flagship id (session 16): PPO's margin over the best tuned baseline is the largest of the
+# six ids here. The tuned detuning law pulls the line in (ram work, the score's energy) to
+# move the pitch frequency out of the tongue; paying the whole stroke out costs nothing
+# (only pull-in is work) and takes this buoy out of every tongue cell of the suites. Plain
+# PPO finds that within 300,000 steps; residual PPO on the detuning (sessions 11-15) never
+# left the law's pull-in. What it loses: it pays out in every sea, also where that detunes
+# the buoy INTO a tongue (a wave at 1.45-1.65 w1, a wave near w1 itself, an installation
+# 30 % over its nominal pretension in the nominal tongue wave): an MLP of the instantaneous
+# channels cannot tell the wave's frequency (agents/shipped/SPMTensioner-v1/README.md).
 env_id: tether_env:SPMTensioner-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 60.0   # s, as the quick suite: 1200 control steps of 0.05 s
-  # Training seas aimed at the SPM tongue (w1 = 4.8180 rad/s, a_c = 2.257 cm; quick.yaml):
-  # 80 % regular waves at w/w1 1.93-2.07 (the buoy's tongue grows within 60 s at 1.95-2.05,
-  # narrower than the spar's) and a = 2.71-4.00 cm (a/a_c 1.2-1.77: quick's a/a_c 2 cells are
-  # capped at 0.9 of the breaking limit, 4.03 cm at w/w1 2.05, which 4.00 cm stays under up to
-  # 2.07), 20 % JONSWAP peaked at 1.92-2.1 w1 (Tp 0.62-0.69 s, Hs 1.8-4.0 cm: the spar's
-  # 0.38-0.85 of the env's Hs limit, about 4.7 cm at the tongue's Tp; gamma 1-10), no
-  # parametric growth there: they teach the policy not to spend energy where none is needed.
-  # Each number is drawn uniformly per episode (tether_env/envs/tasks.py).
+  # Training seas (w1 = 4.8180 rad/s, a_c = 2.257 cm; quick.yaml), each number drawn
+  # uniformly per episode (tether_env/envs/tasks.py):
+  # - 40 % regular waves in the tongue region, w/w1 1.9-2.1, a = 2.26-4.30 cm (a/a_c 1-1.9);
+  # - 25 % regular at w/w1 1.4-1.8 and 15 % at 2.2-2.6, a = 1.5-3.5 cm: outside the tongue,
+  #   where paying out can detune the buoy into it (in session 16 this did not teach the
+  #   policy to tell them apart, see above);
+  # - 20 % JONSWAP peaked at 1.92-2.1 w1 (Tp 0.62-0.69 s, Hs 1.8-4.0 cm, gamma 1-10), no
+  #   parametric growth: where no energy is needed.
   sea:
     kind: mixture
     seas:
-      - {kind: regular, omega_ratio: [1.93, 2.07], amplitude: [0.0271, 0.0400]}
+      - {kind: regular, omega_ratio: [1.9, 2.1], amplitude: [0.0226, 0.0430]}
+      - {kind: regular, omega_ratio: [1.4, 1.8], amplitude: [0.015, 0.035]}
+      - {kind: regular, omega_ratio: [2.2, 2.6], amplitude: [0.015, 0.035]}
       - {kind: jonswap, hs: [0.018, 0.040], tp: [0.62, 0.69], gamma: [1.0, 10.0]}
-    weights: [0.8, 0.2]
+    weights: [0.4, 0.25, 0.15, 0.2]
   pretension_range: [0.85, 1.15]  # installation pretension drawn per episode: T0 +-15 %
   initial_pitch: 0.01      # rad, std of the random initial pitch (the suite's 0.005-0.015)
   reward: subharmonic      # the pitch band-passed around w1 and the actuator energy
-                           # (tlspar_damper.yaml: the default "pitch" reward failed there)
-  action_cost: 0.01        # as tlspar_damper.yaml (not varied on this id)
-# Residual PPO (agents/residual.py): the env gets clip(b + 0.5 u, -1, 1), b the action of
-# the tuned detuning law (gains from agents/gains.json, saved with the model), u PPO's action
-# (the tensioner's stroke); at u = 0 it is the baseline, so training starts at its score.
-residual:
-  baseline: detuning
-  scale: 0.5
-  observe_baseline: false  # PPO sees the env's observations only
+  action_cost: 0.01        # as the other configs (0.03 gave the same validation score)
+# Plain PPO: the env gets PPO's action (the stroke command, s / s_max) itself.
 n_envs: 16
-total_timesteps: 500000    # the shipped policy's budget (agents/shipped/<env_id>/README.md)
+total_timesteps: 600000    # the shipped policy's and the main job's budget: the validation
+                           # score is flat from 300,000 steps on (session 16)
 seed: 0
 torch_threads: 1           # one torch thread: reproducible on CPU
 checkpoint_every: 250000
@@ -51,7 +52,8 @@ ppo:
   vf_coef: 0.5
   max_grad_norm: 0.5
   net_arch: [64, 64]
-  log_std_init: -2.0       # std 0.14 x scale 0.5: exploration of +-0.07 in the action
+  log_std_init: -1.0       # std 0.37 in the stroke, wide enough to find the free pay-out
+                           # (a scratch run with SB3's gSDE at -2.0 ended at 3x the score)
   normalize: true
 validation:                # the learning curve (agents/validation.py)
   suite: quick             # its regular-wave tongue cells of the id's floater
