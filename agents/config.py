@@ -291,7 +291,8 @@ def validate(cfg: AgentConfig) -> None:
 
 
 def _check_residual(cfg: AgentConfig) -> None:
-    """The residual's baseline is one of the env id's (not passive); its scale in (0, 2];
+    """The residual's baseline is one of the env id's (passive too: then u = 0 is every
+    actuator off and the residual is plain PPO about that point); its scale in (0, 2];
     a twin reward needs that baseline (it steers the twin), as does observing its
     sub-harmonic estimate."""
     r, s = cfg.residual, cfg.source or "config"
@@ -308,8 +309,7 @@ def _check_residual(cfg: AgentConfig) -> None:
     from agents.policies import registry
 
     key = cfg.env_id.split(":", 1)[-1]
-    names = [n.split("/", 1)[1] for n in registry() if n.startswith(key + "/")
-             and not n.endswith("/passive")]
+    names = [n.split("/", 1)[1] for n in registry() if n.startswith(key + "/")]
     _require(r.baseline in names, s, "residual.baseline",
              f"must be a baseline of {key} ({', '.join(names)}), got {r.baseline!r}")
     _within(r.scale, 0, 2, s, "residual.scale", lo_open=True)

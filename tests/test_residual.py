@@ -113,6 +113,27 @@ def test_wrapper_at_zero_correction_is_the_baseline(tmp_path, observe):
     assert _zero_correction_ends(spec, settings, baseline, 3, 40, 50, observe) == 2
 
 
+
+def test_a_residual_on_passive_starts_with_every_actuator_off(tmp_path):
+    """On the passive baseline (both actuators of a damper-tensioner id), zero PPO actions
+    give the passive floater's trajectories (damper off, stroke 0), where plain PPO's zero
+    action would hold the damper at half c_max."""
+    from agents.config import env_settings
+    from agents.residual import ResidualSpec
+
+    data = _config_dict({"baseline": "passive", "scale": 1.0},
+                        env_id="tether_env:TLSPARDamperTensioner-v1")
+    path = tmp_path / "passive.yaml"
+    path.write_text(yaml.safe_dump(data))
+    cfg = load_config(path)
+    spec = ResidualSpec.for_config(cfg)
+    settings = env_settings(cfg)
+    baseline = load_policy("TLSPARDamperTensioner-v1/passive", settings)
+    baseline.reset(2)
+    np.testing.assert_array_equal(baseline(np.zeros((2, len(OBSERVATIONS)), np.float32)),
+                                  [[-1.0, 0.0], [-1.0, 0.0]])
+    assert _zero_correction_ends(spec, settings, baseline, 2, 7, 30) == 1
+
 class Scripted:
     """A stand-in SB3 VecEnv: given observations; member `ends_member` ends at `ends_at`."""
 
@@ -246,8 +267,7 @@ def test_config_residual_option(tmp_path):
     path = tmp_path / "plain.yaml"
     path.write_text(yaml.safe_dump(plain))
     assert "residual" not in load_config(path).to_dict()  # plain runs keep their hash
-    for bad, key in (({"baseline": "passive"}, "residual.baseline"),
-                     ({"baseline": "detuning"}, "residual.baseline"),
+    for bad, key in (({"baseline": "detuning"}, "residual.baseline"),
                      ({"baseline": "skyhook", "scale": 0.0}, "residual.scale"),
                      ({"baseline": "skyhook", "scale": 2.5}, "residual.scale")):
         path.write_text(yaml.safe_dump(_config_dict(bad)))
