@@ -113,7 +113,6 @@ def test_wrapper_at_zero_correction_is_the_baseline(tmp_path, observe):
     assert _zero_correction_ends(spec, settings, baseline, 3, 40, 50, observe) == 2
 
 
-
 def test_a_residual_on_passive_starts_with_every_actuator_off(tmp_path):
     """On the passive baseline (both actuators of a damper-tensioner id), zero PPO actions
     give the passive floater's trajectories (damper off, stroke 0), where plain PPO's zero
@@ -133,6 +132,7 @@ def test_a_residual_on_passive_starts_with_every_actuator_off(tmp_path):
     np.testing.assert_array_equal(baseline(np.zeros((2, len(OBSERVATIONS)), np.float32)),
                                   [[-1.0, 0.0], [-1.0, 0.0]])
     assert _zero_correction_ends(spec, settings, baseline, 2, 7, 30) == 1
+
 
 class Scripted:
     """A stand-in SB3 VecEnv: given observations; member `ends_member` ends at `ends_at`."""

@@ -4,8 +4,8 @@
 # semi-active keel damper, on top of the id's best tuned baseline (skyhook), benchmarked on
 # the `quick` suite's SPM cells beside the tuned damper baselines, with a validation
 # learning curve.
-# Flagship id until session 16: the shipped policies on the `full` suite (README "Shipped policies") leave
-# PPO's largest margin over the best tuned baseline here (mean tongue score 0.0140 against
+# Flagship id until session 16: the shipped policies on the `full` suite (README "Shipped
+# policies") left PPO's largest margin over the best tuned baseline here (mean tongue score 0.0140 against
 # the skyhook's 0.0164; the TLSPAR damper's PPO loses, 0.0274 against 0.0265, and so do the
 # tensioner ids' against detuning). PPO settings, reward and budget as tlspar_damper.yaml
 # (the main job's config until session 12, whose comments say how they were chosen); the
