@@ -10,8 +10,9 @@
 # the buoy INTO a tongue (a wave at 1.45-1.65 w1, a wave near w1 itself, an installation
 # 30 % over its nominal pretension in the nominal tongue wave): an MLP of the instantaneous
 # channels cannot tell the wave's frequency (agents/shipped/SPMTensioner-v1/README.md).
-# And paid out the line goes slack every wave cycle (snap loads up to 7.6 T0 on `full`),
-# which the score does not charge and the detuning law avoids by design (same README).
+# Paid out, the line stays taut in the tongue cells it wins, apart from 0.15-0.28 s at the
+# start, where the command jumps to +s_max (peak 4 T0); long slack comes only at 0.7 T0 and
+# in the waves where it loses (same README; corrected in session 17).
 env_id: tether_env:SPMTensioner-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 60.0   # s, as the quick suite: 1200 control steps of 0.05 s
