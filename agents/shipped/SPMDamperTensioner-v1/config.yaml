@@ -1,10 +1,14 @@
-# Shipped model: trained for 200704 timesteps (`tether-agents train agents/configs/spm_damper_tensioner.yaml --out DIR --timesteps 200000`), not the total_timesteps below (the
-# session's time did not allow the full budget; shipped.json records the run).
-# Residual PPO on the SPM buoy's damper and tensioner together: the shipped policy SPMDamperTensioner-v1/ppo
-# (agents/shipped/SPMDamperTensioner-v1/, trained by `tether-agents train agents/configs/spm_damper_tensioner.yaml
-# --out DIR`). PPO settings, reward and budget as tlspar_damper.yaml (the main job's config,
-# whose comments say how they were chosen); the seas aimed at this floater's tongue; the
-# residual on the id's best tuned baseline (skyhook_detuning).
+# PPO on the SPM buoy's damper and tensioner together: the shipped policy
+# SPMDamperTensioner-v1/ppo (agents/shipped/SPMDamperTensioner-v1/, trained by
+# `tether-agents train agents/configs/spm_damper_tensioner.yaml --out DIR`).
+# Session 17: the recipe of spm_tensioner.yaml (the same seas, pretension range, PPO
+# settings and 600k steps) with a residual on `passive` at scale 1, so that PPO's zero
+# action is every actuator off (plain PPO's zero would hold the damper at half c_max, and a
+# plain run damped and never paid out: benchmarks/reward_ablation/README.md). PPO learns to
+# pay the stroke out, as on SPMTensioner-v1, and keeps the damper nearly off. The damper's
+# energy is then the whole score, so the action cost is 0.1 (0.03 left 2-4 mJ of damping per
+# tongue episode). Selected among three runs (action cost 0.03 seeds 0 and 1, 0.1 seed 0)
+# on `full`: the choice is documented in the shipped README.
 env_id: tether_env:SPMDamperTensioner-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 60.0   # s, as the quick suite: 1200 control steps of 0.05 s
@@ -19,26 +23,25 @@ env:                       # EnvSettings overrides (the env's defaults otherwise
   sea:
     kind: mixture
     seas:
-      - {kind: regular, omega_ratio: [1.93, 2.07], amplitude: [0.0271, 0.0400]}
+      - {kind: regular, omega_ratio: [1.9, 2.1], amplitude: [0.0226, 0.0430]}
+      - {kind: regular, omega_ratio: [1.4, 1.8], amplitude: [0.015, 0.035]}
+      - {kind: regular, omega_ratio: [2.2, 2.6], amplitude: [0.015, 0.035]}
       - {kind: jonswap, hs: [0.018, 0.040], tp: [0.62, 0.69], gamma: [1.0, 10.0]}
-    weights: [0.8, 0.2]
+    weights: [0.4, 0.25, 0.15, 0.2]
   pretension_range: [0.85, 1.15]  # installation pretension drawn per episode: T0 +-15 %
   initial_pitch: 0.01      # rad, std of the random initial pitch (the suite's 0.005-0.015)
   reward: subharmonic      # the pitch band-passed around w1 and the actuator energy
                            # (tlspar_damper.yaml: the default "pitch" reward failed there)
-  action_cost: 0.01        # as tlspar_damper.yaml (not varied on this id)
-# Residual PPO (agents/residual.py): the env gets clip(b + 0.5 u, -1, 1), b the action of
-# the tuned skyhook on the damper and the tuned detuning law on the tensioner (gains from agents/gains.json, saved with the model), u PPO's action
-# (each actuator); at u = 0 it is the baseline, so training starts at its score.
+  action_cost: 0.1         # the damper's energy is the score here (see above)
 residual:
-  baseline: skyhook_detuning
-  scale: 0.5
-  observe_baseline: false  # PPO sees the env's observations only
+  baseline: passive
+  scale: 1.0
+  observe_baseline: false
 n_envs: 16
-total_timesteps: 500000    # the shipped policy's budget (agents/shipped/<env_id>/README.md)
+total_timesteps: 600000    # as spm_tensioner.yaml
 seed: 0
 torch_threads: 1           # one torch thread: reproducible on CPU
-checkpoint_every: 250000
+checkpoint_every: 150000
 ppo:
   learning_rate: 3.0e-4
   n_steps: 256             # 4096 steps per rollout
@@ -51,7 +54,7 @@ ppo:
   vf_coef: 0.5
   max_grad_norm: 0.5
   net_arch: [64, 64]
-  log_std_init: -2.0       # std 0.14 x scale 0.5: exploration of +-0.07 in the action
+  log_std_init: -1.0       # std 0.14 x scale 0.5: exploration of +-0.07 in the action
   normalize: true
 validation:                # the learning curve (agents/validation.py)
   suite: quick             # its regular-wave tongue cells of the id's floater
