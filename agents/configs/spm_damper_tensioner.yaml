@@ -12,14 +12,10 @@
 env_id: tether_env:SPMDamperTensioner-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 60.0   # s, as the quick suite: 1200 control steps of 0.05 s
-  # Training seas aimed at the SPM tongue (w1 = 4.8180 rad/s, a_c = 2.257 cm; quick.yaml):
-  # 80 % regular waves at w/w1 1.93-2.07 (the buoy's tongue grows within 60 s at 1.95-2.05,
-  # narrower than the spar's) and a = 2.71-4.00 cm (a/a_c 1.2-1.77: quick's a/a_c 2 cells are
-  # capped at 0.9 of the breaking limit, 4.03 cm at w/w1 2.05, which 4.00 cm stays under up to
-  # 2.07), 20 % JONSWAP peaked at 1.92-2.1 w1 (Tp 0.62-0.69 s, Hs 1.8-4.0 cm: the spar's
-  # 0.38-0.85 of the env's Hs limit, about 4.7 cm at the tongue's Tp; gamma 1-10), no
-  # parametric growth there: they teach the policy not to spend energy where none is needed.
-  # Each number is drawn uniformly per episode (tether_env/envs/tasks.py).
+  # Training seas as spm_tensioner.yaml's (w1 = 4.8180 rad/s, a_c = 2.257 cm), each number
+  # drawn uniformly per episode (tether_env/envs/tasks.py): 40 % regular at w/w1 1.9-2.1,
+  # a/a_c 1-1.9; 25 % regular at 1.4-1.8 and 15 % at 2.2-2.6 w1, a = 1.5-3.5 cm (outside the
+  # tongue); 20 % JONSWAP peaked at 1.92-2.1 w1 (Tp 0.62-0.69 s, Hs 1.8-4.0 cm, gamma 1-10).
   sea:
     kind: mixture
     seas:
@@ -31,12 +27,11 @@ env:                       # EnvSettings overrides (the env's defaults otherwise
   pretension_range: [0.85, 1.15]  # installation pretension drawn per episode: T0 +-15 %
   initial_pitch: 0.01      # rad, std of the random initial pitch (the suite's 0.005-0.015)
   reward: subharmonic      # the pitch band-passed around w1 and the actuator energy
-                           # (tlspar_damper.yaml: the default "pitch" reward failed there)
   action_cost: 0.1         # the damper's energy is the score here (see above)
 residual:
   baseline: passive
   scale: 1.0
-  observe_baseline: false
+  observe_baseline: false  # PPO sees the env's observations only
 n_envs: 16
 total_timesteps: 600000    # as spm_tensioner.yaml
 seed: 0
@@ -54,7 +49,7 @@ ppo:
   vf_coef: 0.5
   max_grad_norm: 0.5
   net_arch: [64, 64]
-  log_std_init: -1.0       # std 0.14 x scale 0.5: exploration of +-0.07 in the action
+  log_std_init: -1.0       # std 0.37 in each action, as spm_tensioner.yaml
   normalize: true
 validation:                # the learning curve (agents/validation.py)
   suite: quick             # its regular-wave tongue cells of the id's floater
