@@ -651,6 +651,7 @@ class Detuning(Baseline):
         a = self.wave_amplitude(ch, w)
         envelope, v = self.subharmonic_envelope(ch, w)
         t_hat = self.pretension_estimate(ch, w, envelope)
+        self._remember("estimates", np.zeros((4, n)))[:] = w, a, t_hat, envelope
         held = self._remember("target", np.full(n, np.nan))
         now = self._remember("stroke", np.zeros(n)) * self.plant.s_max  # the last command
         failed = self.failed_offsets(envelope, held, now, v)
@@ -665,6 +666,25 @@ class Detuning(Baseline):
     def _average(self, key: str, x: np.ndarray) -> np.ndarray:
         """Exponential average (time constant tau, s) of x, kept in memory `key`."""
         return self._mean(key, x, self.tau)
+
+    def offset_margins(self) -> tuple:
+        """After a call: a_c / a_hat and a_s / a_hat (n, OFFSETS) of each candidate offset
+        (the table's rows at the grid pretension nearest T_hat, `detuning_offset`; NaN off
+        the grid and before a wave is seen, inf where stable), a_hat (m, NaN before a wave)
+        and the sub-harmonic envelope E (rad)."""
+        w, a, t_hat, envelope = (self._memory or {}).get("estimates", np.full((4, 0), np.nan))
+        table, n = self.table, w.size
+        half = table.strokes.size // 2
+        i = np.abs(t_hat[:, None] - table.tensions[None, :]).argmin(1)
+        rows = i[:, None] - np.arange(-half, half + 1)[None, :]
+        valid = (rows >= 0) & (rows < table.tensions.size) & np.isfinite(w)[:, None]
+        at = _interpolator(table.omegas, np.nan_to_num(w, nan=table.omegas[0]),
+                           np.clip(rows, 0, table.tensions.size - 1))
+        amplitude = np.where(np.isfinite(w), a, np.nan)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            critical = np.where(valid, at(table.critical) / amplitude[:, None], np.nan)
+            slack = np.where(valid, at(table.slack) / amplitude[:, None], np.nan)
+        return critical.reshape(n, -1), slack.reshape(n, -1), amplitude, envelope
 
 
 SLACK_TOLERANCE = 1.1  # Detuning counts an offset as taut up to this many linear a_s

@@ -36,6 +36,7 @@ LOG_STD_BOUND = 20.0  # |log std| of the Gaussian policy (actions live in [-1, 1
 MAX_EPISODES = 65_536  # benchmark episodes, integrated together
 MAX_SERIES = 2**24  # benchmark episodes x control steps (three float64 series each)
 MAX_EVALUATIONS = 1000  # validation evaluations per run
+MAX_LAG = 60.0  # s: residual.correction_lag
 MAX_VALIDATION_CELLS = 4096  # validation seeds (episodes per case)
 MAX_PRETENSION = 3.0  # env.pretension_range, fraction of the nominal pretension
 COUNTS = {"total_timesteps": (1, MAX_TIMESTEPS), "n_envs": (1, MAX_ENVS), "seed": (0, MAX_SEED),
@@ -99,6 +100,10 @@ class ResidualSettings:
     twin_reward: bool = False  # reward less that of a baseline-driven twin (agents.twin)
     observe_subharmonic: bool = False  # PPO also sees the baseline's sub-harmonic estimate
     twin_log_tau: float = 0.0  # s; > 0: the twin reward's pitch part as a log ratio
+    observe_margins: bool = False  # PPO also sees the detuning map's margins (agents.residual)
+    channels: tuple[str, ...] = ()  # the env channels PPO sees ((): all of the env's)
+    decision_interval: float = 0.0  # s between PPO's decisions (0: every control step)
+    correction_lag: float = 0.0  # s, first-order lag on PPO's correction (0: none)
 
 
 @dataclass(frozen=True)
@@ -130,7 +135,8 @@ class AgentConfig:
         if not self.residual.baseline:
             out.pop("residual")
         else:  # configs from before these options keep their hashes
-            for key in ("twin_reward", "observe_subharmonic", "twin_log_tau"):
+            for key in ("twin_reward", "observe_subharmonic", "twin_log_tau",
+                        "observe_margins", "channels", "decision_interval", "correction_lag"):
                 if not out["residual"][key]:
                     out["residual"].pop(key)
         return out
@@ -305,6 +311,9 @@ def _check_residual(cfg: AgentConfig) -> None:
                  "needs residual.baseline: the baseline steers the twin")
         _require(not r.observe_subharmonic, s, "residual.observe_subharmonic",
                  "needs residual.baseline: the estimate is the baseline's")
+        for key in ("observe_margins", "channels", "decision_interval", "correction_lag"):
+            _require(not getattr(r, key), s, f"residual.{key}",
+                     "needs residual.baseline (it is an option of residual PPO)")
         return
     from agents.policies import registry
 
@@ -313,6 +322,49 @@ def _check_residual(cfg: AgentConfig) -> None:
     _require(r.baseline in names, s, "residual.baseline",
              f"must be a baseline of {key} ({', '.join(names)}), got {r.baseline!r}")
     _within(r.scale, 0, 2, s, "residual.scale", lo_open=True)
+    _check_decisions(cfg)
+    _check_margins(cfg, key, names)
+
+
+def _check_decisions(cfg: AgentConfig) -> None:
+    """decision_interval: 0 or a whole number of control steps that divides the episode;
+    correction_lag in [0, MAX_LAG] s; channels: distinct channels the env observes."""
+    r, s, settings = cfg.residual, cfg.source or "config", env_settings(cfg)
+    dt = settings.control_dt
+    _within(r.decision_interval, 0, settings.episode_duration, s, "residual.decision_interval")
+    if r.decision_interval:
+        k = r.decision_interval / dt
+        steps = settings.episode_duration / dt
+        _require(abs(k - round(k)) < 1e-6 and round(k) >= 1, s, "residual.decision_interval",
+                 f"must be a whole number of control steps ({dt:g} s), got "
+                 f"{r.decision_interval:g} s")
+        _require(abs(steps / round(k) - round(steps / round(k))) < 1e-6, s,
+                 "residual.decision_interval", f"must divide env.episode_duration "
+                 f"({settings.episode_duration:g} s) so that decisions fall at the same "
+                 f"steps of every episode, got {r.decision_interval:g} s")
+    _within(r.correction_lag, 0, MAX_LAG, s, "residual.correction_lag")
+    seen = list(settings.channels)
+    bad = [c for c in r.channels if c not in seen]
+    _require(not bad, s, "residual.channels", f"must be channels the env observes "
+             f"({', '.join(seen)}), got {bad[0] if bad else ''!r}")
+    _require(len(set(r.channels)) == len(r.channels), s, "residual.channels",
+             "must not repeat a channel")
+
+
+def _check_margins(cfg: AgentConfig, key: str, names: list[str]) -> None:
+    """observe_margins needs the env id's detuning law and the channels it estimates from."""
+    from agents.residual import ESTIMATOR
+
+    r, s = cfg.residual, cfg.source or "config"
+    if not r.observe_margins:
+        return
+    _require(ESTIMATOR in names, s, "residual.observe_margins",
+             f"needs a tensioner env id (the {ESTIMATOR} law's map); {key} has none")
+    need = ("pitch", "pitch_rate", "tension", "stroke", "elevation", "elevation_rate")
+    missing = [c for c in need if c not in env_settings(cfg).channels]
+    _require(not missing, s, "residual.observe_margins",
+             f"needs the env to observe {', '.join(need)} (the {ESTIMATOR} law's "
+             f"estimates); env.observations lacks {', '.join(missing)}")
 
 
 def _check_episode_length(cfg: AgentConfig) -> None:

@@ -403,3 +403,156 @@ def test_composite_policy_hands_the_correction_the_estimate(tmp_path):
         np.testing.assert_array_equal(got[-1][:, -3:],
                                       subharmonic_features(*alone.subharmonic_estimate()))
         np.testing.assert_array_equal(action, np.clip(b + 0.25, -1, 1))
+
+
+def _tensioner_config(tmp_path, residual: dict, duration: float = 1.0):
+    data = _config_dict({"baseline": "passive", "scale": 1.0, **residual},
+                        env_id="tether_env:TLSPARTensioner-v1")
+    data["env"]["episode_duration"] = duration
+    path = tmp_path / "decisions.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return load_config(path)
+
+
+def test_decisions_hold_the_lagged_correction_and_sum_the_rewards(tmp_path):
+    """decision_interval 0.25 s (5 control steps of 0.05 s) and correction_lag 0.1 s: the env
+    gets, at inner step m of a decision, u + (s0 - u) (1 - dt / lag)^(m + 1), s0 the lagged
+    value before it (a first-order lag's closed form, 0 at the start of an episode); one
+    wrapper step is 5 env steps, its reward their sum; 20-step episodes end at decision 4."""
+    from agents.config import env_settings
+    from agents.residual import ResidualSpec, ResidualVecEnv
+    from tether_env.envs.sb3 import SB3VecEnv
+
+    cfg = _tensioner_config(tmp_path, {"decision_interval": 0.25, "correction_lag": 0.1})
+    spec, settings = ResidualSpec.for_config(cfg), env_settings(cfg)
+    assert spec.decision_steps == 5
+    n, alpha = 2, 0.05 / 0.1
+    wrapped, plain = ResidualVecEnv(SB3VecEnv(n, settings=settings), spec), \
+        SB3VecEnv(n, settings=settings)
+    wrapped.seed(11)
+    plain.seed(11)
+    obs_w, obs_p = wrapped.reset(), plain.reset()
+    decisions = np.random.default_rng(4).uniform(-1, 1, (8, n, 1)).astype(np.float32)
+    start = np.zeros((n, 1))
+    for j, u in enumerate(decisions):
+        np.testing.assert_array_equal(obs_w, obs_p)
+        obs_w, r_w, d_w, _ = wrapped.step(u)
+        total = np.zeros(n, np.float32)
+        for m in range(5):
+            lagged = u + (start - u) * (1 - alpha) ** (m + 1)
+            obs_p, r_p, d_p, _ = plain.step(np.clip(lagged, -1, 1).astype(np.float32))
+            total += r_p
+        start = u + (start - u) * (1 - alpha) ** 5
+        np.testing.assert_allclose(r_w, total, rtol=1e-6)
+        np.testing.assert_array_equal(d_w, d_p)
+        assert d_w.all() == (j % 4 == 3)
+        if d_p.all():
+            start = np.zeros((n, 1))
+
+
+def test_the_policy_decides_at_the_steps_training_does(tmp_path):
+    """ResidualPolicy with decision_steps 5 asks its correction for a new value at steps
+    0, 5, 10, ... only, and its actions then equal the wrapper's (same correction as a
+    function of PPO's observation, same env)."""
+    from agents.config import env_settings
+    from agents.residual import ResidualPolicy, ResidualSpec, ResidualVecEnv
+    from tether_env.envs.sb3 import SB3VecEnv
+
+    cfg = _tensioner_config(tmp_path, {"decision_interval": 0.25, "correction_lag": 0.1,
+                                       "channels": ["pitch", "stroke"]})
+    spec, settings = ResidualSpec.for_config(cfg), env_settings(cfg)
+    asked = []
+
+    def correction(seen):
+        asked.append(seen.copy())
+        return np.tanh(3.0 * seen[:, :1] - seen[:, 1:2]).astype(np.float32)
+
+    policy = ResidualPolicy(spec, correction)
+    policy.reset(2)
+    wrapped, plain = ResidualVecEnv(SB3VecEnv(2, settings=settings), spec), \
+        SB3VecEnv(2, settings=settings)
+    wrapped.seed(5)
+    plain.seed(5)
+    obs_w, obs = wrapped.reset(), plain.reset()
+    assert obs_w.shape == (2, 2)
+    for _ in range(3):
+        u = correction(obs_w)
+        obs_w, _, _, _ = wrapped.step(u)
+    asked.clear()
+    for _ in range(15):
+        obs, _, _, _ = plain.step(policy(obs))
+    assert len(asked) == 3
+    np.testing.assert_array_equal(obs[:, [OBSERVATIONS.index("pitch"),
+                                          OBSERVATIONS.index("stroke")]], obs_w)
+
+
+def test_margins_of_a_regular_wave_read_the_detuning_map():
+    """A sinusoidal elevation of amplitude a at 1.95 w1 (the nominal installation, tension
+    channel 0): the detuning law's a_hat is a, and the margins are the map's a_c and a_s at
+    the nominal tension's rows over a (the table interpolated to w_hat = 1.95 w1), ln and
+    clipped; stable offsets read +2; before any wave every margin reads -2."""
+    from agents import baselines as B
+    from agents.residual import MARGIN_CLIP, margin_features
+
+    law = load_policy("TLSPARTensioner-v1/detuning")
+    law.reset(1)
+    obs = np.zeros((1, len(OBSERVATIONS)), np.float32)
+    law(obs)
+    first = margin_features(law)[0]
+    np.testing.assert_array_equal(first[:2 * B.OFFSETS], -MARGIN_CLIP)
+    assert first[2 * B.OFFSETS] == 0.0
+    p, dt = law.plant, law.control_dt
+    w, a = 1.95 * p.w1, 0.03
+    eta, rate = OBSERVATIONS.index("elevation"), OBSERVATIONS.index("elevation_rate")
+    for k in range(1, 300):
+        obs[0, eta] = a / p.r_wl * np.sin(w * k * dt)
+        obs[0, rate] = a / p.r_wl * w / p.w1 * np.cos(w * k * dt)
+        law(obs)
+    critical, slack, amplitude, _ = law.offset_margins()
+    np.testing.assert_allclose(amplitude, a, rtol=1e-6)
+    table = law.table
+    i = int(np.abs(table.tensions - p.pretension).argmin())
+    half = B.OFFSETS // 2
+    for j, row in enumerate(i - np.arange(-half, half + 1)):
+        expect_c = np.interp(w, table.omegas, table.critical[row])
+        expect_s = np.interp(w, table.omegas, table.slack[row])
+        if np.isfinite(expect_c):
+            np.testing.assert_allclose(critical[0, j], expect_c / a, rtol=1e-4)
+        else:
+            assert np.isinf(critical[0, j])
+        np.testing.assert_allclose(slack[0, j], expect_s / a, rtol=1e-4)
+    got = margin_features(law)[0]
+    with np.errstate(divide="ignore"):
+        expect = np.clip(np.log(critical[0]), -MARGIN_CLIP, MARGIN_CLIP)
+    np.testing.assert_allclose(got[:B.OFFSETS], np.nan_to_num(expect, posinf=MARGIN_CLIP),
+                               rtol=1e-5)
+    assert got[2 * B.OFFSETS] == 1.0 and abs(got[2 * B.OFFSETS + 1] - 3.0) < 1e-4
+
+
+def test_decision_options_are_checked_and_round_trip(tmp_path):
+    """Bad values are refused with the key named; a spec with the options survives its
+    sidecar form, and one without them keeps its old form."""
+    from agents.residual import ResidualSpec
+    from tether_env.errors import TetherEnvError
+
+    for bad, key in (({"decision_interval": 0.07}, "whole number of control steps"),
+                     ({"decision_interval": 0.3}, "must divide env.episode_duration"),
+                     ({"correction_lag": -1.0}, "residual.correction_lag"),
+                     ({"channels": ["pitch", "bogus"]}, "residual.channels"),
+                     ({"channels": ["pitch", "pitch"]}, "must not repeat")):
+        with pytest.raises(ConfigError, match=key):
+            _tensioner_config(tmp_path, bad)
+    with pytest.raises(ConfigError, match="residual.observe_margins"):
+        _config(tmp_path, {**_residual_settings(), "observe_margins": True})
+    with pytest.raises(ConfigError, match="residual.decision_interval"):
+        _config(tmp_path, {"decision_interval": 0.25})
+    cfg = _tensioner_config(tmp_path, {"decision_interval": 0.25, "correction_lag": 3.0,
+                                       "channels": ["stroke"], "observe_margins": True})
+    spec = ResidualSpec.for_config(cfg)
+    saved = json.loads(json.dumps(spec.to_dict()))
+    assert ResidualSpec.from_dict(saved, "sidecar") == spec
+    assert saved["estimator"]["tau"] > 0 and saved["channels"] == ["stroke"]
+    plain = ResidualSpec.for_config(_tensioner_config(tmp_path, {}))
+    assert set(plain.to_dict()) == {"baseline", "params", "scale", "observe_baseline"}
+    with pytest.raises(TetherEnvError, match="decision_steps"):
+        ResidualSpec.from_dict({**saved, "decision_steps": 0}, "sidecar")
