@@ -1,5 +1,5 @@
 # Reward ablation, session 16 (README.md, "Plain PPO on the tensioner"): plain PPO on the
-# TLSPAR tensioner with agents/configs/tlspar_tensioner.yaml's seas, 1.5M steps.
+# TLSPAR tensioner with the seas agents/configs/tlspar_tensioner.yaml had until session 18, 1.5M steps.
 env_id: tether_env:TLSPARTensioner-v1
 env:                       # EnvSettings overrides (the env's defaults otherwise)
   episode_duration: 60.0   # s, as the quick suite: 1200 control steps of 0.05 s

@@ -1,5 +1,5 @@
 # Reward ablation, session 15 (README.md, "Tensioner: where the detuning's energy goes"):
-# agents/configs/tlspar_tensioner.yaml with the twin reward (a detuning-driven twin in the
+# agents/configs/tlspar_tensioner.yaml as it was until session 18 (residual on the detuning) with the twin reward (a detuning-driven twin in the
 # same sea), gamma 0.999 and 1,500,000 steps. With scale 2 and log_std_init -3 as well it
 # is the session's second run.
 env_id: tether_env:TLSPARTensioner-v1
