@@ -15,7 +15,7 @@ from typing import Any
 import yaml
 
 from tether_env.config.schema import build, resolve_yaml
-from tether_env.envs.settings import EnvSettings
+from tether_env.envs.settings import CONTROLS, EnvSettings
 from tether_env.errors import ConfigError, TetherEnvError
 from tether_env.files import read_text
 
@@ -104,6 +104,7 @@ class ResidualSettings:
     channels: tuple[str, ...] = ()  # the env channels PPO sees ((): all of the env's)
     decision_interval: float = 0.0  # s between PPO's decisions (0: every control step)
     correction_lag: float = 0.0  # s, first-order lag on PPO's correction (0: none)
+    actuators: tuple[str, ...] = ()  # the actuators PPO drives ((): all; the others: baseline)
 
 
 @dataclass(frozen=True)
@@ -136,7 +137,8 @@ class AgentConfig:
             out.pop("residual")
         else:  # configs from before these options keep their hashes
             for key in ("twin_reward", "observe_subharmonic", "twin_log_tau",
-                        "observe_margins", "channels", "decision_interval", "correction_lag"):
+                        "observe_margins", "channels", "decision_interval", "correction_lag",
+                        "actuators"):
                 if not out["residual"][key]:
                     out["residual"].pop(key)
         return out
@@ -311,7 +313,8 @@ def _check_residual(cfg: AgentConfig) -> None:
                  "needs residual.baseline: the baseline steers the twin")
         _require(not r.observe_subharmonic, s, "residual.observe_subharmonic",
                  "needs residual.baseline: the estimate is the baseline's")
-        for key in ("observe_margins", "channels", "decision_interval", "correction_lag"):
+        for key in ("observe_margins", "channels", "decision_interval", "correction_lag",
+                    "actuators"):
             _require(not getattr(r, key), s, f"residual.{key}",
                      "needs residual.baseline (it is an option of residual PPO)")
         return
@@ -349,6 +352,12 @@ def _check_decisions(cfg: AgentConfig) -> None:
              f"({', '.join(seen)}), got {bad[0] if bad else ''!r}")
     _require(len(set(r.channels)) == len(r.channels), s, "residual.channels",
              "must not repeat a channel")
+    controls = CONTROLS[settings.control]
+    bad = [a for a in r.actuators if a not in controls]
+    _require(not bad, s, "residual.actuators", f"must be actuators of the env id "
+             f"({', '.join(controls)}), got {bad[0] if bad else ''!r}")
+    _require(len(set(r.actuators)) == len(r.actuators), s, "residual.actuators",
+             "must not repeat an actuator")
 
 
 def _check_margins(cfg: AgentConfig, key: str, names: list[str]) -> None:

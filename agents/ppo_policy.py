@@ -80,12 +80,15 @@ class PPOPolicy:
     def check_spaces(self, obs_dim: int, action_dim: int) -> None:
         """TetherEnvError unless the model fits an env of these dimensions."""
         act = getattr(self.model.action_space, "shape", None)
-        # a residual model that observes the baseline's actions or sub-harmonic estimate
-        extra = 0 if self.residual is None else self.residual.extra_observations(action_dim)
-        if self.obs_dim != obs_dim + extra or act != (action_dim,):
-            raise TetherEnvError(f"{self.model_path}: the model takes {self.obs_dim - extra} "
-                                 f"observations and gives actions of shape {act}; the "
-                                 f"environment has {obs_dim} and ({action_dim},)")
+        # a residual model sees a subset of the channels and the laws' estimates
+        want = obs_dim if self.residual is None else self.residual.observed(obs_dim, action_dim)
+        drives = action_dim if self.residual is None else \
+            self.residual.correction_dim(action_dim)
+        if self.obs_dim != want or act != (drives,):
+            raise TetherEnvError(f"{self.model_path}: the model takes {self.obs_dim} "
+                                 f"observations and gives actions of shape {act}; on an "
+                                 f"environment of {obs_dim} channels and ({action_dim},) "
+                                 f"actions it would get {want} and give ({drives},)")
 
     def identity(self) -> dict:
         """What the policy's results depend on: the model's and statistics' bytes."""

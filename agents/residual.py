@@ -21,7 +21,9 @@ the margins read -2. One observation cannot tell the wave's frequency, which dec
 which side of the tongue a tensioner should go, nor the installation's pretension; the map
 at the law's estimates carries both, in the units in which they matter.
 
-`channels` limits the env channels PPO sees (the baseline and the estimator still see all).
+`channels` limits the env channels PPO sees (the baseline and the estimator still see all);
+`actuators` the actuators its correction drives (PPO's action has one value per actuator
+named, the others keep the baseline's command: on `passive`, a damper stays off).
 `decision_interval` makes PPO act every k control steps (k = interval / control_dt): its
 correction is held in between and the k rewards are summed into one; `correction_lag` (s)
 passes the correction through a first-order lag, u_f += (u - u_f) control_dt / lag, u_f = 0
@@ -111,6 +113,7 @@ class ResidualSpec:
     channels: tuple | None = None  # the env channels PPO sees (None: all)
     decision_steps: int = 1  # control steps per PPO decision
     correction_lag: float = 0.0  # s, the correction's first-order lag (0: none)
+    actuators: tuple | None = None  # indices of the env's actions PPO drives (None: all)
 
     @classmethod
     def for_config(cls, config) -> ResidualSpec | None:
@@ -131,9 +134,10 @@ class ResidualSpec:
             law = load_policy(f"{env}/{ESTIMATOR}", settings, tau=ESTIMATOR_TAU)
             estimator = _plain_params(law, ESTIMATOR)
         steps = max(1, int(round(r.decision_interval / settings.control_dt)))
+        drives = tuple(base.controls.index(a) for a in r.actuators) or None
         spec = cls(name, _plain_params(base, r.baseline), float(r.scale),
                    bool(r.observe_baseline), bool(r.observe_subharmonic), estimator,
-                   tuple(r.channels) or None, steps, float(r.correction_lag))
+                   tuple(r.channels) or None, steps, float(r.correction_lag), drives)
         if spec.observe_subharmonic:
             base.reset(1)
             base(np.zeros((1, len(base.observations)), np.float32))
@@ -159,33 +163,38 @@ class ResidualSpec:
             data.get("decision_steps", 1) >= 1 and \
             isinstance(data.get("correction_lag", 0.0), (int, float)) and \
             not isinstance(data.get("correction_lag", 0.0), bool) and \
-            data.get("correction_lag", 0.0) >= 0
+            data.get("correction_lag", 0.0) >= 0 and \
+            all(isinstance(a, int) and not isinstance(a, bool) and a >= 0
+                for a in data.get("actuators") or [])
         if not ok:
             raise TetherEnvError(f"{where}: 'residual' must be an object with baseline (str), "
                                  f"params (object), scale (number), observe_baseline (bool) "
                                  f"and optionally observe_subharmonic (bool), estimator "
                                  f"(object), channels (strings), decision_steps (integer "
-                                 f">= 1) and correction_lag (s, >= 0)")
+                                 f">= 1), correction_lag (s, >= 0) and actuators (action "
+                                 f"indices)")
         if not 0 < data["scale"] <= 2:
             raise TetherEnvError(f"{where}: residual scale must lie in (0, 2], got "
                                  f"{data['scale']!r}")
-        channels = data.get("channels")
+        channels, drives = data.get("channels"), data.get("actuators")
         return cls(data["baseline"], dict(data["params"]), float(data["scale"]),
                    data["observe_baseline"], data.get("observe_subharmonic", False),
                    data.get("estimator"), tuple(channels) if channels else None,
-                   int(data.get("decision_steps", 1)), float(data.get("correction_lag", 0.0)))
+                   int(data.get("decision_steps", 1)), float(data.get("correction_lag", 0.0)),
+                   tuple(drives) if drives else None)
 
     def to_dict(self) -> dict:
         """The fields; the later options only when set (earlier models keep their
         identities)."""
         out = dataclasses.asdict(self)
         defaults = {"observe_subharmonic": False, "estimator": None, "channels": None,
-                    "decision_steps": 1, "correction_lag": 0.0}
+                    "decision_steps": 1, "correction_lag": 0.0, "actuators": None}
         for key, value in defaults.items():
             if out[key] == value:
                 out.pop(key)
-        if "channels" in out:
-            out["channels"] = list(out["channels"])
+        for key in ("channels", "actuators"):
+            if key in out:
+                out[key] = list(out[key])
         return out
 
     @property
@@ -206,6 +215,11 @@ class ResidualSpec:
 
         return action_dim * self.observe_baseline + SUBHARMONIC_FEATURES * \
             self.observe_subharmonic + (2 * OFFSETS + 3) * self.observe_margins
+
+    def observed(self, width: int, action_dim: int) -> int:
+        """How many values PPO's observation has on an env of `width` channels."""
+        seen = width if self.channels is None else len(self.channels)
+        return seen + self.extra_observations(action_dim)
 
     def observation_space(self, space: spaces.Box, action_dim: int) -> spaces.Box:
         """PPO's observation space around the env's `space`."""
@@ -269,11 +283,20 @@ class ResidualSpec:
         except (ValueError, KeyError, TypeError) as exc:
             raise TetherEnvError(f"residual baseline {self.baseline}: {exc}") from None
 
+    def correction_dim(self, action_dim: int) -> int:
+        """PPO's action size on an env of `action_dim` actions."""
+        return action_dim if self.actuators is None else len(self.actuators)
+
     def compose(self, base: np.ndarray, correction: np.ndarray) -> np.ndarray:
-        """The env's action: clip(b + scale * clip(u, -1, 1), -1, 1), float32."""
+        """The env's action: clip(b + scale * clip(u, -1, 1), -1, 1), float32 (u zero on
+        the actions PPO does not drive)."""
+        b = np.asarray(base, np.float64)
         u = np.clip(np.asarray(correction, np.float64), -1.0, 1.0)
-        return np.clip(np.asarray(base, np.float64) + self.scale * u, -1.0,
-                       1.0).astype(np.float32)
+        if self.actuators is not None:
+            full = np.zeros(b.shape)
+            full[..., list(self.actuators)] = u
+            u = full
+        return np.clip(b + self.scale * u, -1.0, 1.0).astype(np.float32)
 
     def lag_step(self, state: np.ndarray, correction: np.ndarray) -> np.ndarray:
         """The lagged correction after one control step toward clip(`correction`, -1, 1)
@@ -351,8 +374,11 @@ class ResidualVecEnv(VecEnvWrapper):
         # not `spec`: SB3 VecEnvs have a gymnasium `spec` attribute
         self.residual, self.laws = spec, spec.build_laws()
         self.baseline = self.laws.baseline
-        space = spec.observation_space(venv.observation_space, venv.action_space.shape[0])
-        super().__init__(venv, observation_space=space)
+        self._env_actions = venv.action_space.shape[0]
+        space = spec.observation_space(venv.observation_space, self._env_actions)
+        m = spec.correction_dim(self._env_actions)
+        super().__init__(venv, observation_space=space,
+                         action_space=spaces.Box(-1.0, 1.0, (m,), np.float32))
         self._base: np.ndarray | None = None
         self._held = self._lagged = None
 
@@ -389,7 +415,7 @@ class ResidualVecEnv(VecEnvWrapper):
     def _control_step(self):
         obs, rewards, dones, infos = self.venv.step_wait()
         done = np.flatnonzero(dones)
-        reshaped = self.residual.extra_observations(self.action_space.shape[0]) or \
+        reshaped = self.residual.extra_observations(self._env_actions) or \
             self.residual.channels is not None
         if done.size and reshaped:
             # the terminal observations as PPO sees them, from a copy of the laws that

@@ -556,3 +556,43 @@ def test_decision_options_are_checked_and_round_trip(tmp_path):
     assert set(plain.to_dict()) == {"baseline", "params", "scale", "observe_baseline"}
     with pytest.raises(TetherEnvError, match="decision_steps"):
         ResidualSpec.from_dict({**saved, "decision_steps": 0}, "sidecar")
+
+
+def test_actuators_limit_what_ppo_drives(tmp_path):
+    """On a damper-tensioner id with actuators [tensioner]: PPO's action is the stroke
+    only; the env gets the baseline's damper command (passive: off, -1) beside b + u, in
+    training and in the loaded composite; bad names are refused."""
+    from agents.config import env_settings
+    from agents.residual import ResidualPolicy, ResidualSpec, ResidualVecEnv
+    from tether_env.envs.sb3 import SB3VecEnv
+
+    data = _config_dict({"baseline": "passive", "scale": 1.0, "actuators": ["tensioner"]},
+                        env_id="tether_env:TLSPARDamperTensioner-v1")
+    path = tmp_path / "drives.yaml"
+    path.write_text(yaml.safe_dump(data))
+    cfg = load_config(path)
+    spec, settings = ResidualSpec.for_config(cfg), env_settings(cfg)
+    assert spec.actuators == (1,) and spec.correction_dim(2) == 1
+    wrapped, plain = ResidualVecEnv(SB3VecEnv(2, settings=settings), spec), \
+        SB3VecEnv(2, settings=settings)
+    assert wrapped.action_space.shape == (1,)
+    wrapped.seed(3)
+    plain.seed(3)
+    obs_w, obs_p = wrapped.reset(), plain.reset()
+    u = np.array([[0.4], [-0.7]], np.float32)
+    policy = ResidualPolicy(spec, lambda seen: u)
+    policy.reset(2)
+    full = np.array([[-1.0, 0.4], [-1.0, -0.7]], np.float32)
+    for _ in range(5):
+        np.testing.assert_array_equal(policy(obs_p), full)
+        obs_w, r_w, _, _ = wrapped.step(u)
+        obs_p, r_p, _, _ = plain.step(full)
+        np.testing.assert_array_equal(obs_w, obs_p)
+        np.testing.assert_array_equal(r_w, r_p)
+    assert ResidualSpec.from_dict(json.loads(json.dumps(spec.to_dict())), "sidecar") == spec
+    for bad, message in ((["stroke"], "must be actuators of the env id"),
+                         (["tensioner", "tensioner"], "must not repeat")):
+        data["residual"]["actuators"] = bad
+        path.write_text(yaml.safe_dump(data))
+        with pytest.raises(ConfigError, match=message):
+            load_config(path)

@@ -116,3 +116,14 @@ def test_a_suite_benchmark_runs_a_shipped_policy_by_name(tmp_path, capsys):
                             options=[parse_suite(data).cases[0].options(2)])
     for key in ("actuator_energy", "subharmonic_pitch", "max_tension"):
         assert alone[0][key] == pytest.approx(rows["TLSPARDamper-v1/ppo"][key], rel=1e-9)
+
+
+def test_a_model_that_sees_some_channels_fits_its_env():
+    """TLSPARTensioner-v1/ppo sees the stroke channel and the margins (18 values, not the
+    env's 11 channels plus 17): it fits its env, and is refused on one of 2 actions."""
+    from tether_env.errors import TetherEnvError
+
+    model = load_policy("TLSPARTensioner-v1/ppo").model
+    model.check_spaces(len(OBSERVATIONS), 1)
+    with pytest.raises(TetherEnvError, match="the model takes 18 observations"):
+        model.check_spaces(len(OBSERVATIONS), 2)
