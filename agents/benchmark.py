@@ -55,9 +55,18 @@ def baseline_policies() -> list[tuple[str, Policy]]:
             ("constant_0.5", ConstantDamper(0.5)), ("pitch_scheduled", PitchScheduledDamper())]
 
 
-def default_policies(model_path: str | Path | None = None) -> list[tuple[str, Policy]]:
-    """The baselines, and PPO when a model is given (with its vecnormalize.pkl beside it)."""
+def default_policies(model_path: str | Path | None = None, env_id: str | None = None,
+                     settings: EnvSettings | None = None) -> list[tuple[str, Policy]]:
+    """The baselines, and PPO when a model is given (with its vecnormalize.pkl beside it):
+    on a damper id (or none given) `baseline_policies`, on the others passive and every
+    tuned baseline of that id (`agents.policies`) on `settings`."""
     policies = baseline_policies()
+    if env_id is not None and not env_id.endswith("Damper-v1"):
+        from agents.policies import load_policy, registry
+
+        names = ["passive"] + [n.split("/", 1)[1] for n in registry()
+                               if n.startswith(env_id + "/") and not n.endswith("/passive")]
+        policies = [(n, load_policy(f"{env_id}/{n}", settings)) for n in names]
     if model_path is not None:
         from agents.ppo_policy import PPOPolicy
 
@@ -165,7 +174,7 @@ def run_benchmark(config: AgentConfig, out_dir: str | Path, model_path: str | Pa
     out = make_dir(out_dir)
     say = progress or (lambda message: None)
     if policies is None:
-        policies = default_policies(model_path)
+        policies = default_policies(model_path, config.env_id.split(":", 1)[-1], settings)
     seeds = config.eval_seeds
     _set_torch_threads(config.torch_threads)
     probe = TetheredFloaterVectorEnv(1, settings=settings)

@@ -244,3 +244,23 @@ def test_cli_benchmark_and_report_json(capsys, tiny_yaml, tmp_path):
     assert main(["report", str(out), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["report"].endswith("report.md") and len(report["figures"]) == 2
+
+
+def test_config_benchmark_baselines_are_those_of_the_config_id():
+    """A tensioner config's benchmark runs passive and that id's tuned baselines (a damper
+    config keeps the damper laws), each giving one action per actuator of the id."""
+    from agents.benchmark import default_policies
+    from agents.policies import registry
+    from tether_env.envs.settings import EnvSettings
+
+    settings = EnvSettings(floater="tlspar", control="tensioner")
+    got = default_policies(None, "TLSPARTensioner-v1", settings)
+    names = [n for n, _ in got]
+    assert names[0] == "passive" and set(names[1:]) == {
+        n.split("/")[1] for n in registry() if n.startswith("TLSPARTensioner-v1/")} - {"passive"}
+    obs = np.zeros((3, 11), np.float32)
+    for _, policy in got:
+        policy.reset(3)
+        assert policy(obs).shape == (3, 1)
+    assert [n for n, _ in default_policies(None, "SPMDamper-v1", None)] == \
+        [n for n, _ in baseline_policies()]
