@@ -674,12 +674,8 @@ class Detuning(Baseline):
         and the sub-harmonic envelope E (rad)."""
         w, a, t_hat, envelope = (self._memory or {}).get("estimates", np.full((4, 0), np.nan))
         table, n = self.table, w.size
-        half = table.strokes.size // 2
-        i = np.abs(t_hat[:, None] - table.tensions[None, :]).argmin(1)
-        rows = i[:, None] - np.arange(-half, half + 1)[None, :]
-        valid = (rows >= 0) & (rows < table.tensions.size) & np.isfinite(w)[:, None]
-        at = _interpolator(table.omegas, np.nan_to_num(w, nan=table.omegas[0]),
-                           np.clip(rows, 0, table.tensions.size - 1))
+        valid, at = _offset_rows(table, np.nan_to_num(w, nan=table.omegas[0]), t_hat)
+        valid &= np.isfinite(w)[:, None]
         amplitude = np.where(np.isfinite(w), a, np.nan)
         with np.errstate(divide="ignore", invalid="ignore"):
             critical = np.where(valid, at(table.critical) / amplitude[:, None], np.nan)
@@ -789,18 +785,13 @@ def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarra
     offsets seen to pump the pitch: they count as in the tongue (a_c 0) and rank below
     every taut offset that has not failed. An offset counts as taut while
     `amplitude` < SLACK_TOLERANCE a_s."""
-    tensions, strokes = table.tensions, table.strokes
+    strokes = table.strokes
     n = omega.size
-    i = np.abs(pretension[:, None] - tensions[None, :]).argmin(1)
-    half = strokes.size // 2
-    rows = i[:, None] - np.arange(-half, half + 1)[None, :]  # (n, OFFSETS) grid rows
-    valid = (rows >= 0) & (rows < tensions.size)
-    r = np.clip(rows, 0, tensions.size - 1)
-    at = _interpolator(table.omegas, omega, r)
+    valid, at = _offset_rows(table, omega, pretension)
     slack = at(table.slack)
     taut = valid & (amplitude[:, None] < slack)
     now = _nearest(strokes, np.zeros(n) if current is None else current)
-    failed = np.zeros(rows.shape, bool) if failed is None else np.asarray(failed, bool)
+    failed = np.zeros(valid.shape, bool) if failed is None else np.asarray(failed, bool)
     critical = np.where(valid, np.where(failed, 0.0, at(table.critical)), -np.inf)
     members = np.arange(n)
     passed = np.where(_PATHS[now], critical[:, None, :], np.inf).min(-1)  # (n, OFFSETS)
@@ -816,6 +807,18 @@ def detuning_offset(table: TongueTable, omega: np.ndarray, pretension: np.ndarra
                 & (margin[members, j] >= HOLD * margin[members, best]))
         best = np.where(keep, j, best)
     return strokes[best], ~stable
+
+
+def _offset_rows(table: TongueTable, omega: np.ndarray, pretension: np.ndarray) -> tuple:
+    """(valid (n, OFFSETS): the offset's grid row exists, at: the table's rows for each
+    member's offsets interpolated to `omega`, `_interpolator`) at the grid pretension nearest
+    `pretension` (N)."""
+    tensions = table.tensions
+    i = np.abs(pretension[:, None] - tensions[None, :]).argmin(1)
+    half = table.strokes.size // 2
+    rows = i[:, None] - np.arange(-half, half + 1)[None, :]  # (n, OFFSETS) grid rows
+    valid = (rows >= 0) & (rows < tensions.size)
+    return valid, _interpolator(table.omegas, omega, np.clip(rows, 0, tensions.size - 1))
 
 
 def _interpolator(omegas: np.ndarray, omega: np.ndarray, rows: np.ndarray):

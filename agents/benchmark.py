@@ -35,6 +35,7 @@ from agents.config import AgentConfig, env_settings
 from agents.metrics import ENV_KEYS, METRICS, UNITS, action_metrics, summarise
 from tether_env.config.floater import load_floater
 from tether_env.envs.floater_env import TetheredFloaterVectorEnv
+from tether_env.envs.registration import ENVS
 from tether_env.envs.settings import CONTROLS, OBSERVATIONS, EnvSettings
 from tether_env.errors import TetherEnvError
 from tether_env.files import make_dir, read_json, write_json
@@ -61,7 +62,7 @@ def default_policies(model_path: str | Path | None = None, env_id: str | None = 
     on a damper id (or none given) `baseline_policies`, on the others passive and every
     tuned baseline of that id (`agents.policies`) on `settings`."""
     policies = baseline_policies()
-    if env_id is not None and not env_id.endswith("Damper-v1"):
+    if env_id is not None and ENVS[env_id][1] != "damper":
         from agents.policies import load_policy, registry
 
         names = ["passive"] + [n.split("/", 1)[1] for n in registry()

@@ -369,7 +369,9 @@ def _check_margins(cfg: AgentConfig, key: str, names: list[str]) -> None:
         return
     _require(ESTIMATOR in names, s, "residual.observe_margins",
              f"needs a tensioner env id (the {ESTIMATOR} law's map); {key} has none")
-    need = ("pitch", "pitch_rate", "tension", "stroke", "elevation", "elevation_rate")
+    from agents.policies import load_policy
+
+    need = load_policy(f"{key}/{ESTIMATOR}").needs()
     missing = [c for c in need if c not in env_settings(cfg).channels]
     _require(not missing, s, "residual.observe_margins",
              f"needs the env to observe {', '.join(need)} (the {ESTIMATOR} law's "

@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -79,15 +80,14 @@ def margin_features(law) -> np.ndarray:
     """(n, 2 OFFSETS + 3) float32 of a detuning law after a call (module docstring):
     its offsets' clipped ln(a_c / a_hat), then ln(a_s / a_hat), then seen, a_hat (cm) and
     log10 E."""
-    critical, slack, amplitude, envelope = law.offset_margins()
+    critical, slack, amplitude, envelope = law.offset_margins()  # NaN before a wave
     seen = np.isfinite(amplitude)
     out = []
     for ratio in (critical, slack):
         with np.errstate(divide="ignore", invalid="ignore"):
             m = np.log(ratio)
-        m = np.clip(np.nan_to_num(m, nan=-MARGIN_CLIP, posinf=MARGIN_CLIP,
-                                  neginf=-MARGIN_CLIP), -MARGIN_CLIP, MARGIN_CLIP)
-        out.append(np.where(seen[:, None], m, -MARGIN_CLIP))
+        out.append(np.clip(np.nan_to_num(m, nan=-MARGIN_CLIP, posinf=MARGIN_CLIP,
+                                         neginf=-MARGIN_CLIP), -MARGIN_CLIP, MARGIN_CLIP))
     cm = np.clip(100.0 * np.nan_to_num(amplitude), *WAVE_CM)
     log = np.clip(np.log10(np.maximum(envelope, 10.0 ** LOG_ENVELOPE[0])), *LOG_ENVELOPE)
     return np.concatenate(out + [seen[:, None], cm[:, None], log[:, None]],
@@ -187,11 +187,9 @@ class ResidualSpec:
         """The fields; the later options only when set (earlier models keep their
         identities)."""
         out = dataclasses.asdict(self)
-        defaults = {"observe_subharmonic": False, "estimator": None, "channels": None,
-                    "decision_steps": 1, "correction_lag": 0.0, "actuators": None}
-        for key, value in defaults.items():
-            if out[key] == value:
-                out.pop(key)
+        for f in dataclasses.fields(self):
+            if f.default is not dataclasses.MISSING and out[f.name] == f.default:
+                out.pop(f.name)
         for key in ("channels", "actuators"):
             if key in out:
                 out[key] = list(out[key])
@@ -201,11 +199,12 @@ class ResidualSpec:
     def observe_margins(self) -> bool:
         return self.estimator is not None
 
-    def _columns(self, width: int) -> np.ndarray:
-        """The env columns PPO sees, of `width` (the channels' indices in the baseline's
-        observations, which are the env's)."""
+    @functools.cached_property
+    def _columns(self) -> np.ndarray | None:
+        """The env columns PPO sees (the channels' indices in the baseline's observations,
+        which are the env's); None: all."""
         if self.channels is None:
-            return np.arange(width)
+            return None
         names = list(self.params["observations"])
         return np.array([names.index(c) for c in self.channels])
 
@@ -225,7 +224,7 @@ class ResidualSpec:
         """PPO's observation space around the env's `space`."""
         from agents.baselines import OFFSETS
 
-        keep = self._columns(space.shape[0])
+        keep = slice(None) if self._columns is None else self._columns
         low, high = [space.low[keep]], [space.high[keep]]
         if self.observe_baseline:
             low.append(-np.ones(action_dim, np.float32))
@@ -244,7 +243,7 @@ class ResidualSpec:
         and PPO sees obs (its `channels`), then b (n, k), then the sub-harmonic estimate the
         baseline holds after giving b, then the estimator's margins, as each option asks."""
         base = laws.baseline(obs)
-        parts = [obs if self.channels is None else obs[:, self._columns(obs.shape[1])]]
+        parts = [obs if self._columns is None else obs[:, self._columns]]
         if self.observe_baseline:
             parts.append(base)
         if self.observe_subharmonic:
@@ -373,12 +372,13 @@ class ResidualVecEnv(VecEnvWrapper):
     def __init__(self, venv, spec: ResidualSpec):
         # not `spec`: SB3 VecEnvs have a gymnasium `spec` attribute
         self.residual, self.laws = spec, spec.build_laws()
-        self.baseline = self.laws.baseline
         self._env_actions = venv.action_space.shape[0]
         space = spec.observation_space(venv.observation_space, self._env_actions)
         m = spec.correction_dim(self._env_actions)
         super().__init__(venv, observation_space=space,
                          action_space=spaces.Box(-1.0, 1.0, (m,), np.float32))
+        self._reshaped = spec.extra_observations(self._env_actions) > 0 or \
+            spec.channels is not None  # PPO's observation is not the env's
         self._base: np.ndarray | None = None
         self._held = self._lagged = None
 
@@ -415,9 +415,7 @@ class ResidualVecEnv(VecEnvWrapper):
     def _control_step(self):
         obs, rewards, dones, infos = self.venv.step_wait()
         done = np.flatnonzero(dones)
-        reshaped = self.residual.extra_observations(self._env_actions) or \
-            self.residual.channels is not None
-        if done.size and reshaped:
+        if done.size and self._reshaped:
             # the terminal observations as PPO sees them, from a copy of the laws that
             # continue the old episodes
             ending = np.array(obs)
@@ -443,7 +441,6 @@ class ResidualPolicy:
     def __init__(self, spec: ResidualSpec, correction: Callable[[np.ndarray], np.ndarray]):
         self.spec, self.correction = spec, correction
         self.laws = spec.build_laws()
-        self.baseline = self.laws.baseline
         self._step, self._held, self._lagged = 0, None, None
 
     def reset(self, n: int = 1) -> None:
